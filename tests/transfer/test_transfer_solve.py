@@ -108,13 +108,25 @@ def test_fixed_final_angle_is_never_faster_than_free(em_pair):
     assert res.lam0[1] != 0.0                                   # lam_theta no longer zero
 
 
-def test_far_fixed_angle_is_a_result_not_an_exception(em_pair):
-    # beyond a fold of the lam_theta family the continuation stops: a reported failure
+@pytest.mark.slow
+def test_goal_below_the_fold_takes_the_next_revolution(em_pair):
+    # 0.2 rad short of the free angle is out of reach on this revolution (the family of
+    # extremals folds about 0.05 rad below it): the solution sweeps theta1 + 360 deg
     free = em_pair[0]
-    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 2.5) % (2 * math.pi))
-    assert res.success or (res.status in (1, 2) and "tried" in res.message)
-    if res.success:
-        assert res.tof >= free.tof
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final - 0.2) % (2 * math.pi))
+    assert res.success, res.message
+    assert res.theta_final == pytest.approx(free.theta_final - 0.2 + 2 * math.pi, abs=1e-7)
+    assert res.tof > free.tof * 1.3
+    assert any("out of reach" in a.note for a in res.attempts)
+
+
+def test_unreachable_fixed_angle_is_a_result_not_an_exception(em_pair):
+    # a time limit too short for the direct continuation: a reported failure with what was tried
+    free = em_pair[0]
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 2.5) % (2 * math.pi),
+                            time_limit=1.5)
+    assert not res.success and res.status in (1, 2)
+    assert "fixed final angle" in res.message and math.isnan(res.tof)
 
 
 def test_rendezvous_with_a_moving_target(em_pair):
@@ -181,3 +193,61 @@ def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2):
     back = min_time_transfer(MARS, AU, a_c_mm_s2 * MM_S2, model, n_output=2)
     assert out.success and back.success
     assert back.tof == pytest.approx(out.tof, rel=1e-7)
+
+
+def _replay(res):
+    """Integrate the state equations (MT Eqs. 11-14) under the returned controls (tau, cone
+    angle, gamma interpolated between the samples): an independent check of the trajectory."""
+    from scipy.integrate import solve_ivp
+
+    from esail.constants import GM_SUN
+
+    h = res.history
+    law, _ = law_for(res.model)
+    a_c = res.a_c * AU            # a_c (r_E / r): r_E = 1 au
+
+    def rhs(t, y):
+        r, _th, u, v = y
+        tau, alpha, gamma = (np.interp(t, h.t, c) for c in (h.tau, h.alpha, h.gamma))
+        a = a_c / r * tau * gamma
+        return [u, v / r, v * v / r - GM_SUN / r**2 + a * math.cos(alpha), -u * v / r + a * math.sin(alpha)]
+
+    y0 = [res.r0, 0.0, 0.0, math.sqrt(GM_SUN / res.r0)]
+    return solve_ivp(rhs, (0.0, res.tof), y0, rtol=1e-10, atol=1e-12, max_step=res.tof / 400).y[:, -1]
+
+
+def test_fixed_angle_beyond_the_bang_off_family_has_a_singular_arc(em_pair):
+    # +1 rad: the lam_theta family of bang-off extremals ends (about +0.1 rad); the optimum has
+    # a singular arc (primer on the thrust-off boundary, throttle strictly inside (0, 1)), which
+    # direct collocation resolves
+    free = em_pair[0]
+    goal = (free.theta_final + 1.0) % (2 * math.pi)
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=goal)
+    assert res.success, res.message
+    assert res.solver == "direct" and res.status == 3
+    assert res.theta_final == pytest.approx(free.theta_final + 1.0, abs=1e-7)
+    assert res.tof > free.tof
+    assert len(res.singular_arcs) >= 1 and res.mesh_difference < 1e-3
+    h = res.history
+    on_singular = np.zeros(len(h.t), dtype=bool)
+    for a, b in res.singular_arcs:
+        on_singular |= (h.t > a) & (h.t < b)
+    assert np.all((h.tau[on_singular] > 0.01) & (h.tau[on_singular] < 0.99))
+    # the multipliers' switching function vanishes along the singular arc, not elsewhere
+    sw = np.abs(h.switching)
+    assert np.max(sw[on_singular]) < 0.05 * np.max(sw)
+    assert np.max(np.abs(h.hamiltonian[1:-1] - 1.0)) < 0.05
+    # the returned controls fly the returned trajectory to the circular final orbit
+    y1 = _replay(res)
+    v1 = math.sqrt(1.32712440018e20 / MARS)
+    assert y1[0] == pytest.approx(MARS, rel=2e-3)
+    assert y1[1] == pytest.approx(res.theta_final, abs=5e-3)
+    assert abs(y1[2]) < 5e-3 * v1 and y1[3] == pytest.approx(v1, rel=5e-3)
+
+
+@pytest.mark.slow
+def test_fixed_angle_minimum_time_grows_with_the_phase_lag(em_pair):
+    free = em_pair[0]
+    times = [min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined",
+                               theta1=(free.theta_final + d) % (2 * math.pi)).tof for d in (0.03, 0.2)]
+    assert free.tof < times[0] < times[1]

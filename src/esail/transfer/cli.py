@@ -84,7 +84,7 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..constants import AU, DEG, MM_S2
+    from ..constants import AU, DEG, GM_SUN, MM_S2
     from ..errors import EsailError
     from ..io import atomic_output_dir, write_csv
     from ..scenario import parse_scenario
@@ -119,8 +119,11 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
 
         if not available():
             raise EsailError("--direct needs CasADi: pip install casadi")
+        n1 = math.sqrt(GM_SUN / res.r1 ** 3) if res.moving_target else 0.0
+        # a fixed final angle: the same goal, the total angle the solution meets
+        fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1}
         d = direct_transfer(res.r0, res.r1, res.a_c, t.model, alpha_max=am, initial=res,
-                            max_wall_time=t.time_limit_s)
+                            max_wall_time=t.time_limit_s, segments=200, **fixed)
         summary["direct"] = {"success": d.success, "tof_days": d.tof_days, "message": d.message,
                              "relative_difference": (d.tof - res.tof) / res.tof if d.success else math.nan}
     from ..plotting import new_axes
@@ -140,8 +143,13 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
     click.echo(f"minimum flight time {res.tof_days:.2f} days ({res.revolutions:.3f} revolutions, "
                f"{res.n_switches} switches, {len(res.coast_arcs)} coast arcs)")
     click.echo(f"found by: {res.method}")
-    click.echo(f"checks: residual {res.residual:.1e}, H drift {res.h_drift:.1e}, switching structure "
-               f"{'consistent' if res.structure_ok else 'INCONSISTENT'}")
+    if res.solver == "direct":
+        click.echo(f"solved by direct collocation: {len(res.singular_arcs)} singular arc(s) (throttle between "
+                   f"0 and 1); meshes differ by {res.mesh_difference:.1e}, H drift {res.h_drift:.1e} "
+                   "(multipliers)")
+    else:
+        click.echo(f"checks: residual {res.residual:.1e}, H drift {res.h_drift:.1e}, switching structure "
+                   f"{'consistent' if res.structure_ok else 'INCONSISTENT'}")
     if d is not None:
         click.echo(f"direct collocation: {d.tof_days:.2f} days ({summary['direct']['relative_difference']:+.2e})")
     click.echo(f"wrote {out}/summary.json, history.csv, trajectory.png, diagnostics.png")

@@ -59,6 +59,13 @@ class DirectResult:
     alpha: np.ndarray
     lam0_nd: np.ndarray | None = None   # multiplier estimate of the initial costates (canonical,
     #                                     max-principle sign, arbitrary scale): a shooting guess
+    u: np.ndarray | None = None         # m/s, radial velocity at the nodes
+    v: np.ndarray | None = None         # m/s, transverse velocity at the nodes
+    nu: np.ndarray | None = None        # rad, the control angle at the nodes (refined: nu of Eq. 31)
+    lam_nd: np.ndarray | None = None    # (4, nodes) multiplier estimate of the costates (canonical,
+    #                                     scaled so that H(t0) = 1)
+    h_nd: np.ndarray | None = None      # H at the nodes from lam_nd and the controls (1 ideally)
+    max_violation: float = math.nan     # IPOPT's final constraint violation (canonical)
 
     @property
     def tof_days(self) -> float:
@@ -68,13 +75,20 @@ class DirectResult:
 def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
                     alpha_max: float | None = None, segments: int = 200, tol: float = 1e-9,
                     max_iter: int = 3000, initial: Any = None, scales: Scales = HELIO,
-                    print_level: int = 0, max_wall_time: float = 600.0) -> DirectResult:
+                    print_level: int = 0, max_wall_time: float = 600.0,
+                    theta1: float | None = None, target_rate: float = 0.0) -> DirectResult:
     """Minimum-time circle-to-circle transfer by direct collocation (SI in and out).
 
     ``initial``: None (the tangential-spiral guess, independent of the indirect method) or a
     :class:`~esail.transfer.solve.TransferResult` whose states and controls initialise the NLP
     (IPOPT then converges to the direct method's own optimum near it: a check of local
-    optimality and of the flight time, not a copy of it).
+    optimality and of the flight time, not a copy of it). ``initial`` may also be a
+    :class:`~esail.transfer.solve.TransferHistory` (with its flight time ``history.t[-1]``).
+
+    ``theta1`` [rad]: None (free final polar angle) or the required *total* polar angle swept at
+    t1 (not reduced modulo 2 pi: it selects the revolution count); with ``target_rate`` [rad/s]
+    > 0 the requirement is theta(t1) = theta1 + target_rate t1 (a target moving on the final
+    orbit, theta1 its angle at t0).
     """
     import casadi as ca
 
@@ -83,6 +97,9 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
     r1 = check_range("r1", r1, 0.0, lo_open=True, unit="m")
     a_c = check_range("a_c", a_c, 0.0, 1.0, lo_open=True, unit="m/s^2")
     n = int(check_range("segments", segments, 4, 100_000))
+    if theta1 is not None:
+        theta1 = check_range("theta1", theta1, -1e4, 1e4, unit="rad")
+    target_rate = check_range("target_rate", target_rate, 0.0, 1.0, unit="rad/s")
     law, _ = law_for(model, alpha_max=alpha_max)
     a = thrust_scale_nd(a_c, law.exponent, scales)
     R0, R1 = r0 / scales.length, r1 / scales.length
@@ -101,7 +118,7 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         return t1 * ca.vertcat(u, v / r, v * v / r - 1.0 / (r * r) + ar, -u * v / r + at)
 
     opti = ca.Opti()
-    first_defect = []
+    defects = []
     X = opti.variable(4, 2 * n + 1)          # nodes (even columns) and midpoints (odd)
     U = opti.variable(2, 2 * n + 1)
     t1 = opti.variable()
@@ -112,13 +129,18 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         fa, fm, fb = f(xa, U[:, i], t1), f(xm, U[:, i + 1], t1), f(xb, U[:, i + 2], t1)
         con = xb - xa - h / 6.0 * (fa + 4.0 * fm + fb) == 0
         opti.subject_to(con)
-        if k == 0:
-            first_defect.append(con)
+        defects.append(con)
         opti.subject_to(xm - 0.5 * (xa + xb) - h / 8.0 * (fa - fb) == 0)
-    opti.subject_to(X[:, 0] == ca.vertcat(R0, 0.0, 0.0, v0))
+        # midpoint controls interpolated, not free: free ones let the throttle ring between
+        # nodes and midpoints on singular arcs
+        opti.subject_to(U[:, i + 1] == 0.5 * (U[:, i] + U[:, i + 2]))
+    start_con = X[:, 0] == ca.vertcat(R0, 0.0, 0.0, v0)
+    opti.subject_to(start_con)
     opti.subject_to(X[0, -1] == R1)
     opti.subject_to(X[2, -1] == 0.0)
     opti.subject_to(X[3, -1] == v1)
+    if theta1 is not None:
+        opti.subject_to(X[1, -1] == theta1 + target_rate * scales.time * t1)
     opti.subject_to(opti.bounded(0.0, U[0, :], 1.0))
     if not refined:
         opti.subject_to(opti.bounded(-law.alpha_max, U[1, :], law.alpha_max))
@@ -137,19 +159,30 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         opti.set_initial(U, np.vstack([np.ones_like(s), np.full_like(s, c0)]))
         opti.set_initial(t1, t49)
     else:
-        hist = initial.history
-        if hist is None or not initial.success:
-            raise InputError("initial: must be a converged TransferResult with its history")
         T, L = scales.time, scales.length
-        tq = s * initial.tof
-        order = np.argsort(hist.t, kind="stable")
-        tt = hist.t[order]
-        cols = [hist.r / L, hist.theta, hist.u / (L / T), hist.v / (L / T), hist.tau,
-                hist.delta if refined else hist.alpha]
-        vals = [np.interp(tq, tt, c[order]) for c in cols]
+        if isinstance(initial, DirectResult):      # a coarser mesh: refine it
+            if not initial.success or initial.nu is None:
+                raise InputError("initial: a DirectResult must be a successful one")
+            tof0 = initial.tof
+            tt = initial.t
+            cols = [initial.r / L, initial.theta, initial.u / (L / T), initial.v / (L / T),
+                    initial.tau, np.unwrap(initial.nu)]
+        else:
+            if hasattr(initial, "lam_theta"):        # a TransferHistory
+                hist, tof0 = initial, float(initial.t[-1])
+            else:
+                hist, tof0 = initial.history, initial.tof
+                if hist is None or not initial.success:
+                    raise InputError("initial: must be a converged TransferResult with its history")
+            order = np.argsort(hist.t, kind="stable")
+            tt = hist.t[order]
+            cols = [c[order] for c in (hist.r / L, hist.theta, hist.u / (L / T), hist.v / (L / T), hist.tau,
+                                       hist.delta if refined else hist.alpha)]
+        tq = s * tof0
+        vals = [np.interp(tq, tt, c) for c in cols]
         opti.set_initial(X, np.vstack(vals[:4]))
         opti.set_initial(U, np.vstack([np.clip(vals[4], 0.0, 1.0), vals[5]]))
-        opti.set_initial(t1, initial.tof / T)
+        opti.set_initial(t1, tof0 / T)
     opti.minimize(t1)
     opti.solver("ipopt", {"print_time": False},
                 {"print_level": print_level, "tol": tol, "max_iter": max_iter, "sb": "yes",
@@ -163,13 +196,6 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         ok, msg = False, f"IPOPT failed: {str(exc).splitlines()[-1]}"
         val = opti.debug.value
         stats = opti.stats()
-    try:
-        # the multipliers of the first defect x_1 - x_0 - h f = 0 are proportional to the
-        # initial costates; with CasADi's sign convention (L = f + mu^T g) the positive multiple
-        # is the maximum-principle costate (H > 0), as checked against converged extremals
-        lam0 = np.asarray(val(opti.dual(first_defect[0]))).ravel() if ok else None
-    except Exception:
-        lam0 = None
     xs = np.asarray(val(X))
     us = np.asarray(val(U))
     t1v = float(val(t1))
@@ -180,7 +206,36 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         alpha = np.arctan2(law.R * np.sin(ctl), law.d + law.R * np.cos(ctl))
     else:
         alpha = ctl
+    lam0 = lam = h_nd = None
+    if ok:
+        # the multipliers of the initial condition x(0) = x0 estimate the initial costates, those
+        # of segment k's defect the costates on it (stationarity in x_k: mu_start ~ mu_0); with
+        # CasADi's sign convention (L = f + mu^T g) the positive multiple is the maximum-principle
+        # costate (H > 0), as checked against converged extremals
+        lam0 = np.asarray(val(opti.dual(start_con))).ravel()
+        mu = np.column_stack([np.asarray(val(opti.dual(c))).ravel() for c in defects])   # (4, n)
+        # nodes: the start's multipliers, the mean of the two segments' inside, and a linear
+        # extrapolation of the segments' at the end
+        lam = np.column_stack([lam0, 0.5 * (mu[:, :-1] + mu[:, 1:]), 1.5 * mu[:, -1] - 0.5 * mu[:, -2]])
+        xn = xs[:, nodes]
+        r, u, v = xn[0], xn[2], xn[3]
+        k = a * tau / r ** law.exponent
+        a_r, a_t = ((k * (law.d + law.R * np.cos(ctl)), k * law.R * np.sin(ctl)) if refined
+                    else (k * np.cos(ctl), k * np.sin(ctl)))
+        h = (lam[0] * u + lam[1] * v / r + lam[2] * (v * v / r - 1.0 / (r * r) + a_r)
+             + lam[3] * (-u * v / r + a_t))
+        if h[0] > 0:
+            lam = lam / h[0]
+            h_nd = h / h[0]
     return DirectResult(ok, 0 if ok else 1, msg, t1v * scales.time if ok else math.nan, n,
                         time.perf_counter() - t_start, int(stats.get("iter_count", -1)),
                         s[nodes] * t1v * scales.time, xs[0, nodes] * scales.length, xs[1, nodes],
-                        tau, alpha, lam0)
+                        tau, alpha, lam0, xs[2, nodes] * scales.length / scales.time,
+                        xs[3, nodes] * scales.length / scales.time, ctl, lam, h_nd, _violation(stats))
+
+
+def _violation(stats: dict) -> float:
+    try:
+        return float(stats["iterations"]["inf_pr"][-1])
+    except (KeyError, IndexError, TypeError):
+        return math.nan

@@ -85,8 +85,13 @@ class ShootingProblem:
         return self.theta_goal + self.target_rate * self.t1(z)
 
     def clip(self, z: np.ndarray) -> np.ndarray:
-        """Keep delta0 strictly inside the thrust-on arc (H(t0) > 0)."""
+        """Keep delta0 strictly inside the thrust-on arc when lam_theta = 0 (H(t0) = H'(t0) must
+        be positive); with lam_theta != 0, H(t0) = lam_theta n0 + H'(t0) and the extremal may
+        start on a coast arc (phasing), so delta0 is only wrapped to (-pi, pi]."""
         z = np.array(z, dtype=float)
+        if self.fixed or self.lam_theta != 0.0:
+            z[0] = math.remainder(z[0], 2.0 * math.pi)
+            return z
         lim = self.on_limit - 1e-6
         z[0] = min(max(z[0], -lim), lim)
         return z

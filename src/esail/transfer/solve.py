@@ -41,15 +41,16 @@ from ..constants import AU, DAY, DEG, MM_S2
 from ..errors import InputError, check_finite, check_range
 from ..scales import HELIO, Scales
 from .dynamics import Extremal, ExtremalPropagator
-from .hamiltonian import N_STATE, ControlLaw, law_for, thrust_scale_nd
+from .hamiltonian import N_STATE, CircleLaw, ControlLaw, law_for, thrust_scale_nd
 from .shooting import ShootingProblem, ShootResult, lm_solve
 
 __all__ = ["TransferResult", "TransferHistory", "Attempt", "Seed", "min_time_transfer", "verify",
-           "eq49_flight_time", "STATUS_OK", "STATUS_NOT_CONVERGED", "STATUS_NOT_VERIFIED", "EFFORTS"]
+           "eq49_flight_time", "STATUS_OK", "STATUS_NOT_CONVERGED", "STATUS_NOT_VERIFIED", "STATUS_DIRECT", "EFFORTS"]
 
 STATUS_OK = 0
 STATUS_NOT_CONVERGED = 1
 STATUS_NOT_VERIFIED = 2
+STATUS_DIRECT = 3          # converged by direct collocation only (fixed final angle, singular arcs)
 EFFORTS = ("quick", "normal", "thorough")
 
 # verification thresholds (canonical units; see docs/transfer.md, "Decisions")
@@ -124,7 +125,11 @@ class TransferResult:
     """A minimum-time circle-to-circle transfer (SI).
 
     ``success``/``status``/``message``: 0 converged and verified; 1 not converged; 2 converged
-    but not verified. ``method`` says how the returned extremal was found, ``attempts`` lists
+    but not verified; 3 (success) a fixed-final-angle optimum found by direct collocation only,
+    ``solver = "direct"``: it has singular arcs (``singular_arcs``, throttle strictly between 0
+    and 1) that the bang-off indirect method does not represent; it is checked by mesh
+    refinement (``mesh_difference``) and H from the multipliers (``h_drift``), its costates
+    are multiplier estimates. ``method`` says how the returned extremal was found, ``attempts`` lists
     every start. On failure the numbers are NaN except ``residual`` (the best one reached).
     """
 
@@ -154,6 +159,9 @@ class TransferResult:
     seconds: float
     history: TransferHistory | None = field(default=None, repr=False)
     seed: Seed | None = field(default=None, repr=False)
+    solver: str = "indirect"  # "indirect" (shooting, verified extremal) or "direct" (collocation)
+    singular_arcs: tuple[tuple[float, float], ...] = ()   # s, arcs with tau strictly in (0, 1)
+    mesh_difference: float = math.nan   # -, direct: relative flight-time change coarse -> fine mesh
 
     @property
     def tof_days(self) -> float:
@@ -179,7 +187,9 @@ class TransferResult:
                 "coast_arcs_days": [[a / DAY, b / DAY] for a, b in self.coast_arcs],
                 "arc_modes": list(self.arc_modes), "delta0_deg": self.delta0 / DEG,
                 "residual": self.residual, "h_drift": self.h_drift,
-                "structure_ok": self.structure_ok, "seconds": self.seconds,
+                "structure_ok": self.structure_ok, "seconds": self.seconds, "solver": self.solver,
+                "singular_arcs_days": [[a / DAY, b / DAY] for a, b in self.singular_arcs],
+                "mesh_difference": self.mesh_difference,
                 "attempts": [a.__dict__ for a in self.attempts]}
 
 
@@ -229,6 +239,8 @@ class _Problem:
     rtol: float
     attempts: list[Attempt] = field(default_factory=list)
     found: list[tuple[float, np.ndarray, str, "_Check", ShootingProblem]] = field(default_factory=list)
+    # fixed-angle optima found by direct collocation only: (tof [s], fine, coarse, label)
+    found_direct: list[tuple[float, Any, Any, str]] = field(default_factory=list)
     best_residual: float = math.inf
 
     def shooting(self, a_c_nd: float | None = None, theta_goal: float | None = None,
@@ -510,14 +522,33 @@ def _from_seed(p: _Problem, seed: Seed) -> None:
 
 
 def _fixed_angle(p: _Problem, z_free: np.ndarray, theta1: float, moving: bool, deadline: float) -> None:
-    """Fixed final angle: lam_theta is followed from 0 (the free solution) with the three-unknown
-    problem solved at each value, until the final angle minus the goal changes sign; Brent's
-    method then finds lam_theta (a 1-D root, robust where the four-unknown Newton step is
-    not: the fixed-angle extremals are very sensitive to delta0). Two revolution counts are
-    tried, theta1 + 2 pi m just below and just above the free solution's angle."""
+    """Fixed final angle: two revolution counts are tried, theta1 + 2 pi m just below and just
+    above the free solution's final angle. For each, the bang-off extremals are followed in
+    lam_theta from the free solution (:func:`_fixed_goal_indirect`); where that family ends
+    (the optimum grows a singular arc, or the goal is out of its reach), direct collocation
+    continued in the goal takes over (:func:`_fixed_goal_direct`)."""
+    rate = p.r1 ** -1.5 if moving else 0.0
+    ex = p.shooting().evaluate(z_free, jacobian=False)[2]
+    base = float(ex.y1[1]) - rate * math.exp(z_free[2])
+    m_lo = math.floor((base - theta1) / (2 * math.pi))
+    for m in (m_lo, m_lo + 1):
+        goal = theta1 + 2 * math.pi * m
+        label = f"free solution followed to the final angle theta1 + {m} x 360 deg"
+        if time.perf_counter() > deadline:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "time limit reached"))
+            continue
+        if not _fixed_goal_indirect(p, z_free, base, goal, rate, deadline, label):
+            _fixed_goal_direct(p, z_free, base, goal, rate, deadline, label)
+
+
+def _fixed_goal_indirect(p: _Problem, z_free: np.ndarray, base: float, goal: float, rate: float,
+                         deadline: float, label: str) -> bool:
+    """lam_theta is followed from 0 (the free solution) with the three-unknown problem solved at
+    each value, until the final angle minus the goal changes sign; Brent's method then finds
+    lam_theta (a 1-D root, robust where the four-unknown Newton step is not: the fixed-angle
+    extremals are very sensitive to delta0). Returns whether a verified extremal was found."""
     from scipy.optimize import brentq
 
-    rate = p.r1 ** -1.5 if moving else 0.0
     cache: dict[float, np.ndarray] = {0.0: z_free.copy()}
 
     def solve3(lt: float) -> tuple[np.ndarray, float] | None:
@@ -532,47 +563,147 @@ def _fixed_angle(p: _Problem, z_free: np.ndarray, theta1: float, moving: bool, d
             return None
         return res.z, float(ex.y1[1]) - rate * sp.t1(res.z)      # the goal this extremal meets
 
-    ex = p.shooting().evaluate(z_free, jacobian=False)[2]
-    base = float(ex.y1[1]) - rate * math.exp(z_free[2])
-    m_lo = math.floor((base - theta1) / (2 * math.pi))
-    for m in (m_lo, m_lo + 1):
-        goal = theta1 + 2 * math.pi * m
-        label = f"free solution followed in lam_theta to the final angle theta1 + {m} x 360 deg"
-        direction = 1.0 if goal > base else -1.0
-        lt, g_prev, step = 0.0, base - goal, 0.02 * direction
-        bracket = None
-        for _ in range(200):
-            if time.perf_counter() > deadline:
+    label = label + " in lam_theta (bang-off extremals)"
+    direction = 1.0 if goal > base else -1.0
+    lt, g_prev, step = 0.0, base - goal, 0.02 * direction
+    bracket = None
+    for _ in range(200):
+        if time.perf_counter() > deadline:
+            break
+        out = solve3(lt + step)
+        if out is None:
+            step *= 0.5
+            if abs(step) < 1e-7:
                 break
-            out = solve3(lt + step)
-            if out is None:
-                step *= 0.5
-                if abs(step) < 1e-7:
-                    break
-                continue
-            g = out[1] - goal
-            if g * g_prev <= 0:
-                bracket = (lt, lt + step)
-                break
-            # secant step towards the root, at most doubling
-            slope = (g - g_prev) / step
-            lt, g_prev = lt + step, g
-            guess = -g / slope if slope != 0 else 2 * step
-            step = math.copysign(min(abs(guess) * 1.2, abs(step) * 2.0), guess)
-        if bracket is None:
-            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no bracket in lam_theta"))
             continue
-        try:
-            lt_star = brentq(lambda x: (solve3(x) or (None, math.nan))[1] - goal, *sorted(bracket),
-                             xtol=1e-13, rtol=1e-13, maxiter=100)
-        except (ValueError, RuntimeError) as exc:
-            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, f"root search failed: {exc}"))
-            continue
-        z3, _ = solve3(lt_star)
-        z4 = np.concatenate([z3, [lt_star]])
-        sp = p.shooting(theta_goal=goal, target_rate=rate)
-        res = ShootResult(True, z4, None, 0.0, 0, 0, "converged")
-        _consider(p, sp, res, label)
+        g = out[1] - goal
+        if g * g_prev <= 0:
+            bracket = (lt, lt + step)
+            break
+        # secant step towards the root, at most doubling
+        slope = (g - g_prev) / step
+        lt, g_prev = lt + step, g
+        guess = -g / slope if slope != 0 else 2 * step
+        step = math.copysign(min(abs(guess) * 1.2, abs(step) * 2.0), guess)
+    if bracket is None:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
+                                  f"the family ends {abs(g_prev):.3g} rad short of the goal"
+                                  if lt else "no bracket in lam_theta"))
+        return False
+    try:
+        lt_star = brentq(lambda x: (solve3(x) or (None, math.nan))[1] - goal, *sorted(bracket),
+                         xtol=1e-13, rtol=1e-13, maxiter=100)
+    except (ValueError, RuntimeError) as exc:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, f"root search failed: {exc}"))
+        return False
+    z3, _ = solve3(lt_star)
+    z4 = np.concatenate([z3, [lt_star]])
+    sp = p.shooting(theta_goal=goal, target_rate=rate)
+    res = ShootResult(True, z4, None, 0.0, 0, 0, "converged")
+    return _consider(p, sp, res, label)
+
+
+DIRECT_STEP = 0.3            # rad: largest step of the goal in the direct continuation
+DIRECT_SEGMENTS = (80, 240)  # the continuation's mesh and the final one
+MESH_ACCEPT = 1e-3           # relative flight-time difference of the two meshes, at most (the 0.1% of
+#                              the indirect-direct cross-check; bang-off switches inside a segment are
+#                              resolved to O(h) with interpolated controls)
+DIRECT_H_ACCEPT = 0.05       # |H/H(t0) - 1| from the multipliers at most (their error is O(h))
+SINGULAR_TAU = 0.01          # a node with tau in (this, 1 - this) lies on a singular arc
+
+
+def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float, rate: float,
+                       deadline: float, label: str) -> None:
+    """Direct collocation continued in the goal angle from the free solution (warm starts, steps
+    of at most DIRECT_STEP), then solved again on a finer mesh. The fine mesh's multipliers seed
+    the four-unknown shooting; if that gives a verified extremal it is kept, else the direct
+    solution is kept when the two meshes agree and its multipliers are consistent with the
+    control law (typically it has a singular arc, tau strictly between 0 and 1, which the
+    bang-off shooting cannot represent)."""
+    from . import direct
+
+    label = label + " by direct collocation"
+    if not direct.available():
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "skipped: CasADi is not installed"))
+        return
+    sc = p.scales
+    sp_free = p.shooting()
+    chk = _check(sp_free, z_free)
+    prev: Any = _history(sp_free, z_free, chk.extremal, 1.0 / chk.scale, 401, sc)
+    a_c = p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc)
+    kw = dict(scales=sc, target_rate=rate / sc.time)
+    n_steps = max(1, math.ceil(abs(goal - base) / DIRECT_STEP))
+    coarse, fine = DIRECT_SEGMENTS
+    for k in range(1, n_steps + 1):
+        left = deadline - time.perf_counter()
+        if left < 1.0:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
+                                      f"time limit reached at step {k} of {n_steps}"))
+            return
+        g = base + (goal - base) * k / n_steps
+        d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=coarse, tol=1e-8,
+                                   max_iter=800, initial=prev, theta1=g, max_wall_time=min(left, 60.0), **kw)
+        if not d.success:
+            where = "the goal" if k == n_steps else f"{g - base:+.3g} rad from the free solution's angle"
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, d.iterations,
+                                      f"no solution at {where} ({d.message}): the goal may be out of reach "
+                                      "with this revolution count"))
+            return
+        prev = d
+    left = deadline - time.perf_counter()
+    df = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=fine, tol=1e-10,
+                                max_iter=1500, initial=prev, theta1=goal, max_wall_time=max(left, 1.0), **kw)
+    if not df.success or df.lam_nd is None:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, df.iterations,
+                                  f"{fine}-segment mesh: {df.message}"))
+        return
+    lam = df.lam0_nd
+    norm = math.hypot(lam[2], lam[3])
+    z0 = np.array([math.atan2(lam[3], lam[2]), lam[0] / norm, math.log(df.tof / sc.time), lam[1] / norm])
+    sp = p.shooting(theta_goal=goal, target_rate=rate)
+    res = _lm_both(sp, z0, 60)
+    if _consider(p, sp, res, label.replace(" by direct", ", shooting seeded by direct")):
+        return
+    dc = _direct_checks(p.law, df, prev)
+    # the multipliers' switching function is reported, not required: its O(h) estimate is
+    # poor on long coast arcs, where IPOPT's own optimality conditions hold regardless
+    ok = dc["mesh_difference"] <= MESH_ACCEPT and dc["h_drift"] <= DIRECT_H_ACCEPT
+    note = (f"{fine}/{coarse} segments differ by {dc['mesh_difference']:.1e}, H drift {dc['h_drift']:.1e} "
+            f"(multipliers), {len(dc['singular'])} singular arc(s)"
+            + ("" if dc["structure_ok"] else "; the multipliers' switching function disagrees with the "
+               "throttle at some nodes"))
+    p.attempts.append(Attempt(label, True, ok, dc["residual"], df.tof, df.iterations, note))
+    if ok:
+        p.found_direct.append((df.tof, df, prev, label))
+
+
+def _direct_checks(law: ControlLaw, fine: Any, coarse: Any) -> dict[str, Any]:
+    """Checks of a direct solution: the two meshes' flight times, H from the multipliers, and
+    the control law's switching function from the multipliers against the throttle (thrust on
+    where it is positive, off where negative, near zero on singular arcs; margin 0.05 for
+    the multipliers' O(h) error)."""
+    lam = fine.lam_nd
+    delta = np.arctan2(lam[3], lam[2])
+    sw = law.controls(delta)["switching"]
+    tau = fine.tau
+    on, off = tau >= 1 - SINGULAR_TAU, tau <= SINGULAR_TAU
+    sing = ~(on | off)
+    margin = 0.05 * np.max(np.abs(sw))
+    bad = (on & (sw < -margin)) | (off & (sw > margin)) | (sing & (np.abs(sw) > margin))
+    # inner nodes only: the multiplier estimates at the two ends are one-sided
+    structure_ok = not bool(np.any(bad[1:-1]))
+    kind = np.where(on, 1, np.where(off, 0, 2))
+    runs = np.flatnonzero(np.diff(kind)) + 1
+    starts = np.concatenate([[0], runs])
+    ends = np.concatenate([runs, [len(kind)]])
+    t = fine.t
+    edges = [0.0] + [0.5 * (t[i - 1] + t[i]) for i in runs] + [fine.tof]
+    arcs = [(int(kind[a]), edges[j], edges[j + 1]) for j, (a, b) in enumerate(zip(starts, ends))]
+    return {"mesh_difference": abs(fine.tof - coarse.tof) / fine.tof,
+            "h_drift": float(np.max(np.abs(fine.h_nd[1:-1] - 1.0))),
+            "structure_ok": structure_ok, "residual": float(fine.max_violation),
+            "arcs": arcs, "singular": [(a, b) for k, a, b in arcs if k == 2],
+            "arc_index": np.repeat(np.arange(len(starts)), ends - starts)}
 
 
 def _seeds(guess: Any) -> list[Seed]:
@@ -672,11 +803,20 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
     attempts = tuple(p.attempts)
     common = dict(r0=r0, r1=r1, a_c=a_c, law=p.law.describe(), model=p.model, theta1=theta1,
                   moving_target=moving, attempts=attempts)
+    if p.found_direct:
+        t_dir = min(f[0] for f in p.found_direct)
+        if not p.found or t_dir < min(f[0] for f in p.found) * (1 - 1e-9):
+            tof, fine, coarse, label = next(f for f in p.found_direct if f[0] == t_dir)
+            return _direct_result(p, fine, coarse, label, common, t_start)
     if not p.found:
         conv = [a for a in attempts if a.converged]
         status = STATUS_NOT_VERIFIED if conv else STATUS_NOT_CONVERGED
         what = (f"{len(conv)} extremal(s) converged but failed verification ({conv[0].note})" if conv
                 else "no start converged")
+        if theta1 is not None and any(a.verified for a in attempts):
+            fixed = [a for a in attempts if "final angle" in a.start]
+            what = ("the free-angle problem converged, but not the fixed final angle: "
+                    + "; ".join(f"{a.start}: {a.note}" for a in fixed[-3:]))
         msg = (f"{what}; tried {len(attempts)} start(s) incl. continuation in a_c; best residual "
                f"{p.best_residual:.3g}")
         nan = math.nan
@@ -711,6 +851,41 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
                           arc_modes=tuple(names), delta0=float(z[0]), lam0=lam0, residual=chk.residual,
                           h_drift=chk.h_drift, structure_ok=chk.structure_ok,
                           seconds=time.perf_counter() - t_start, history=hist, seed=seed, **common)
+
+
+def _direct_result(p: _Problem, fine: Any, coarse: Any, label: str, common: dict[str, Any],
+                   t_start: float) -> TransferResult:
+    """A TransferResult from a direct solution (fixed final angle with singular arcs): the
+    history at the fine mesh's nodes, costates from its multipliers (H = 1 at t0)."""
+    sc = p.scales
+    L, T = sc.length, sc.time
+    dc = _direct_checks(p.law, fine, coarse)
+    lam = fine.lam_nd
+    delta = np.arctan2(lam[3], lam[2])
+    ctl = p.law.controls(fine.nu if isinstance(p.law, CircleLaw) else delta)   # refined: nu* = delta
+    sw = p.law.controls(delta)["switching"]
+    names = {0: "off", 1: "on", 2: "singular"}
+    arcs = dc["arcs"]
+    hist = TransferHistory(
+        t=fine.t, r=fine.r, theta=fine.theta, u=fine.u, v=fine.v,
+        lam_r=lam[0] * T / L, lam_theta=lam[1] * T, lam_u=lam[2] * T * T / L, lam_v=lam[3] * T * T / L,
+        delta=delta, alpha=fine.alpha, alpha_n=ctl["alpha_n"], gamma=ctl["gamma"], tau=fine.tau,
+        switching=sw, h=fine.r * fine.v, hamiltonian=fine.h_nd, arc=dc["arc_index"])
+    lam0 = (lam[0, 0] * T / L, lam[1, 0] * T, lam[2, 0] * T * T / L, lam[3, 0] * T * T / L)
+    sing = tuple(dc["singular"])
+    msg = (f"converged by direct collocation: {fine.tof / DAY:.2f} days, {len(sing)} singular arc(s) "
+           f"(throttle strictly between 0 and 1, which the bang-off indirect method does not represent); "
+           f"{fine.segments} and {coarse.segments} segments differ by {dc['mesh_difference']:.1e}"
+           + ("" if dc["structure_ok"] else "; the multipliers' switching function disagrees with the "
+              "throttle at some nodes (a local optimum of the collocation problem is possible)"))
+    return TransferResult(True, STATUS_DIRECT, msg, label, tof=fine.tof,
+                          revolutions=float(fine.theta[-1]) / (2 * math.pi), theta_final=float(fine.theta[-1]),
+                          switch_times=tuple(a[2] for a in arcs[:-1]),
+                          coast_arcs=tuple((a, b) for k, a, b in arcs if k == 0),
+                          arc_modes=tuple(names[k] for k, _, _ in arcs), delta0=float(delta[0]), lam0=lam0,
+                          residual=dc["residual"], h_drift=dc["h_drift"], structure_ok=dc["structure_ok"],
+                          seconds=time.perf_counter() - t_start, history=hist, seed=None, solver="direct",
+                          singular_arcs=sing, mesh_difference=dc["mesh_difference"], **common)
 
 
 def _history(sp: ShootingProblem, z: np.ndarray, ex: Extremal, scale: float, n: int,

@@ -42,6 +42,7 @@ def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU
     out = {"tof": res.tof, "tof_days": res.tof_days, "revolutions": res.revolutions,
            "n_switches": res.n_switches, "n_coast_arcs": len(res.coast_arcs), "residual": res.residual,
            "h_drift": res.h_drift, "method": res.method, "law": res.law, "seconds": res.seconds,
+           "solver": res.solver, "n_singular_arcs": len(res.singular_arcs),
            **{f"z{k}": z[k] for k in range(4)}}
     return PointResult(out, res.success, 0 if res.success else STATUS_FAILED, res.message,
                        carry=res.seed if res.success else None)
@@ -61,7 +62,9 @@ register_target(Target(
     {"tof": "s, minimum flight time", "tof_days": "days, minimum flight time",
      "revolutions": "-, polar angle swept / 360 deg", "n_switches": "-, thrust switches",
      "n_coast_arcs": "-, thrust-off arcs", "residual": "-, boundary residual",
-     "h_drift": "-, largest |H/H(t0) - 1|", "method": "how the extremal was found"},
+     "h_drift": "-, largest |H/H(t0) - 1|", "method": "how the extremal was found",
+     "solver": "indirect (verified extremal) or direct (collocation; fixed final angle)",
+     "n_singular_arcs": "-, arcs with the throttle strictly between 0 and 1"},
     "minimum-time circle-to-circle transfer (Quarta & Mengali 2016)",
     {"r0_au": 1.0, "model": "refined", "alpha_max_deg": 30.0},
 ))
