@@ -121,7 +121,8 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
             raise EsailError("--direct needs CasADi: pip install casadi")
         n1 = math.sqrt(GM_SUN / res.r1 ** 3) if res.moving_target else 0.0
         # a fixed final angle: the same goal, the total angle the solution meets
-        fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1}
+        fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1,
+                                               "interpolate_controls": True}
         d = direct_transfer(res.r0, res.r1, res.a_c, t.model, alpha_max=am, initial=res,
                             max_wall_time=t.time_limit_s, segments=200, **fixed)
         summary["direct"] = {"success": d.success, "tof_days": d.tof_days, "message": d.message,

@@ -76,7 +76,8 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
                     alpha_max: float | None = None, segments: int = 200, tol: float = 1e-9,
                     max_iter: int = 3000, initial: Any = None, scales: Scales = HELIO,
                     print_level: int = 0, max_wall_time: float = 600.0,
-                    theta1: float | None = None, target_rate: float = 0.0) -> DirectResult:
+                    theta1: float | None = None, target_rate: float = 0.0,
+                    interpolate_controls: bool = False) -> DirectResult:
     """Minimum-time circle-to-circle transfer by direct collocation (SI in and out).
 
     ``initial``: None (the tangential-spiral guess, independent of the indirect method) or a
@@ -89,6 +90,13 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
     t1 (not reduced modulo 2 pi: it selects the revolution count); with ``target_rate`` [rad/s]
     > 0 the requirement is theta(t1) = theta1 + target_rate t1 (a target moving on the final
     orbit, theta1 its angle at t0).
+
+    ``interpolate_controls``: the midpoint controls are the mean of the two nodes' instead of
+    free variables. Free midpoints resolve bang-off switches inside a segment (the flight time
+    agrees with the indirect one to about 1e-5), but on a singular arc they let the throttle
+    ring between nodes and midpoints and the NLP exploit it (a flight time about 1% short for
+    the fixed-angle Earth-Mars case at +1 rad); interpolated ones remove the ringing, at O(h)
+    accuracy at the switches. The fixed-angle search uses them.
     """
     import casadi as ca
 
@@ -131,9 +139,8 @@ def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
         opti.subject_to(con)
         defects.append(con)
         opti.subject_to(xm - 0.5 * (xa + xb) - h / 8.0 * (fa - fb) == 0)
-        # midpoint controls interpolated, not free: free ones let the throttle ring between
-        # nodes and midpoints on singular arcs
-        opti.subject_to(U[:, i + 1] == 0.5 * (U[:, i] + U[:, i + 2]))
+        if interpolate_controls:
+            opti.subject_to(U[:, i + 1] == 0.5 * (U[:, i] + U[:, i + 2]))
     start_con = X[:, 0] == ca.vertcat(R0, 0.0, 0.0, v0)
     opti.subject_to(start_con)
     opti.subject_to(X[0, -1] == R1)

@@ -631,7 +631,7 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float
     chk = _check(sp_free, z_free)
     prev: Any = _history(sp_free, z_free, chk.extremal, 1.0 / chk.scale, 401, sc)
     a_c = p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc)
-    kw = dict(scales=sc, target_rate=rate / sc.time)
+    kw = dict(scales=sc, target_rate=rate / sc.time, interpolate_controls=True)
     n_steps = max(1, math.ceil(abs(goal - base) / DIRECT_STEP))
     coarse, fine = DIRECT_SEGMENTS
     for k in range(1, n_steps + 1):
