@@ -68,6 +68,9 @@ def _argv(command: click.Command, data: st.DataObject, tmp_path: Path) -> list[s
     for flag in ("--serial", "--quiet"):
         if any(flag in p.opts for p in command.params if isinstance(p, click.Option)) and flag not in argv:
             argv.append(flag)
+    # a search budget that fits the deadline (a fixed-angle transfer may otherwise use 60 s)
+    if any("--time-limit-s" in p.opts for p in command.params) and "--time-limit-s" not in argv:
+        argv += ["--time-limit-s", "5"]
     return argv
 
 

@@ -66,6 +66,8 @@ def _data(scenario: Path | None, case: str | None, options: dict[str, Any]) -> t
               help="With --theta1-deg: the target moves on the final orbit (rendezvous); theta1 is its angle at t0.")
 @click.option("--effort", type=click.Choice(["quick", "normal", "thorough"]),
               help="Search effort: stop at the first verified extremal, the default, or try every start.")
+@click.option("--time-limit-s", "time_limit_s", type=FLOAT,
+              help="Wall-clock budget of the search [s], (0, 3600]; default 10, 60 with a fixed final angle.")
 @click.option("--direct/--no-direct", "direct", default=False, show_default=True,
               help="Also solve by direct collocation (CasADi/IPOPT) and compare the flight times.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-transfer"), show_default=True,
@@ -106,7 +108,7 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
         return
     res = min_time_transfer(t.r0_au * AU, t.r1_au * AU, t.a_c_mm_s2 * MM_S2, t.model, alpha_max=am,
                             theta1=None if t.theta1_deg is None else t.theta1_deg * DEG,
-                            moving_target=t.moving_target, effort=t.effort, time_limit=t.time_limit_s)
+                            moving_target=t.moving_target, effort=t.effort, time_limit=t.search_seconds)
     if not res.success:
         tried = "; ".join(f"{a.start}: {a.note or ('converged' if a.converged else 'no')}"
                           for a in res.attempts[:6])
@@ -124,7 +126,7 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
         fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1,
                                                "interpolate_controls": True}
         d = direct_transfer(res.r0, res.r1, res.a_c, t.model, alpha_max=am, initial=res,
-                            max_wall_time=t.time_limit_s, segments=200, **fixed)
+                            max_wall_time=t.search_seconds, segments=200, **fixed)
         summary["direct"] = {"success": d.success, "tof_days": d.tof_days, "message": d.message,
                              "relative_difference": (d.tof - res.tof) / res.tof if d.success else math.nan}
     from ..plotting import new_axes

@@ -41,7 +41,15 @@ class TransferSpec(ScenarioModel):
     theta1_deg: float | None = None
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 10.0   # wall-clock budget of the search
+    # wall-clock budget of the search; default 10 s, 60 s with a fixed final angle (its direct
+    # collocation continuation takes 5-30 s)
+    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) | None = None
+
+    @property
+    def search_seconds(self) -> float:
+        if self.time_limit_s is not None:
+            return self.time_limit_s
+        return 10.0 if self.theta1_deg is None else 60.0
 
     @model_validator(mode="after")
     def _consistent(self) -> "TransferSpec":
