@@ -104,17 +104,20 @@ def main() -> None:
     ta = sp.prop0.prop._ta
     pars = [sp.prop0._pars[m] for m in ex.modes]
     y0 = sp.initial_state(z)
+    t1 = sp.t1(z)
 
-    def raw():
+    def raw():   # the heyoka calls the layer makes: each arc runs to t1 and stops at its exit event
         ta.time = 0.0
         ta.state[:] = y0
         for k in range(len(edges) - 1):
             ta.pars[:] = pars[k]
-            ta.propagate_until(edges[k + 1])
+            ta.reset_cooldowns()
+            ta.propagate_until(t1)
     t_raw = best(raw, 200)
+    n_arcs = len(edges) - 1
     print(f"   heyoka stepping alone (same arcs, no layer):    {t_raw * 1e3:8.3f} ms   x{t_sc / t_raw:6.0f}"
-          f"   (the rest is the propagation layer's per-call checks and result assembly,"
-          f" {len(edges) - 1} calls per residual)")
+          f"   (the rest, {(t_hy - t_raw) / n_arcs * 1e6:.1f} us per arc: the Python of the propagation"
+          f" layer, the extremal loop and the residual, {n_arcs} arcs)")
 
     # the same comparison where the layer's per-call cost weighs less: a_c = 0.1 (one arc, 6 revolutions)
     low = min_time_transfer(AU, 1.524 * AU, 0.1 * MM_S2, "refined")

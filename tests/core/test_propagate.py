@@ -561,3 +561,38 @@ def test_advance_equals_propagate_and_reports_a_nonfinite_start():
     assert a.t_final == pytest.approx(math.pi / 4, abs=1e-12)
     bad = prop.advance(np.array([np.nan, 0.0]), 0.0, 1.0, p)
     assert not bad.success and bad.status < 0
+
+
+def test_advance_fast_path_equals_the_general_loop():
+    """Propagator.advance's single-call path gives the general loop's result field for field:
+    no events, terminal events with directions, a non-terminal one (fast path off), a step
+    limit, backward runs, t1 = t0, a non-finite start and a zero at the start."""
+    import dataclasses
+
+    from esail.core.propagate import Event, OdeSystem, PropagationResult, Propagator, _Span
+
+    osc = OdeSystem("osc_advance_cmp", ("x", "v"), ("k",), lambda t, y, p, ops: [y[1], -p[0] * y[0]])
+    ev = {n: Event(n, fn, terminal=True, direction=d) for n, fn, d in (
+        ("x0", lambda t, y, p, ops: y[0], 0), ("xup", lambda t, y, p, ops: y[0], 1),
+        ("xdn", lambda t, y, p, ops: y[0], -1), ("v0", lambda t, y, p, ops: y[1], 0))}
+    props = [Propagator(osc, events=[]), Propagator(osc, events=[ev["x0"]]),
+             Propagator(osc, events=list(ev.values())),
+             Propagator(osc, events=[ev["x0"], Event("vnt", lambda t, y, p, ops: y[1], terminal=False)]),
+             Propagator(osc, events=[ev["x0"]], max_steps=2)]
+    starts = [([1.0, 0.0], 0.0, 3.0), ([1.0, 0.0], 0.0, -3.0), ([0.0, 1.0], 0.0, 3.0), ([0.0, 1.0], 5.0, 1.0),
+              ([1e-14, 1.0], 0.0, 3.0), ([1.0, 0.0], 0.0, 0.3), ([1.0, 0.0], 2.0, 2.0), ([np.nan, 0.0], 0.0, 1.0)]
+    for prop in props:
+        for y0, t0, t1 in starts:
+            pars = np.array([4.0])
+            a = prop.advance(np.array(y0), t0, t1, pars)
+            b = prop._run(prop._ta, np.array(y0), float(t0), [_Span(float(t1), None, pars)], None, False)
+            assert type(a) is type(b) is PropagationResult
+            for f in dataclasses.fields(PropagationResult):
+                va, vb = getattr(a, f.name), getattr(b, f.name)
+                if isinstance(va, np.ndarray):
+                    assert va.shape == vb.shape and np.array_equal(va, vb, equal_nan=True), f.name
+                elif isinstance(va, dict):
+                    assert list(va) == list(vb)
+                    assert all(np.array_equal(va[k], vb[k]) for k in va), f.name
+                else:
+                    assert va == vb, (f.name, va, vb)

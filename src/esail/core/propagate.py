@@ -746,6 +746,8 @@ def _hy_ok_outcomes(hy) -> tuple:
     return _HY_OK
 
 
+_NEW_RESULT = object.__new__
+
 _NO_POINTS = np.zeros(0)
 _NO_POINTS.flags.writeable = False
 
@@ -807,6 +809,15 @@ class Propagator:
         else:
             self.setup_source = "none"
         self.setup_time = _time.perf_counter() - t_start
+        # advance()'s single-call path (heyoka, every event terminal): heyoka's outcome code of
+        # each of its events -> the names of the esail events that event reports, in order
+        self._ev_names = tuple(names)
+        self._fast: dict[int, tuple[str, ...]] | None = None
+        if self.backend == "heyoka" and all(ev.terminal for ev in self.events):
+            if not _HY_OK:
+                _hy_ok_outcomes(_hy())
+            self._fast = {-(i + 1): tuple(self.events[k].name for k in m)
+                          for i, m in enumerate(self._hy_members)}
 
     # ---- input checks -------------------------------------------------------------------
 
@@ -871,7 +882,70 @@ class Propagator:
         loops (a shooting residual integrates one arc per call) whose inputs are float arrays of
         the right shapes by construction. Same integration, events, statuses and result; a
         non-finite ``y0`` comes back as a failure result (heyoka's non-finite-state outcome)."""
-        return self._run(self._ta, y0, float(t0), [_Span(float(t1), None, pars)], None, False)
+        t0, t1 = float(t0), float(t1)
+        if self._fast is not None and t1 != t0:
+            res = self._advance_once(y0, t0, t1, pars)
+            if res is not None:
+                return res
+        return self._run(self._ta, y0, t0, [_Span(t1, None, pars)], None, False)
+
+    def _advance_once(self, y0: np.ndarray, t0: float, t1: float,
+                      pars: np.ndarray) -> PropagationResult | None:
+        """:meth:`advance` as one ``propagate_until`` call and a directly assembled result, for
+        the usual outcomes: t1 reached, or a stop at an event (all events are terminal here, so
+        the first stop ends the run unless its zero lies in the start window). Anything else (a
+        zero in that window, a failure, a non-finite state, an exception) gives None:
+        :meth:`_run` then redoes the run from the same inputs with its full handling (heyoka is
+        deterministic: the same steps). The result equals :meth:`_run`'s field for field; the
+        layer's cost per call drops from ~12 us to ~3 us (a shooting residual makes one call
+        per arc)."""
+        ta = self._ta
+        ta.time = t0
+        ta.state[:] = y0
+        ta.pars[:] = pars
+        fast = self._fast
+        if fast:
+            ta.reset_cooldowns()
+        try:
+            out = ta.propagate_until(t1, self.max_steps)     # (t, max_steps)
+        except (ValueError, RuntimeError):
+            return None
+        t_fin = ta.time
+        y_fin = ta.state.copy()
+        # finite sum => all finite (a NaN or inf propagates); a sum that overflows goes to _run
+        if not (math.isfinite(t_fin) and math.isfinite(sum(y_fin.tolist()))):
+            return None
+        outcome = out[0]
+        n = len(y_fin)
+        t_events: dict[str, np.ndarray] = {}
+        y_events: dict[str, np.ndarray] = {}
+        if outcome in _HY_OK:
+            status, terminal, hit = STATUS_SUCCESS, None, ()
+            message = f"reached t1 = {t_fin!r}"
+        else:
+            hit = fast.get(int(outcome))
+            if hit is None or abs(t_fin - t0) <= 10.0 * self.rtol * max(1.0, abs(t0)):
+                return None
+            status, terminal = STATUS_TERMINAL_EVENT, hit[0]
+            message = f"terminal event '{terminal}' at t = {t_fin!r}"
+        for name in self._ev_names:     # every event, in order; those of the stop hold it
+            if name in hit:
+                t_events[name] = np.array((t_fin,))
+                y_events[name] = y_fin.reshape(1, n).copy()
+            else:
+                t_events[name] = np.empty(0)
+                y_events[name] = np.empty((0, n))
+        # the frozen dataclass's __init__ (object.__setattr__ per field) costs ~1.5 us: fill the
+        # instance's fields directly, in field order
+        res = _NEW_RESULT(PropagationResult)
+        res.__dict__.update(
+            success=True, status=status, message=message,
+            t=np.array((t0, t_fin)), y=np.array((y0, y_fin), dtype=float),
+            t_final=t_fin, y_final=y_fin, terminal_event=terminal,
+            t_events=t_events, y_events=y_events, dense=None, n_steps=int(out[3]),
+            backend="heyoka",
+        )
+        return res
 
     def propagate_legs(self, y0: Any, t_edges: Any, pars_per_leg: Any, t_eval: Any = None,
                        dense: bool = False) -> PropagationResult:
