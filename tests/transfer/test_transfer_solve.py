@@ -118,6 +118,8 @@ def test_goal_below_the_fold_takes_the_next_revolution(em_pair):
     assert res.theta_final == pytest.approx(free.theta_final - 0.2 + 2 * math.pi, abs=1e-7)
     assert res.tof > free.tof * 1.3
     assert any("out of reach" in a.note for a in res.attempts)
+    if res.solver == "direct":      # a long structure the multi-arc shooting did not converge
+        assert res.status == 3 and res.mesh_difference < 1e-3 and len(res.singular_arcs) >= 1
 
 
 def test_unreachable_fixed_angle_is_a_result_not_an_exception(em_pair):
@@ -216,33 +218,52 @@ def _replay(res):
     return solve_ivp(rhs, (0.0, res.tof), y0, rtol=1e-10, atol=1e-12, max_step=res.tof / 400).y[:, -1]
 
 
-def test_fixed_angle_beyond_the_bang_off_family_has_a_singular_arc(em_pair):
+@pytest.fixture(scope="module")
+def singular_case(em_pair):
     # +1 rad: the lam_theta family of bang-off extremals ends (about +0.1 rad); the optimum has
-    # a singular arc (primer on the thrust-off boundary, throttle strictly inside (0, 1)), which
-    # direct collocation resolves
+    # a singular arc (primer on the thrust-off boundary, throttle strictly inside (0, 1))
     free = em_pair[0]
-    goal = (free.theta_final + 1.0) % (2 * math.pi)
-    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=goal)
+    return free, min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 1.0) % (2 * math.pi))
+
+
+def test_fixed_angle_beyond_the_bang_off_family_has_a_singular_arc(singular_case):
+    free, res = singular_case
     assert res.success, res.message
-    assert res.solver == "direct" and res.status == 3
+    assert res.solver == "indirect" and res.status == 0 and "singular arcs by multi-arc shooting" in res.method
     assert res.theta_final == pytest.approx(free.theta_final + 1.0, abs=1e-7)
     assert res.tof > free.tof
-    assert len(res.singular_arcs) >= 1 and res.mesh_difference < 1e-3
+    assert "singular" in res.arc_modes and len(res.singular_arcs) >= 1
     h = res.history
     on_singular = np.zeros(len(h.t), dtype=bool)
     for a, b in res.singular_arcs:
         on_singular |= (h.t > a) & (h.t < b)
-    assert np.all((h.tau[on_singular] > 0.01) & (h.tau[on_singular] < 0.99))
-    # the multipliers' switching function vanishes along the singular arc, not elsewhere
-    sw = np.abs(h.switching)
-    assert np.max(sw[on_singular]) < 0.05 * np.max(sw)
-    assert np.max(np.abs(h.hamiltonian[1:-1] - 1.0)) < 0.05
+    assert np.all((h.tau[on_singular] > 0.0) & (h.tau[on_singular] < 1.0))
+    # along a verified extremal: H constant through bang and singular arcs, the switching
+    # function zero on the singular arc, the boundary conditions met
+    assert np.max(np.abs(h.hamiltonian - 1.0)) < 1e-8
+    assert np.max(np.abs(h.switching[on_singular])) < 1e-6
+    assert res.residual < 1e-8 and res.structure_ok
     # the returned controls fly the returned trajectory to the circular final orbit
     y1 = _replay(res)
     v1 = math.sqrt(1.32712440018e20 / MARS)
-    assert y1[0] == pytest.approx(MARS, rel=2e-3)
-    assert y1[1] == pytest.approx(res.theta_final, abs=5e-3)
-    assert abs(y1[2]) < 5e-3 * v1 and y1[3] == pytest.approx(v1, rel=5e-3)
+    assert y1[0] == pytest.approx(MARS, rel=1e-3)
+    assert y1[1] == pytest.approx(res.theta_final, abs=2e-3)
+    assert abs(y1[2]) < 2e-3 * v1 and y1[3] == pytest.approx(v1, rel=2e-3)
+
+
+def test_singular_extremal_agrees_with_direct_collocation(singular_case):
+    # the direct method knows nothing of singular arcs. Its fixed-angle NLP has local optima
+    # (from the extremal as guess, meshes of 80-240 segments end at 573.9-583.4 days) and is
+    # flat along the singular arc (throttle profiles that differ by O(1) cost under 1e-4 in
+    # time), so the checks are: none is faster than the extremal, and the best matches it
+    from esail.transfer import direct
+
+    _, res = singular_case
+    ds = [direct.direct_transfer(AU, MARS, 1.0 * MM_S2, "refined", segments=n, initial=res,
+                                 theta1=res.theta_final, interpolate_controls=True) for n in (80, 120, 160)]
+    assert all(d.success for d in ds)
+    assert min(d.tof for d in ds) >= res.tof * (1 - 1e-4)
+    assert min(d.tof for d in ds) == pytest.approx(res.tof, rel=1e-4)
 
 
 @pytest.mark.slow

@@ -241,6 +241,8 @@ class _Problem:
     found: list[tuple[float, np.ndarray, str, "_Check", ShootingProblem]] = field(default_factory=list)
     # fixed-angle optima found by direct collocation only: (tof [s], fine, coarse, label)
     found_direct: list[tuple[float, Any, Any, str]] = field(default_factory=list)
+    # fixed-angle extremals with singular arcs: (tof [s], MultiArcProblem, z, check, label)
+    found_multi: list[tuple[float, Any, np.ndarray, dict, str]] = field(default_factory=list)
     best_residual: float = math.inf
 
     def shooting(self, a_c_nd: float | None = None, theta_goal: float | None = None,
@@ -650,6 +652,10 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float
                                       "with this revolution count"))
             return
         prev = d
+    # the coarse solution's structure and multipliers are often enough for the multi-arc shooting
+    if isinstance(p.law, CircleLaw) and _singular_extremal(p, prev, _direct_checks(p.law, prev, prev), goal,
+                                                           rate, deadline, label + f" ({coarse} segments)"):
+        return
     left = deadline - time.perf_counter()
     df = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=fine, tol=1e-10,
                                 max_iter=1500, initial=prev, theta1=goal, max_wall_time=max(left, 1.0), **kw)
@@ -665,6 +671,9 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float
     if _consider(p, sp, res, label.replace(" by direct", ", shooting seeded by direct")):
         return
     dc = _direct_checks(p.law, df, prev)
+    if isinstance(p.law, CircleLaw) and _singular_extremal(p, df, dc, goal, rate, deadline,
+                                                           label + f" ({fine} segments)"):
+        return
     # the multipliers' switching function is reported, not required: its O(h) estimate is
     # poor on long coast arcs, where IPOPT's own optimality conditions hold regardless
     ok = dc["mesh_difference"] <= MESH_ACCEPT and dc["h_drift"] <= DIRECT_H_ACCEPT
@@ -677,15 +686,100 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float
         p.found_direct.append((df.tof, df, prev, label))
 
 
+def _singular_extremal(p: _Problem, df: Any, dc: dict[str, Any], goal: float, rate: float,
+                       deadline: float, label: str) -> bool:
+    """Multi-arc shooting with singular arcs (:mod:`esail.transfer.singular`) on the direct
+    solution's structure, seeded by its multipliers; a verified extremal is kept."""
+    from . import singular as sg
+
+    sc = p.scales
+    T = sc.time
+    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    on = next(i for i, m in enumerate(p.law.modes) if m.tau > 0.0)
+    arcs = [(k, a / T, b / T) for k, a, b in dc["arcs"]]
+    label = label.replace(" by direct collocation", ", singular arcs by multi-arc shooting seeded by direct "
+                          "collocation")
+    st = sg.structure_from_direct(arcs, min_singular=0.03 * df.tof / T, off_mode=off, on_mode=on)
+    if st is None:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
+                                  "a singular arc at t0 or t1: not handled by the multi-arc shooting"))
+        return False
+    modes, tj = st
+    if sg.SINGULAR not in modes or df.lam_nd is None or df.h_nd is None:
+        return False
+    lam = df.lam_nd[:, 0]
+    nrm = math.hypot(lam[2], lam[3])
+    z0 = np.array([math.atan2(lam[3], lam[2]), lam[0] / nrm, math.log(df.tof / T), lam[1] / nrm, *tj])
+    try:
+        mp, res = sg.solve_structure(p.law, p.a_c_nd, p.r0, p.r1, goal, rate, modes, on, z0, p.rtol,
+                                     tol=RESIDUAL_TOL, deadline=deadline)
+    except ValueError as exc:      # an unbalanced structure
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, str(exc)))
+        return False
+    if res is None or not res.success:
+        p.attempts.append(Attempt(label, False, False, math.inf if res is None else res.residual, math.nan,
+                                  0 if res is None else res.iterations,
+                                  "not converged" if res is None else res.message))
+        return False
+    chk = sg.check_structure(mp, res.z)
+    tof = mp.t1(res.z) * T
+    p.attempts.append(Attempt(label, True, chk["ok"], chk.get("residual", math.nan), tof, res.iterations,
+                              chk["note"]))
+    if chk["ok"]:
+        p.found_multi.append((tof, mp, res.z.copy(), chk, label))
+    return chk["ok"]
+
+
+def _multiarc_result(p: _Problem, mp: Any, z: np.ndarray, chk: dict[str, Any], label: str,
+                     common: dict[str, Any], t_start: float) -> TransferResult:
+    """A TransferResult from a verified multi-arc extremal (bang and singular arcs)."""
+    from .singular import SINGULAR
+
+    sc = p.scales
+    L, T = sc.length, sc.time
+    V = L / T
+    c = 1.0 / chk["scale"]
+    Y, tau, arc = chk["Y"], chk["tau"], chk["arc"]
+    delta = np.arctan2(Y[:, 7], Y[:, 6])
+    ctl = p.law.controls(delta)
+    hist = TransferHistory(
+        t=chk["t"] * T, r=Y[:, 0] * L, theta=Y[:, 1], u=Y[:, 2] * V, v=Y[:, 3] * V,
+        lam_r=Y[:, 4] * c * T / L, lam_theta=Y[:, 5] * c * T, lam_u=Y[:, 6] * c * T * T / L,
+        lam_v=Y[:, 7] * c * T * T / L, delta=delta, alpha=ctl["alpha"], alpha_n=ctl["alpha_n"],
+        gamma=ctl["gamma"], tau=tau, switching=ctl["switching"], h=Y[:, 0] * Y[:, 3] * L * V,
+        hamiltonian=chk["H"] * c, arc=arc)
+    edges = [e * T for e in mp.times(z)]
+    is_sing = [m == SINGULAR for m in mp.structure]
+    names = tuple("singular" if s else p.law.modes[m].name for s, m in zip(is_sing, mp.structure))
+    coasts = tuple((edges[i], edges[i + 1]) for i, m in enumerate(mp.structure)
+                   if not is_sing[i] and p.law.modes[m].tau == 0.0)
+    sing = tuple((edges[i], edges[i + 1]) for i in range(len(is_sing)) if is_sing[i])
+    tau_s = tau[np.isin(arc, [i for i in range(len(is_sing)) if is_sing[i]])]
+    lam0 = (z[1] * c * T / L, z[3] * c * T, math.cos(z[0]) * c * T * T / L, math.sin(z[0]) * c * T * T / L)
+    tof = edges[-1]
+    ex = chk["extremal"]
+    msg = (f"converged and verified: {tof / DAY:.2f} days, {len(sing)} singular arc(s) (throttle "
+           f"{np.min(tau_s):.3g}-{np.max(tau_s):.3g}), {len(edges) - 2} switch(es), residual "
+           f"{chk['residual']:.1e}, H drift {chk['h_drift']:.1e}")
+    return TransferResult(True, STATUS_OK, msg, label, tof=tof, revolutions=float(ex.y1[1]) / (2 * math.pi),
+                          theta_final=float(ex.y1[1]), switch_times=tuple(edges[1:-1]), coast_arcs=coasts,
+                          arc_modes=names, delta0=float(z[0]), lam0=lam0, residual=chk["residual"],
+                          h_drift=chk["h_drift"], structure_ok=chk["structure_ok"],
+                          seconds=time.perf_counter() - t_start, history=hist, seed=None,
+                          solver="indirect", singular_arcs=sing, **common)
+
+
 def _direct_checks(law: ControlLaw, fine: Any, coarse: Any) -> dict[str, Any]:
     """Checks of a direct solution: the two meshes' flight times, H from the multipliers, and
     the control law's switching function from the multipliers against the throttle (thrust on
     where it is positive, off where negative, near zero on singular arcs; margin 0.05 for
     the multipliers' O(h) error)."""
     lam = fine.lam_nd
+    tau = fine.tau
+    if lam is None or fine.h_nd is None:      # no usable multipliers (H(t0) <= 0 from them)
+        lam = np.full((4, len(tau)), np.nan)
     delta = np.arctan2(lam[3], lam[2])
     sw = law.controls(delta)["switching"]
-    tau = fine.tau
     on, off = tau >= 1 - SINGULAR_TAU, tau <= SINGULAR_TAU
     sing = ~(on | off)
     margin = 0.05 * np.max(np.abs(sw))
@@ -700,7 +794,7 @@ def _direct_checks(law: ControlLaw, fine: Any, coarse: Any) -> dict[str, Any]:
     edges = [0.0] + [0.5 * (t[i - 1] + t[i]) for i in runs] + [fine.tof]
     arcs = [(int(kind[a]), edges[j], edges[j + 1]) for j, (a, b) in enumerate(zip(starts, ends))]
     return {"mesh_difference": abs(fine.tof - coarse.tof) / fine.tof,
-            "h_drift": float(np.max(np.abs(fine.h_nd[1:-1] - 1.0))),
+            "h_drift": math.inf if fine.h_nd is None else float(np.max(np.abs(fine.h_nd[1:-1] - 1.0))),
             "structure_ok": structure_ok, "residual": float(fine.max_violation),
             "arcs": arcs, "singular": [(a, b) for k, a, b in arcs if k == 2],
             "arc_index": np.repeat(np.arange(len(starts)), ends - starts)}
@@ -803,11 +897,15 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
     attempts = tuple(p.attempts)
     common = dict(r0=r0, r1=r1, a_c=a_c, law=p.law.describe(), model=p.model, theta1=theta1,
                   moving_target=moving, attempts=attempts)
-    if p.found_direct:
-        t_dir = min(f[0] for f in p.found_direct)
-        if not p.found or t_dir < min(f[0] for f in p.found) * (1 - 1e-9):
-            tof, fine, coarse, label = next(f for f in p.found_direct if f[0] == t_dir)
-            return _direct_result(p, fine, coarse, label, common, t_start)
+    t_ind = min((f[0] for f in p.found), default=math.inf)
+    t_multi = min((f[0] for f in p.found_multi), default=math.inf)
+    t_dir = min((f[0] for f in p.found_direct), default=math.inf)
+    if t_multi < math.inf and t_multi < t_ind * (1 - 1e-9) and t_multi <= t_dir * (1 + 1e-3):
+        # an extremal with singular arcs (preferred to a direct solution within its accuracy)
+        return _multiarc_result(p, *next(f for f in p.found_multi if f[0] == t_multi)[1:], common, t_start)
+    if t_dir < math.inf and t_dir < t_ind * (1 - 1e-9):
+        tof, fine, coarse, label = next(f for f in p.found_direct if f[0] == t_dir)
+        return _direct_result(p, fine, coarse, label, common, t_start)
     if not p.found:
         conv = [a for a in attempts if a.converged]
         status = STATUS_NOT_VERIFIED if conv else STATUS_NOT_CONVERGED

@@ -1,0 +1,436 @@
+"""Singular arcs of the minimum-time problem: the singular throttle and the singular-arc dynamics.
+
+On a singular arc the switching function of a thrust-on mode, phi = k0 . lam + k1 |lam| (the
+maximised H' over a_c (r_E/r)^n, see :mod:`esail.transfer.hamiltonian`; refined model: d lam_u
++ R |lam|, Quarta & Mengali 2016 Eq. 40), vanishes identically, so the maximum principle leaves
+the throttle tau in (0, 1) undetermined; it follows from d^2 phi / dt^2 = 0. phi depends on
+lam_u and lam_v only, whose rates do not contain tau (the thrust term does not depend on u, v),
+so d phi/dt = grad phi . f0 =: F1(y) and d^2 phi/dt^2 = grad F1 . f0 + tau grad F1 . f1 with
+f = f0 + tau f1 the canonical equations split into their coast part and their thrust part;
+
+    tau_s(y) = -(grad F1 . f0) / (grad F1 . f1).
+
+Both directional derivatives come from forward-mode duals over the one Hamiltonian
+(:mod:`esail.transfer._ad`), so they run on heyoka expressions (compiled into the Taylor
+integrator) and on floats. On the arc the canonical equations are those of the mode with the
+thrust scale a_c tau_s(y) held fixed while H is differentiated (dH/dtau = phi = 0 there).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+from ._ad import Dual, DualOps, new_tag
+from .dynamics import canonical_rhs
+from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
+
+__all__ = ["switching", "switching_rate", "singular_throttle", "singular_rhs", "singular_system"]
+
+
+def switching(y: Sequence[Any], p: Sequence[Any], ops: Any) -> Any:
+    """phi = k0_r lam_u + k0_theta lam_v + k1 |lam| of the mode with parameters ``p``."""
+    lam_u, lam_v = y[6], y[7]
+    return p[1] * lam_u + p[2] * lam_v + p[3] * ops.sqrt(lam_u * lam_u + lam_v * lam_v)
+
+
+def _split(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float) -> tuple[list, list]:
+    """(f0, f1): the canonical equations without thrust and their thrust part at tau = 1."""
+    coast = [0.0, *p[1:4]]
+    f0 = canonical_rhs(y, coast, ops, exponent)
+    f = canonical_rhs(y, list(p[:4]), ops, exponent)
+    return f0, [a - b if not (type(b) is float and b == 0.0) else a for a, b in zip(f, f0)]
+
+
+def switching_rate(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 1.0) -> Any:
+    """d phi / dt (independent of tau)."""
+    f0, _ = _split(y, p, ops, exponent)
+    lam_u, lam_v = y[6], y[7]
+    lam = ops.sqrt(lam_u * lam_u + lam_v * lam_v)
+    return (p[1] + p[3] * lam_u / lam) * f0[6] + (p[2] + p[3] * lam_v / lam) * f0[7]
+
+
+def singular_throttle(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 1.0) -> Any:
+    """tau_s(y) keeping d^2 phi / dt^2 = 0."""
+    f0, f1 = _split(y, p, ops, exponent)
+    tag = new_tag()
+    yd = [Dual(y[i], [f0[i], f1[i]], tag) for i in range(N_STATE)]
+    rate = switching_rate(yd, p, DualOps(ops), exponent)
+    a, b = rate.d[0], rate.d[1]
+    return -a / b
+
+
+def singular_rhs(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 1.0) -> list[Any]:
+    """dy/dt on the singular arc of the mode with parameters ``p``."""
+    tau = singular_throttle(y, p, ops, exponent)
+    return canonical_rhs(y, [p[0] * tau, *p[1:4]], ops, exponent)
+
+
+def singular_system(exponent: float = 1.0):
+    """The OdeSystem of a singular arc (states and costates; the mode's parameters)."""
+    from ..core.propagate import OdeSystem
+
+    tag = "" if exponent == 1.0 else f"_n{exponent:g}".replace(".", "p")
+
+    def rhs(t, y, p, ops):
+        return singular_rhs(y, p, ops, exponent)
+    return OdeSystem(f"esail_mintime_singular{tag}", tuple(STATE_NAMES), PAR_NAMES[:4], rhs)
+
+
+# --------------------------------------------------------------------------------------------
+# Multi-arc shooting with a prescribed structure (bang and singular arcs)
+# --------------------------------------------------------------------------------------------
+
+import math  # noqa: E402
+import threading  # noqa: E402
+import time  # noqa: E402
+from dataclasses import dataclass, field  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+SINGULAR = -1          # the mode index of a singular arc in a structure
+_LOCAL = threading.local()
+
+
+def _singular_propagator(exponent: float, rtol: float):
+    from ..core.propagate import Propagator
+
+    cache = getattr(_LOCAL, "cache", None)
+    if cache is None:
+        cache = _LOCAL.cache = {}
+    key = (float(exponent), float(rtol))
+    if key not in cache:
+        cache[key] = Propagator(singular_system(exponent), rtol=rtol)
+    return cache[key]
+
+
+@dataclass
+class ArcExtremal:
+    """An extremal integrated along a prescribed structure (canonical units)."""
+
+    success: bool
+    message: str
+    y1: np.ndarray
+    junction_y: list[np.ndarray] = field(default_factory=list)
+    arcs: list[tuple[float, float, Any]] = field(default_factory=list)   # (t_a, t_b, dense)
+
+
+class MultiArcProblem:
+    """The fixed-final-angle TPBVP with a prescribed arc structure (Quarta & Mengali 2016,
+    Eqs. 11-14, 19-22 and 27; singular arcs as in the module docstring).
+
+    ``structure``: the mode index of each arc (:data:`SINGULAR` for a singular arc on the
+    boundary of ``on_mode``). Unknowns z = (delta0, lam_r0, ln t1, lam_theta, t_1, ..., t_m),
+    the junction times t_j [-] between the arcs. Residuals: the four boundary conditions of
+    :class:`~esail.transfer.shooting.ShootingProblem`, then per junction the exit function of
+    a bang arc (bang -> bang: one), phi and d phi/dt (bang -> singular: two; the arc is entered
+    tangentially), nothing (singular -> bang). Square when every singular arc is interior. The
+    Jacobian is by central differences (a handful of arcs; each evaluation is one propagation).
+    """
+
+    def __init__(self, law: Any, a_c_nd: float, r0: float, r1: float, theta_goal: float,
+                 target_rate: float, structure: Sequence[int], on_mode: int, rtol: float = 1e-12) -> None:
+        from .dynamics import propagator_for
+
+        self.law, self.a_c_nd, self.r0, self.r1 = law, float(a_c_nd), float(r0), float(r1)
+        self.theta_goal, self.target_rate, self.rtol = float(theta_goal), float(target_rate), float(rtol)
+        self.structure = tuple(int(s) for s in structure)
+        self.on_mode = int(on_mode)
+        if self.structure[0] == SINGULAR or self.structure[-1] == SINGULAR:
+            raise ValueError("singular arcs must be interior")
+        self.v0, self.v1 = 1.0 / math.sqrt(self.r0), 1.0 / math.sqrt(self.r1)
+        self.m = len(self.structure) - 1
+        self.n_unknown = 4 + self.m
+        self.fixed = True
+        self.nfev = 0
+        self.bang = propagator_for(0, law.exponent, rtol)
+        self.sing = _singular_propagator(law.exponent, rtol)
+        never = [0.0, 0.0, -1.0]      # an exit event that cannot fire: g = |lam| > 0
+        self._bang_pars = [np.array(mo.pars(self.a_c_nd)[:4] + never) for mo in law.modes]
+        self._on_pars = np.array(law.modes[self.on_mode].pars(self.a_c_nd))
+
+    # --- unknowns --------------------------------------------------------------------------
+    def t1(self, z: np.ndarray) -> float:
+        return math.exp(z[2])
+
+    def times(self, z: np.ndarray) -> list[float]:
+        return [0.0, *[float(t) for t in z[4:]], self.t1(z)]
+
+    def initial_state(self, z: np.ndarray) -> np.ndarray:
+        return np.array([self.r0, 0.0, 0.0, self.v0, z[1], z[3], math.cos(z[0]), math.sin(z[0])])
+
+    def clip(self, z: np.ndarray) -> np.ndarray:
+        """delta0 wrapped; the junction times kept in order inside (0, t1)."""
+        z = np.array(z, dtype=float)
+        z[0] = math.remainder(z[0], 2.0 * math.pi)
+        t1 = self.t1(z)
+        gap = 1e-6 * t1
+        lo = gap
+        for j in range(4, len(z)):
+            z[j] = min(max(z[j], lo), t1 - gap * (len(z) - j))
+            lo = z[j] + gap
+        return z
+
+    # --- propagation -----------------------------------------------------------------------
+    def propagate(self, z: np.ndarray, dense: bool = False) -> ArcExtremal:
+        y = self.initial_state(z)
+        ts = self.times(z)
+        junction, arcs = [], []
+        for i, mode in enumerate(self.structure):
+            ta, tb = ts[i], ts[i + 1]
+            if mode == SINGULAR:
+                prop, pars = self.sing, self._on_pars[:4]
+            else:
+                prop, pars = self.bang, self._bang_pars[mode]
+            if tb > ta:
+                res = (prop.propagate(y, ta, tb, pars, dense=True) if dense
+                       else prop.advance(y, ta, tb, pars))
+                if not res.success or not np.all(np.isfinite(res.y_final)):
+                    return ArcExtremal(False, f"arc {i} failed at t = {res.t_final:.6g}: {res.message}", y,
+                                       junction, arcs)
+                if dense:
+                    arcs.append((ta, tb, res.dense))
+                y = res.y_final[:N_STATE].copy()
+            if i < self.m:
+                junction.append(y.copy())
+        return ArcExtremal(True, "reached t1", y, junction, arcs)
+
+    def residual(self, ex: ArcExtremal, z: np.ndarray) -> np.ndarray:
+        from ..core.propagate import NUMPY_OPS
+
+        y = ex.y1
+        F = [(y[0] - self.r1) / self.r1, y[2] / self.v1, (y[3] - self.v1) / self.v1,
+             y[1] - (self.theta_goal + self.target_rate * self.t1(z))]
+        p = list(self._on_pars)
+        for j, yj in enumerate(ex.junction_y):
+            before, after = self.structure[j], self.structure[j + 1]
+            lam = math.hypot(yj[6], yj[7])
+            if after == SINGULAR:
+                F.append(switching(list(yj), p, NUMPY_OPS) / lam)
+                F.append(switching_rate(list(yj), p, NUMPY_OPS, self.law.exponent) / lam)
+            elif before != SINGULAR:
+                e_u, e_v, e_abs = self.law.modes[before].event
+                F.append((e_u * yj[6] + e_v * yj[7]) / lam - e_abs)
+        return np.array(F)
+
+    def evaluate(self, z: np.ndarray, jacobian: bool = True):
+        self.nfev += 1
+        ex = self.propagate(z)
+        if not ex.success:
+            return None, None, ex
+        F = self.residual(ex, z)
+        if len(F) != self.n_unknown:
+            raise ValueError(f"structure {self.structure}: {len(F)} residuals for {self.n_unknown} unknowns")
+        if not jacobian:
+            return F, None, ex
+        J = np.empty((len(F), self.n_unknown))
+        for k in range(self.n_unknown):
+            h = 1e-6 * max(1.0, abs(z[k])) if k < 4 else 1e-6 * self.t1(z)
+            cols = []
+            for s in (1.0, -1.0):
+                zk = np.array(z, dtype=float)
+                zk[k] += s * h
+                exk = self.propagate(zk)
+                if not exk.success:
+                    return None, None, ex
+                cols.append(self.residual(exk, zk))
+            J[:, k] = (cols[0] - cols[1]) / (2 * h)
+        return F, J, ex
+
+    def hamiltonian_scale(self, z: np.ndarray) -> float:
+        """H(t0) - lam_theta n_T for the normalised costates (must be > 0)."""
+        from ..core.propagate import NUMPY_OPS
+        from .hamiltonian import hamiltonian
+
+        p = self.law.modes[self.structure[0]].pars(self.a_c_nd)
+        h0 = float(hamiltonian(list(self.initial_state(z)), p, NUMPY_OPS, self.law.exponent))
+        return h0 - z[3] * self.target_rate
+
+
+def structure_from_direct(arcs: Sequence[tuple[int, float, float]], min_singular: float,
+                          off_mode: int, on_mode: int) -> tuple[list[int], list[float]] | None:
+    """A structure (mode per arc) and junction times from a direct solution's throttle runs
+    ((kind, t_a, t_b), kind 0 off, 1 on, 2 singular). Singular runs shorter than
+    ``min_singular`` between two bang runs are the collocation's ramps across a switch and become
+    a switch at their middle. None when a singular arc touches t0 or t1."""
+    runs: list[list[float]] = []
+    for kind, a, b in arcs:
+        if kind == 2 and b - a < min_singular:
+            mid = 0.5 * (a + b)
+            if runs:
+                runs[-1][2] = mid
+            kind, a = None, mid
+            runs.append([None, a, b])
+            continue
+        runs.append([kind, a, b])
+    # a ramp's second half joins the next run
+    merged: list[list[float]] = []
+    for r in runs:
+        if r[0] is None:
+            merged.append(r)
+            continue
+        if merged and merged[-1][0] is None:
+            r = [r[0], merged.pop()[1], r[2]]
+        if merged and merged[-1][0] == r[0]:
+            merged[-1][2] = r[2]
+        else:
+            merged.append(r)
+    if any(r[0] is None for r in merged):
+        return None
+    kinds = [int(r[0]) for r in merged]
+    if kinds[0] == 2 or kinds[-1] == 2:
+        return None
+    modes = [SINGULAR if k == 2 else (on_mode if k == 1 else off_mode) for k in kinds]
+    return modes, [r[1] for r in merged[1:]]
+
+
+def _drop_arc(structure: list[int], times: list[float], i: int) -> tuple[list[int], list[float]]:
+    """The structure without arc i (its neighbours meet at its middle; equal neighbours merge)."""
+    s, t = list(structure), list(times)         # t: the m junction times
+    edges = [None, *t, None]
+    mid = 0.5 * (edges[i] + edges[i + 1]) if 0 < i < len(s) - 1 else None
+    del s[i]
+    if i == 0:
+        del t[0]
+    elif i == len(structure) - 1:
+        del t[-1]
+    else:
+        t[i - 1:i + 1] = [mid]
+        if s[i - 1] == s[i]:                       # the neighbours are one arc now
+            del s[i]
+            del t[i - 1]
+    return s, t
+
+
+def solve_structure(law: Any, a_c_nd: float, r0: float, r1: float, theta_goal: float, target_rate: float,
+                    structure: Sequence[int], on_mode: int, z0: np.ndarray, rtol: float = 1e-12,
+                    tol: float = 1e-10, deadline: float = math.inf, max_rounds: int = 4):
+    """Multi-arc shooting from ``z0``; an arc that shrinks to nothing (shorter than 1e-4 t1:
+    the direct solution's structure had a spurious arc, and the degenerate root converges only
+    linearly) is dropped and the problem solved again; if that fails, the short bang arcs next
+    to a singular arc are dropped one at a time. Returns (problem, ShootResult)."""
+
+    mp, res = _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, structure, on_mode, z0, rtol,
+                              tol, deadline, max_rounds)
+    if res is not None and res.success:
+        return mp, res
+    # a short bang arc next to a singular arc that the collocation made up: try without it
+    edges = [0.0, *[float(t) for t in z0[4:]], math.exp(z0[2])]
+    cands = sorted((edges[i + 1] - edges[i], i) for i, m in enumerate(structure)
+                   if m != SINGULAR and edges[i + 1] - edges[i] < 0.02 * edges[-1]
+                   and SINGULAR in structure[max(i - 1, 0):i + 2])
+    for _, i in cands[:2]:
+        if time.perf_counter() > deadline:
+            break
+        s2, t2 = _drop_arc(list(structure), list(z0[4:]), i)
+        if SINGULAR not in s2 or s2[0] == SINGULAR or s2[-1] == SINGULAR:
+            continue
+        mp2, res2 = _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, s2, on_mode,
+                                    np.concatenate([z0[:4], t2]), rtol, tol, deadline, max_rounds)
+        if res2 is not None and res2.success:
+            return mp2, res2
+    return mp, res
+
+
+def _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, structure, on_mode, z0, rtol, tol,
+                    deadline, max_rounds):
+    from .shooting import lm_solve
+
+    s, z = list(structure), np.array(z0, dtype=float)
+    res = mp = None
+    for _ in range(max_rounds):
+        if s[0] == SINGULAR or s[-1] == SINGULAR:
+            break
+        mp = MultiArcProblem(law, a_c_nd, r0, r1, theta_goal, target_rate, s, on_mode, rtol)
+        steps = (0.4, 2.0, 0.25, 2.0) + (0.1 * math.exp(z[2]),) * mp.m
+        res = lm_solve(mp, z, tol=tol, max_iter=120, max_step=steps, stall=40, deadline=deadline)
+        edges = mp.times(res.z)
+        lengths = np.diff(edges)
+        short = int(np.argmin(lengths))
+        if lengths[short] >= 1e-4 * edges[-1] or len(s) < 3 or s[short] == SINGULAR:
+            if res.success:
+                return mp, res
+            if lengths[short] >= 1e-3 * edges[-1] or len(s) < 3 or s[short] == SINGULAR:
+                return mp, res
+        s, t = _drop_arc(s, list(res.z[4:]), short)
+        z = np.concatenate([res.z[:4], t])
+    return mp, res
+
+
+def check_structure(mp: MultiArcProblem, z: np.ndarray, n: int = 2001) -> dict[str, Any]:
+    """Verification of a multi-arc extremal: boundary residual, H constant along it (with the
+    singular throttle on singular arcs), every bang arc's mode equal to the control law's away
+    from its ends, phi ~ 0 and 0 <= tau_s <= 1 on the singular arcs, and the sign of
+    d/dtau (d^2 phi/dt^2) there (the generalised Legendre-Clebsch condition of a maximum
+    principle: >= 0). Returns the samples (t, Y, tau, arc) for the history too."""
+    from ..core.propagate import NUMPY_OPS
+    from .hamiltonian import hamiltonian
+
+    ex = mp.propagate(z, dense=True)
+    out: dict[str, Any] = {"ok": False, "extremal": ex}
+    if not ex.success:
+        out["note"] = ex.message
+        return out
+    F = mp.residual(ex, z)
+    law, a = mp.law, mp.a_c_nd
+    p_on = list(mp._on_pars)
+    t1 = mp.t1(z)
+    base = np.linspace(0.0, t1, n)
+    ts, Ys, taus, arcs, hs = [], [], [], [], []
+    structure_ok, glc_ok, tau_ok = True, True, True
+    phi_max = 0.0
+    for i, (ta, tb, dense) in enumerate(ex.arcs):
+        t = np.concatenate([[ta], base[(base > ta) & (base < tb)], [tb]])
+        Y = dense(np.clip(t, dense.t_min, dense.t_max))[:, :N_STATE]
+        mode = mp.structure[i]
+        lam = np.hypot(Y[:, 6], Y[:, 7])
+        if mode == SINGULAR:
+            tau = np.asarray(singular_throttle(list(Y.T), p_on, NUMPY_OPS, law.exponent), dtype=float)
+            pars = [a * tau, *p_on[1:4]]
+            phi = np.asarray(switching(list(Y.T), p_on, NUMPY_OPS), dtype=float) / lam
+            phi_max = max(phi_max, float(np.max(np.abs(phi))))
+            tau_ok &= bool(np.all((tau >= -1e-9) & (tau <= 1 + 1e-9)))
+            f0, f1 = _split(list(Y.T), p_on, NUMPY_OPS, law.exponent)
+            tag = new_tag()
+            yd = [Dual(Y[:, k], [f0[k], f1[k]], tag) for k in range(N_STATE)]
+            b = np.asarray(switching_rate(yd, p_on, DualOps(NUMPY_OPS), law.exponent).d[1], dtype=float)
+            glc_ok &= bool(np.all(b >= 0.0))
+        else:
+            tau = np.full(len(t), law.modes[mode].tau)
+            pars = law.modes[mode].pars(a)[:4]
+            ev = np.array([m.event for m in law.modes])
+            g = (np.outer(Y[:, 6], ev[:, 0]) + np.outer(Y[:, 7], ev[:, 1])) / lam[:, None] - ev[:, 2]
+            inner = slice(1, -1) if len(t) > 2 else slice(0, 0)
+            margin = np.abs(g[:, mode])
+            structure_ok &= bool(np.all((np.argmax(g, axis=1) == mode)[inner] | (margin[inner] < 1e-6)))
+        hs.append(np.asarray(hamiltonian(list(Y.T), pars, NUMPY_OPS, law.exponent), dtype=float)
+                  * np.ones(len(t)))
+        ts.append(t)
+        Ys.append(Y)
+        taus.append(tau)
+        arcs.append(np.full(len(t), i))
+    H = np.concatenate(hs)
+    scale = mp.hamiltonian_scale(z)
+    drift = float(np.max(np.abs(H / H[0] - 1.0)))
+    Y = np.concatenate(Ys)
+    resid = float(np.max(np.abs(F)))
+    notes = []
+    if resid > 1e-8:
+        notes.append(f"residual {resid:.2g}")
+    if not drift <= 1e-8:
+        notes.append(f"H drift {drift:.2g}")
+    if not structure_ok:
+        notes.append("a bang arc's mode disagrees with the control law")
+    if not tau_ok:
+        notes.append("the singular throttle leaves [0, 1]")
+    if phi_max > 1e-6:
+        notes.append(f"phi {phi_max:.2g} on a singular arc")
+    if not glc_ok:
+        notes.append("the generalised Legendre-Clebsch condition fails on a singular arc")
+    if not scale > 0:
+        notes.append("H(t0) <= 0")
+    if np.min(Y[:, 0]) < 0.05:
+        notes.append("dives towards the Sun")
+    out.update(ok=not notes, note="; ".join(notes) or "verified", residual=resid, h_drift=drift,
+               structure_ok=structure_ok and tau_ok and phi_max <= 1e-6, glc_ok=glc_ok, scale=scale,
+               t=np.concatenate(ts), Y=Y, tau=np.concatenate(taus), arc=np.concatenate(arcs), H=H)
+    return out
