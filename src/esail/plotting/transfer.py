@@ -18,7 +18,7 @@ from matplotlib.axes import Axes
 from ..constants import AU, DAY, DEG, GM_SUN, MM_S2
 from .thrust import new_axes
 
-__all__ = ["plot_trajectory", "plot_diagnostics", "plot_histories", "plot_study", "plot_eq49",
+__all__ = ["plot_trajectory", "plot_diagnostics", "plot_throttle", "plot_histories", "plot_study", "plot_eq49",
            "plot_control_law", "plot_thrust_off"]
 
 _STYLES = ("-", "--", "-.", ":")
@@ -86,6 +86,22 @@ def plot_diagnostics(result, axes: Sequence[Axes] | None = None) -> list[Axes]:
     b.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
     b.grid(True, alpha=0.3)
     return [a, b]
+
+
+def plot_throttle(result, ax: Axes | None = None) -> Axes:
+    """The throttle tau (1 thrust on, 0 off, in between on a singular arc) against t / dt*, with
+    the singular arcs shaded."""
+    if ax is None:
+        ax = new_axes(1)[1][0]
+    h = result.history
+    ax.plot(h.t / result.tof, h.tau, color="C2")
+    for a, b in result.singular_arcs:
+        ax.axvspan(a / result.tof, b / result.tof, color="C2", alpha=0.12, lw=0)
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_xlabel(r"$t / \Delta t^\star$")
+    ax.set_ylabel(r"throttle $\tau$ (shaded: singular arcs)")
+    ax.grid(True, alpha=0.3)
+    return ax
 
 
 def plot_histories(result, axes: Sequence[Axes] | None = None) -> list[Axes]:

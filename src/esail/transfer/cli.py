@@ -130,7 +130,7 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
         summary["direct"] = {"success": d.success, "tof_days": d.tof_days, "message": d.message,
                              "relative_difference": (d.tof - res.tof) / res.tof if d.success else math.nan}
     from ..plotting import new_axes
-    from ..plotting.transfer import plot_diagnostics, plot_trajectory
+    from ..plotting.transfer import plot_diagnostics, plot_throttle, plot_trajectory
 
     with atomic_output_dir(out) as tmp:
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
@@ -139,12 +139,14 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
         fig, (a,) = new_axes(1, size=(5.5, 5.5))
         plot_trajectory([res], ax=a)
         fig.savefig(tmp / "trajectory.png", dpi=110)
-        fig, axes = new_axes(2)
-        plot_diagnostics(res, axes=axes)
+        fig, axes = new_axes(3)
+        plot_diagnostics(res, axes=axes[:2])
+        plot_throttle(res, ax=axes[2])
         fig.savefig(tmp / "diagnostics.png", dpi=110)
     click.echo(f"{res.law}: r0 = {t.r0_au:g} au -> r1 = {t.r1_au:g} au, a_c = {t.a_c_mm_s2:g} mm/s^2")
     click.echo(f"minimum flight time {res.tof_days:.2f} days ({res.revolutions:.3f} revolutions, "
-               f"{res.n_switches} switches, {len(res.coast_arcs)} coast arcs)")
+               f"{res.n_switches} switches, {len(res.coast_arcs)} coast arcs"
+               + (f", {len(res.singular_arcs)} singular arcs" if res.singular_arcs else "") + ")")
     click.echo(f"found by: {res.method}")
     if res.solver == "direct":
         click.echo(f"solved by direct collocation: {len(res.singular_arcs)} singular arc(s) (throttle between "

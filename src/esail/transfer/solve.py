@@ -569,7 +569,10 @@ def _fixed_goal_indirect(p: _Problem, z_free: np.ndarray, base: float, goal: flo
     direction = 1.0 if goal > base else -1.0
     lt, g_prev, step = 0.0, base - goal, 0.02 * direction
     bracket = None
+    receding = 0
     for _ in range(200):
+        if receding >= 3:          # the final angle moves away from the goal: the family folds
+            break
         if time.perf_counter() > deadline:
             break
         out = solve3(lt + step)
@@ -582,6 +585,7 @@ def _fixed_goal_indirect(p: _Problem, z_free: np.ndarray, base: float, goal: flo
         if g * g_prev <= 0:
             bracket = (lt, lt + step)
             break
+        receding = receding + 1 if abs(g) > abs(g_prev) else 0
         # secant step towards the root, at most doubling
         slope = (g - g_prev) / step
         lt, g_prev = lt + step, g
