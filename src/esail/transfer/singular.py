@@ -18,13 +18,20 @@ thrust scale a_c tau_s(y) held fixed while H is differentiated (dH/dtau = phi = 
 
 from __future__ import annotations
 
+import math
+import threading
+import time
+from dataclasses import dataclass, field
 from typing import Any, Sequence
+
+import numpy as np
 
 from ._ad import Dual, DualOps, new_tag
 from .dynamics import canonical_rhs
 from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
 
-__all__ = ["switching", "switching_rate", "singular_throttle", "singular_rhs", "singular_system"]
+__all__ = ["switching", "switching_rate", "singular_throttle", "singular_rhs", "singular_system", "SINGULAR",
+           "MultiArcProblem", "structure_from_direct", "solve_structure", "check_structure"]
 
 
 def switching(y: Sequence[Any], p: Sequence[Any], ops: Any) -> Any:
@@ -80,12 +87,6 @@ def singular_system(exponent: float = 1.0):
 # Multi-arc shooting with a prescribed structure (bang and singular arcs)
 # --------------------------------------------------------------------------------------------
 
-import math  # noqa: E402
-import threading  # noqa: E402
-import time  # noqa: E402
-from dataclasses import dataclass, field  # noqa: E402
-
-import numpy as np  # noqa: E402
 
 SINGULAR = -1          # the mode index of a singular arc in a structure
 _LOCAL = threading.local()

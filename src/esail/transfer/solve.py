@@ -20,11 +20,14 @@ every converged extremal is verified (:func:`verify`) and the fastest verified o
 that could not be converged is a result with ``success=False``, its status, the best residual
 and the list of attempts: never an exception and never a wrong number.
 
-Fixed final polar angle (``theta1``): the free solution is continued in the target angle to
-the two nearest revolution counts (theta1 + 2 pi m below and above the free solution's final
-angle) with lam_theta as a fourth unknown, and the faster is kept. With ``moving_target`` the
-target moves on the final orbit (polar angle theta1 at t0, mean motion of the final orbit:
-rendezvous), and the transversality condition becomes H(t1) - lam_theta n_T = 1.
+Fixed final polar angle (``theta1``): two revolution counts are tried (theta1 + 2 pi m below and
+above the free solution's final angle) and the faster is kept. For each, the free solution is
+continued in lam_theta (bang-off extremals, initial coast arcs allowed); where that family ends,
+direct collocation continued in the goal gives the arc structure, including singular arcs
+(throttle strictly between 0 and 1), and multi-arc shooting (:mod:`esail.transfer.singular`)
+solves the extremal on it; failing that, the direct solution is returned (status 3). With
+``moving_target`` the target moves on the final orbit (polar angle theta1 at t0, mean motion of
+the final orbit: rendezvous), and the transversality condition becomes H(t1) - lam_theta n_T = 1.
 """
 
 from __future__ import annotations
@@ -1026,9 +1029,16 @@ def _history(sp: ShootingProblem, z: np.ndarray, ex: Extremal, scale: float, n: 
 
 
 def verify(result: TransferResult) -> dict[str, Any]:
-    """The checks a returned extremal passed (they are run before a result is returned):
-    boundary residual <= 1e-8, H constant to 1e-8 along the extremal, every sample's control-law
-    mode equal to its arc's (away from the switches), H(t0) > 0 and r > 0.05 au throughout."""
+    """The checks a returned solution passed (they are run before a result is returned). An
+    extremal (``solver="indirect"``): boundary residual <= 1e-8, H constant to 1e-8 along it,
+    every sample's control-law mode equal to its arc's (away from the switches; on singular arcs
+    phi ~ 0 and 0 <= tau <= 1), H(t0) > 0 and r > 0.05 au throughout. A direct solution (status
+    3): the two meshes' flight times within 1e-3 and H from the multipliers within 0.05."""
+    if result.solver == "direct":
+        return {"residual": result.residual, "residual_ok": bool(result.residual <= 1e-8),
+                "h_drift": result.h_drift, "h_ok": result.h_drift <= DIRECT_H_ACCEPT,
+                "mesh_difference": result.mesh_difference, "mesh_ok": result.mesh_difference <= MESH_ACCEPT,
+                "structure_ok": result.structure_ok, "success": result.success}
     return {"residual": result.residual, "residual_ok": result.residual <= RESIDUAL_ACCEPT,
             "h_drift": result.h_drift, "h_ok": result.h_drift <= H_DRIFT_ACCEPT,
             "structure_ok": result.structure_ok, "success": result.success}
