@@ -272,3 +272,22 @@ def test_fixed_angle_minimum_time_grows_with_the_phase_lag(em_pair):
     times = [min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined",
                                theta1=(free.theta_final + d) % (2 * math.pi)).tof for d in (0.03, 0.2)]
     assert free.tof < times[0] < times[1]
+
+
+def test_direct_solution_is_returned_where_the_multi_arc_shooting_fails(singular_case, monkeypatch):
+    # the last resort of the fixed-angle search, forced here by switching the multi-arc
+    # shooting off: the 240-segment collocation, checked against the 80-segment one
+    import esail.transfer.solve as solve
+
+    free, ext = singular_case
+    monkeypatch.setattr(solve, "_singular_extremal", lambda *a, **k: False)
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 1.0) % (2 * math.pi))
+    assert res.success and res.status == 3 and res.solver == "direct", res.message
+    assert res.mesh_difference < 1e-3 and len(res.singular_arcs) >= 1
+    assert res.tof == pytest.approx(ext.tof, rel=2e-3)         # the direct method's ~0.1%
+    assert res.tof >= ext.tof * (1 - 1e-4)
+    assert res.theta_final == pytest.approx(ext.theta_final, abs=1e-7)
+    assert np.max(np.abs(res.history.hamiltonian[1:-1] - 1.0)) < 0.05
+    assert verify(res)["mesh_ok"] and verify(res)["h_ok"]
+    y1 = _replay(res)
+    assert y1[0] == pytest.approx(MARS, rel=2e-3)
