@@ -291,3 +291,18 @@ def test_direct_solution_is_returned_where_the_multi_arc_shooting_fails(singular
     assert verify(res)["mesh_ok"] and verify(res)["h_ok"]
     y1 = _replay(res)
     assert y1[0] == pytest.approx(MARS, rel=2e-3)
+
+
+@pytest.mark.slow
+def test_rendezvous_with_a_singular_arc(em_pair):
+    # a target 0.6 rad ahead of where the free transfer would meet it: a singular-arc extremal
+    # meeting the moving target, with the moving-target transversality condition
+    free = em_pair[0]
+    n1 = math.sqrt(1.32712440018e20 / MARS**3)
+    theta_t0 = (free.theta_final - n1 * free.tof + 0.6) % (2 * math.pi)
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=theta_t0, moving_target=True)
+    assert res.success and res.solver == "indirect" and res.singular_arcs, res.message
+    miss = (res.theta_final - theta_t0 - n1 * res.tof) % (2 * math.pi)
+    assert min(miss, 2 * math.pi - miss) < 1e-7
+    h = res.history
+    assert h.hamiltonian[-1] - h.lam_theta[-1] * n1 == pytest.approx(1.0, abs=1e-8)
