@@ -197,6 +197,19 @@ def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2):
     assert back.tof == pytest.approx(out.tof, rel=1e-7)
 
 
+def test_cold_start_of_a_long_inward_classical_spiral():
+    # Earth -> 0.3 au, classical model, 1 mm/s^2: no cold start or continuation in a_c converges
+    # there; the chain of final orbits (as the Fig. 13 study runs it) does
+    res = min_time_transfer(AU, 0.3 * AU, 1.0 * MM_S2, "classical")
+    assert res.success, res.message
+    assert res.method.startswith("chain of")
+    assert res.residual < 1e-8 and res.h_drift < 1e-8
+    # the mirror problem 0.3 au -> Earth has the same minimum time (time reversal)
+    back = min_time_transfer(0.3 * AU, AU, 1.0 * MM_S2, "classical", n_output=2)
+    assert back.success, back.message
+    assert back.tof == pytest.approx(res.tof, rel=1e-7)
+
+
 def _replay(res):
     """Integrate the state equations (MT Eqs. 11-14) under the returned controls (tau, cone
     angle, gamma interpolated between the samples): an independent check of the trajectory."""

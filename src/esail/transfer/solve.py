@@ -247,6 +247,7 @@ class _Problem:
     # fixed-angle extremals with singular arcs: (tof [s], MultiArcProblem, z, check, label)
     found_multi: list[tuple[float, Any, np.ndarray, dict, str]] = field(default_factory=list)
     best_residual: float = math.inf
+    chain: bool = True     # whether the cold start may run a chain of final orbits (not nested)
 
     def shooting(self, a_c_nd: float | None = None, theta_goal: float | None = None,
                  target_rate: float = 0.0, r1: float | None = None) -> ShootingProblem:
@@ -444,36 +445,104 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             return
         a_seed = p.a_c_nd * 2.0 ** k
         sps = p.shooting(a_seed)
+        f = f"x {2 ** k}" if k > 0 else f"/ {2 ** -k}"
+        label = f"continuation in a_c from a_c {f}"
         for i, (dd, rate, tf) in enumerate(starts[:4]):
             res = lm_solve(sps, _spiral_start(p, a_seed, dd, rate, tf), tol=RESIDUAL_TOL, max_iter=40)
             if res.success:
                 z = _continue_ac(p, res.z, a_seed, p.a_c_nd, deadline=deadline)
-                if z is not None:
+                if z is None:
+                    p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
+                                              "the continuation stalled"))
+                else:
                     res2 = lm_solve(sp, z, tol=RESIDUAL_TOL, max_iter=20)
-                    f = f"x {2 ** k}" if k > 0 else f"/ {2 ** -k}"
-                    if _consider(p, sp, res2, f"continuation in a_c from a_c {f} (start {i + 1} there)"):
+                    if _consider(p, sp, res2, f"{label} (start {i + 1} there)"):
                         if effort != "thorough":
                             return
                 break
+        else:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
     # continuation in r1 from a closer final orbit, r0 (r1/r0)^(1/2^k)
     for k in (1, 2, 3):
         if p.found or time.perf_counter() > deadline:
             break
         r1_s = p.r0 * (p.r1 / p.r0) ** (0.5 ** k)
         sps = p.shooting(r1=r1_s)
+        label = f"continuation in r1 from r1 = {r1_s * p.scales.length / AU:.4g} au"
         for i, (dd, rate, tf) in enumerate(starts[:4]):
             q = _Problem(p.law, p.model, p.r0, r1_s, p.a_c_nd, p.scales, p.rtol)
             res = _lm_both(sps, _spiral_start(q, p.a_c_nd, dd, rate, tf), 40)
             if res.success:
                 z = _continue_ac(p, res.z, p.a_c_nd, p.a_c_nd, r1_from=r1_s, deadline=deadline)
-                if z is not None:
+                if z is None:
+                    p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
+                                              "the continuation stalled"))
+                else:
                     res2 = lm_solve(sp, z, tol=RESIDUAL_TOL, max_iter=20)
-                    _consider(p, sp, res2, f"continuation in r1 from r1 = {r1_s * p.scales.length / AU:.4g} au "
-                                           f"(start {i + 1} there)")
+                    _consider(p, sp, res2, f"{label} (start {i + 1} there)")
                 break
+        else:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
+    if p.found or time.perf_counter() > deadline - 1.0:
+        return
+    if p.chain:
+        _chain_r1(p, deadline)
     if p.found or time.perf_counter() > deadline - 1.0:
         return
     _direct_seed(p, sp, deadline)
+
+
+CHAIN_STEP = math.log(1.06)   # largest step of ln r1 in the chain of final orbits
+
+
+def _chain_r1(p: _Problem, deadline: float) -> None:
+    """A chain of final orbits from next to r0 out (or in) to r1, as the studies run them: at
+    each radius the previous solution is continued (flight time scaled by Eq. 49) beside two
+    cold starts, and the fastest verified extremal goes on; where a step is lost (the
+    extremals change structure: revolutions, coast arcs) it is halved. The cold start of a long
+    inward spiral of the classical model needs this."""
+    sc = p.scales
+    ratio = math.log(p.r1 / p.r0)
+    a_si = p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc)
+    step = math.copysign(min(CHAIN_STEP, abs(ratio) / 4), ratio)
+    x = 0.0                        # ln(r / r0) of the last solved orbit
+    prev: Seed | None = None
+    label = f"chain of final orbits from r1 = {p.r0 * math.exp(step) * sc.length / AU:.4g} au"
+    n_ok = 0
+    q = None
+    while True:
+        if time.perf_counter() > deadline:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
+                                      f"time limit at r1 = {p.r0 * math.exp(x) * sc.length / AU:.4g} au"))
+            return
+        x_new = ratio if abs(ratio - x) <= abs(step) * 1.0001 else x + step
+        rk = p.r1 if x_new == ratio else p.r0 * math.exp(x_new)
+        q = _Problem(p.law, p.model, p.r0, rk, p.a_c_nd, sc, p.rtol, chain=False)
+        if prev is not None:
+            _from_seed(q, prev)
+            if not q.found or x_new == ratio:          # competing extremals, as in the studies
+                _cold_start(q, "neighbour", deadline)
+        if not q.found:      # next to r0, or the followed family ended: the full cold start
+            _cold_start(q, "normal", deadline)
+        if not q.found:
+            if prev is None or abs(step) < CHAIN_STEP / 16:
+                p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
+                                          f"lost at r1 = {rk * sc.length / AU:.4g} au"))
+                return
+            step /= 2.0
+            continue
+        n_ok += 1
+        t_min = min(f[0] for f in q.found)
+        best = next(f for f in q.found if f[0] <= t_min * (1 + 1e-7))
+        prev = Seed(tuple(float(v) for v in best[1]), p.r0 * sc.length, rk * sc.length, a_si, p.law.describe())
+        if x_new == ratio:
+            break
+        x = x_new
+        step = math.copysign(min(CHAIN_STEP, abs(step) * 1.5), ratio)
+    label = label.replace("chain of", f"chain of {n_ok}")
+    for tof, z, start, chk, sp in q.found:
+        p.attempts.append(Attempt(f"{label}; last step: {start}", True, True, chk.residual, tof, 0, chk.note))
+        p.found.append((tof, z, f"{label}; last step: {start}", chk, sp))
 
 
 def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf) -> None:
@@ -922,7 +991,11 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
             fixed = [a for a in attempts if "final angle" in a.start]
             what = ("the free-angle problem converged, but not the fixed final angle: "
                     + "; ".join(f"{a.start}: {a.note}" for a in fixed[-3:]))
-        msg = (f"{what}; tried {len(attempts)} start(s) incl. continuation in a_c; best residual "
+        kinds = [k for k, key in (("starts", "start "), ("continuation in a_c", "continuation in a_c"),
+                                  ("continuation in r1", "continuation in r1"),
+                                  ("direct collocation", "direct collocation"), ("fixed final angle", "final angle"))
+                 if any(key in a.start for a in attempts)]
+        msg = (f"{what}; tried {len(attempts)} attempt(s) ({', '.join(kinds) or 'none'}); best residual "
                f"{p.best_residual:.3g}")
         nan = math.nan
         return TransferResult(False, status, msg, "none", tof=nan, revolutions=nan, theta_final=nan,
