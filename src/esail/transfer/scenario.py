@@ -41,15 +41,13 @@ class TransferSpec(ScenarioModel):
     theta1_deg: float | None = None
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
-    # wall-clock budget of the search; default 10 s, 60 s with a fixed final angle (its direct
-    # collocation continuation takes 5-30 s)
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) | None = None
+    # wall-clock budget of the search (as in the API: a chain of final orbits or a fixed final
+    # angle's direct continuation takes 5-60 s)
+    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 60.0
 
     @property
     def search_seconds(self) -> float:
-        if self.time_limit_s is not None:
-            return self.time_limit_s
-        return 10.0 if self.theta1_deg is None else 60.0
+        return self.time_limit_s
 
     @model_validator(mode="after")
     def _consistent(self) -> "TransferSpec":
