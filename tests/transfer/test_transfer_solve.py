@@ -188,13 +188,27 @@ def test_law_for_accepts_thrust_model_instances():
 
 
 @pytest.mark.parametrize("model,a_c_mm_s2", [("refined", 1.0), ("classical", 0.5)])
-def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2):
+def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2, monkeypatch):
     # reversing time and mirroring the polar angle maps an r0 -> r1 transfer onto r1 -> r0 with the
-    # same thrust set (symmetric in a_theta): the minimum times are equal
+    # same thrust set (symmetric in a_theta): the minimum times are equal. The inward one is
+    # solved without the cold start's own time-reversal stage, so the two are independent
+    import esail.transfer.solve as solve
+
+    monkeypatch.setattr(solve, "_time_reversed", lambda p, deadline: False)
     out = min_time_transfer(AU, MARS, a_c_mm_s2 * MM_S2, model, n_output=2)
     back = min_time_transfer(MARS, AU, a_c_mm_s2 * MM_S2, model, n_output=2)
     assert out.success and back.success
+    assert not back.method.startswith("time-reversed")      # found independently of `out`
     assert back.tof == pytest.approx(out.tof, rel=1e-7)
+
+
+def test_time_reversed_start_of_an_inward_transfer():
+    # Earth -> 0.5 au, refined, 1 mm/s^2: no start converges; the mirrored outward extremal does
+    res = min_time_transfer(AU, 0.5 * AU, 1.0 * MM_S2, "refined")
+    assert res.success and res.method.startswith("time-reversed"), res.method
+    rev = next(a for a in res.attempts if a.start.startswith("time-reversed"))
+    assert rev.iterations <= 5                          # the mapping is exact: a few iterations
+    assert res.residual < 1e-8 and res.h_drift < 1e-8
 
 
 def test_cold_start_of_a_long_inward_classical_spiral():
@@ -204,9 +218,11 @@ def test_cold_start_of_a_long_inward_classical_spiral():
     assert res.success, res.message
     assert res.method.startswith("chain of")
     assert res.residual < 1e-8 and res.h_drift < 1e-8
-    # the mirror problem 0.3 au -> Earth has the same minimum time (time reversal)
+    # the mirror problem 0.3 au -> Earth has the same minimum time (time reversal; the inward
+    # search did not use its time-reversal stage here: the outward cold start fails)
     back = min_time_transfer(0.3 * AU, AU, 1.0 * MM_S2, "classical", n_output=2)
     assert back.success, back.message
+    assert "time-reversed" not in res.method + back.method
     assert back.tof == pytest.approx(res.tof, rel=1e-7)
 
 

@@ -438,6 +438,9 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             return
     if (p.found and effort != "thorough") or effort == "neighbour":
         return
+    if p.r1 < p.r0 and p.chain and time.perf_counter() < deadline:
+        if _time_reversed(p, deadline) and effort != "thorough":
+            return
     # continuation in a_c: seeds at a_c x 2^-k and 2^k (the spiral start is best at small a_c
     # for outward transfers, other starts at larger a_c), followed back to a_c
     for k in (-1, 1, -2, 2, -3, 3):
@@ -490,6 +493,37 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
     if p.found or time.perf_counter() > deadline - 1.0:
         return
     _direct_seed(p, sp, deadline)
+
+
+def _time_reversed(p: _Problem, deadline: float) -> bool:
+    """An inward transfer from the outward one r1 -> r0 (its own cold start): reversing time and
+    mirroring the polar angle maps an extremal of one onto an extremal of the other with the
+    same flight time (the thrust sets are symmetric in a_theta). The mirror image starts with
+    delta(0) = -delta*(T) and d(delta)/dt(0) = d(delta*)/dt(T), which give delta0 and lam_r0 by
+    MT Eqs. (21)-(22) at t0 (see :func:`_spiral_start`); the shooting then converges in a few
+    iterations (the mapping is exact: |F| ~ 1e-9 before the first)."""
+    q = _Problem(p.law, p.model, p.r1, p.r0, p.a_c_nd, p.scales, p.rtol, chain=False)
+    _cold_start(q, "normal", deadline)
+    label = "time-reversed solution of the outward problem r1 -> r0"
+    if not q.found:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "the outward problem did not converge"))
+        return False
+    sp = p.shooting()
+    ok = False
+    w0 = p.r0 ** -1.5
+    for tof, z, start, chk, sq in sorted(q.found, key=lambda f: f[0])[:3]:
+        t1 = sq.t1(z)
+        Y, modes = chk.extremal.sample(np.array([t1]))
+        y = Y[0]
+        f = sq.prop0.f(y, int(modes[0]))
+        rate = (y[6] * f[7] - y[7] * f[6]) / (y[6] ** 2 + y[7] ** 2)
+        d0 = -math.atan2(y[7], y[6])
+        if abs(math.sin(d0)) < 1e-6:
+            continue
+        lr0 = (rate + w0 * (1.0 + math.cos(d0) ** 2)) / math.sin(d0)
+        res = lm_solve(sp, np.array([d0, lr0, math.log(t1)]), tol=RESIDUAL_TOL, max_iter=20)
+        ok |= _consider(p, sp, res, f"{label} ({start})")
+    return ok
 
 
 CHAIN_STEP = math.log(1.06)   # largest step of ln r1 in the chain of final orbits
@@ -991,7 +1025,8 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
             fixed = [a for a in attempts if "final angle" in a.start]
             what = ("the free-angle problem converged, but not the fixed final angle: "
                     + "; ".join(f"{a.start}: {a.note}" for a in fixed[-3:]))
-        kinds = [k for k, key in (("starts", "start "), ("continuation in a_c", "continuation in a_c"),
+        kinds = [k for k, key in (("starts", "start "), ("time reversal", "time-reversed"),
+                                  ("continuation in a_c", "continuation in a_c"),
                                   ("continuation in r1", "continuation in r1"),
                                   ("direct collocation", "direct collocation"), ("fixed final angle", "final angle"))
                  if any(key in a.start for a in attempts)]
