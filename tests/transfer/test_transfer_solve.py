@@ -203,8 +203,9 @@ def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2, m
 
 
 def test_time_reversed_start_of_an_inward_transfer():
-    # Earth -> 0.5 au, refined, 1 mm/s^2: no start converges; the mirrored outward extremal does
-    res = min_time_transfer(AU, 0.5 * AU, 1.0 * MM_S2, "refined")
+    # Earth -> 0.3 au, classical, 0.5 mm/s^2: no start or continuation converges; the mirrored
+    # extremal of the outward problem 0.3 au -> Earth does
+    res = min_time_transfer(AU, 0.3 * AU, 0.5 * MM_S2, "classical")
     assert res.success and res.method.startswith("time-reversed"), res.method
     rev = next(a for a in res.attempts if a.start.startswith("time-reversed"))
     assert rev.iterations <= 5                          # the mapping is exact: a few iterations

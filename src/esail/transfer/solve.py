@@ -286,7 +286,7 @@ _STARTS = {
         (-0.2, -0.6, 0.9), (0.2, -1.5, 1.2), (-1.2, 0.8, 0.7), (-0.6, 2.8, 1.1), (-0.1, 0.7, 1.0),
     ),
 }
-_N_STARTS = {"quick": 10, "normal": 4, "thorough": 10, "neighbour": 2}
+_N_STARTS = {"quick": 10, "normal": 4, "thorough": 10, "neighbour": 2, "starts": 4}
 
 
 def _to_si_tof(p: _Problem, z: np.ndarray) -> float:
@@ -436,11 +436,8 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
                                    f"primer rate {rate:+.1f} n0, t1 = {tf:.2f} x Eq. (49)")
         if ok and effort == "quick":
             return
-    if (p.found and effort != "thorough") or effort == "neighbour":
+    if (p.found and effort != "thorough") or effort in ("neighbour", "starts"):
         return
-    if p.r1 < p.r0 and p.chain and time.perf_counter() < deadline:
-        if _time_reversed(p, deadline) and effort != "thorough":
-            return
     # continuation in a_c: seeds at a_c x 2^-k and 2^k (the spiral start is best at small a_c
     # for outward transfers, other starts at larger a_c), followed back to a_c
     for k in (-1, 1, -2, 2, -3, 3):
@@ -488,6 +485,9 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
     if p.found or time.perf_counter() > deadline - 1.0:
         return
+    if p.r1 < p.r0 and p.chain and time.perf_counter() < deadline:
+        if _time_reversed(p, deadline) and effort != "thorough":
+            return
     if p.chain:
         _chain_r1(p, deadline)
     if p.found or time.perf_counter() > deadline - 1.0:
@@ -503,7 +503,7 @@ def _time_reversed(p: _Problem, deadline: float) -> bool:
     MT Eqs. (21)-(22) at t0 (see :func:`_spiral_start`); the shooting then converges in a few
     iterations (the mapping is exact: |F| ~ 1e-9 before the first)."""
     q = _Problem(p.law, p.model, p.r1, p.r0, p.a_c_nd, p.scales, p.rtol, chain=False)
-    _cold_start(q, "normal", deadline)
+    _cold_start(q, "starts", deadline)      # its starts only (cheap; the chain comes next here)
     label = "time-reversed solution of the outward problem r1 -> r0"
     if not q.found:
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "the outward problem did not converge"))
