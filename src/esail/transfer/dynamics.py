@@ -243,6 +243,11 @@ def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
 
 
 
+# steps of one arc at most: a legitimate arc takes ~100 steps a revolution (a 100-year spiral
+# at 0.3 au: ~2e5); a trial shot that dives at the Sun would otherwise take minutes of tiny steps
+MAX_STEPS_PER_ARC = 500_000
+
+
 def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka") -> Propagator:
     """A Propagator of the k-tangent system (one per thread; compiled once, cached on disk)."""
     cache = getattr(_LOCAL, "cache", None)
@@ -252,5 +257,6 @@ def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka"
     prop = cache.get(key)
     if prop is None:
         ev = Event("mode_exit", exit_event_fn, terminal=True, direction=-1)
-        prop = cache[key] = Propagator(ode_system(k, exponent), rtol=rtol, events=[ev], backend=backend)
+        prop = cache[key] = Propagator(ode_system(k, exponent), rtol=rtol, events=[ev], backend=backend,
+                                       max_steps=MAX_STEPS_PER_ARC)
     return prop

@@ -27,7 +27,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ._ad import Dual, DualOps, new_tag
-from .dynamics import canonical_rhs
+from .dynamics import MAX_STEPS_PER_ARC, canonical_rhs
 from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
 
 __all__ = ["switching", "switching_rate", "singular_throttle", "singular_rhs", "singular_system", "SINGULAR",
@@ -100,7 +100,7 @@ def _singular_propagator(exponent: float, rtol: float):
         cache = _LOCAL.cache = {}
     key = (float(exponent), float(rtol))
     if key not in cache:
-        cache[key] = Propagator(singular_system(exponent), rtol=rtol)
+        cache[key] = Propagator(singular_system(exponent), rtol=rtol, max_steps=MAX_STEPS_PER_ARC)
     return cache[key]
 
 
