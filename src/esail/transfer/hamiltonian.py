@@ -118,6 +118,13 @@ class ControlLaw:
     exponent: float = 1.0
 
     # --- modes ---------------------------------------------------------------------------
+    def event_values(self, lam_u: np.ndarray, lam_v: np.ndarray) -> np.ndarray:
+        """(n, n_modes): every mode's exit-event value over |lam| at n costate samples (positive
+        inside the mode's arc; the law's mode is the argmax: :meth:`mode_index`, vectorised)."""
+        ev = np.array([m.event for m in self.modes])
+        lam = np.hypot(lam_u, lam_v)
+        return (np.outer(lam_u, ev[:, 0]) + np.outer(lam_v, ev[:, 1])) / lam[:, None] - ev[:, 2]
+
     def mode_index(self, delta: float) -> int:
         """The mode whose arc holds ``delta`` [rad] (the one with the largest event value)."""
         c, s = math.cos(delta), math.sin(delta)

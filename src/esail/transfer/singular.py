@@ -398,8 +398,7 @@ def check_structure(mp: MultiArcProblem, z: np.ndarray, n: int = 2001) -> dict[s
         else:
             tau = np.full(len(t), law.modes[mode].tau)
             pars = law.modes[mode].pars(a)[:4]
-            ev = np.array([m.event for m in law.modes])
-            g = (np.outer(Y[:, 6], ev[:, 0]) + np.outer(Y[:, 7], ev[:, 1])) / lam[:, None] - ev[:, 2]
+            g = law.event_values(Y[:, 6], Y[:, 7])
             inner = slice(1, -1) if len(t) > 2 else slice(0, 0)
             margin = np.abs(g[:, mode])
             structure_ok &= bool(np.all((np.argmax(g, axis=1) == mode)[inner] | (margin[inner] < 1e-6)))

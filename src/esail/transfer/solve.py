@@ -335,14 +335,9 @@ def _check(sp: ShootingProblem, z: np.ndarray, n: int = 2001) -> _Check:
     h0 = h[0]
     drift = float(np.max(np.abs(h / h0 - 1.0))) if h0 != 0 else math.inf
     # switching structure: away from the switches, the arc's mode is the law's mode at delta
-    delta = np.arctan2(Y[:, 7], Y[:, 6])
-    ev = np.array([m.event for m in sp.law.modes])                   # (n_modes, 3)
-    lam = np.hypot(Y[:, 6], Y[:, 7])
-    g = (np.outer(Y[:, 6], ev[:, 0]) + np.outer(Y[:, 7], ev[:, 1])) / lam[:, None] - ev[:, 2]
-    law_modes = np.argmax(g, axis=1)                                  # ControlLaw.mode_index, vectorised
+    g = sp.law.event_values(Y[:, 6], Y[:, 7])
     margin = np.abs(g[np.arange(len(modes)), modes])
-    structure_ok = bool(np.all((law_modes == modes) | (margin < 1e-7)))
-    del delta
+    structure_ok = bool(np.all((np.argmax(g, axis=1) == modes) | (margin < 1e-7)))
     notes = []
     if resid > RESIDUAL_ACCEPT:
         notes.append(f"boundary residual {resid:.2g} > {RESIDUAL_ACCEPT:g}")
