@@ -133,7 +133,8 @@ class MultiArcProblem:
         from .dynamics import propagator_for
 
         self.law, self.a_c_nd, self.r0, self.r1 = law, float(a_c_nd), float(r0), float(r1)
-        self.theta_goal, self.target_rate, self.rtol = float(theta_goal), float(target_rate), float(rtol)
+        self.theta_goal = None if theta_goal is None else float(theta_goal)
+        self.target_rate, self.rtol = float(target_rate), float(rtol)
         self.structure = tuple(int(s) for s in structure)
         self.on_mode = int(on_mode)
         if self.structure[0] == SINGULAR or self.structure[-1] == SINGULAR:
@@ -200,7 +201,7 @@ class MultiArcProblem:
 
         y = ex.y1
         F = [(y[0] - self.r1) / self.r1, y[2] / self.v1, (y[3] - self.v1) / self.v1,
-             y[1] - (self.theta_goal + self.target_rate * self.t1(z))]
+             z[3] if self.theta_goal is None else y[1] - (self.theta_goal + self.target_rate * self.t1(z))]
         p = list(self._on_pars)
         for j, yj in enumerate(ex.junction_y):
             before, after = self.structure[j], self.structure[j + 1]
@@ -434,3 +435,290 @@ def check_structure(mp: MultiArcProblem, z: np.ndarray, n: int = 2001) -> dict[s
                structure_ok=structure_ok and tau_ok and phi_max <= 1e-6, glc_ok=glc_ok, scale=scale,
                t=np.concatenate(ts), Y=Y, tau=np.concatenate(taus), arc=np.concatenate(arcs), H=H)
     return out
+
+
+# --------------------------------------------------------------------------------------------
+# Continuation in the final radius with structure changes
+# --------------------------------------------------------------------------------------------
+
+
+def insert_arc(structure: Sequence[int], times: Sequence[float], t1: float, i: int, mode: int,
+               t_a: float, t_b: float) -> tuple[list[int], list[float]]:
+    """The structure with an arc of ``mode`` over [t_a, t_b] inside arc i (times: the m junction
+    times). An interval that reaches an end of arc i puts the new arc next to that neighbour
+    (or, when the neighbour has the same mode, moves their junction)."""
+    edges = [0.0, *[float(t) for t in times], float(t1)]
+    lo, hi = edges[i], edges[i + 1]
+    gap = 1e-6 * t1
+    t_a, t_b = max(t_a, lo), min(t_b, hi)
+    s, t = list(structure), list(edges[1:-1])
+    if t_a <= lo + gap:                      # at the start of arc i
+        if i > 0 and s[i - 1] == mode:
+            t[i - 1] = t_b
+            return s, t
+        s[i:i] = [mode]
+        new = [t_b]
+    elif t_b >= hi - gap:                    # at its end
+        if i < len(s) - 1 and s[i + 1] == mode:
+            t[i] = t_a
+            return s, t
+        s[i + 1:i + 1] = [mode]
+        new = [t_a]
+    else:                                    # inside: (.., arc i, new, arc i, ..)
+        s[i + 1:i + 1] = [mode, s[i]]
+        new = [t_a, t_b]
+    return s, sorted(t + new)
+
+
+def grazing_rate(law: Any, a_c_nd: float, extremal: Any, t1: float) -> float:
+    """min over the switches between a coast and a thrust mode of |d phi/dt| t1 / |lam| (phi
+    that thrust mode's switching function): near 0 where the bang-off family is about to end
+    because a singular arc is born there (refined, Earth to 1.69 au at 1 mm/s^2: 1e-3; 1.5 au:
+    0.12), O(1) or more at an ordinary switch."""
+    from ..core.propagate import NUMPY_OPS
+
+    modes = [int(m) for m in extremal.modes]
+    best = math.inf
+    for j, t in enumerate(extremal.switch_t):
+        a, b = modes[j], modes[j + 1]
+        taus = (law.modes[a].tau, law.modes[b].tau)
+        if (taus[0] == 0.0) == (taus[1] == 0.0):
+            continue
+        on = b if taus[1] > 0.0 else a
+        yj, _ = extremal.sample(np.array([float(t)]))
+        y = list(yj[0])
+        rate = float(switching_rate(y, list(law.modes[on].pars(a_c_nd)), NUMPY_OPS, law.exponent))
+        best = min(best, abs(rate) * t1 / math.hypot(y[6], y[7]))
+    return best
+
+
+def singular_insertions(law: Any, a_c_nd: float, extremal: Any, t1: float, on_mode: int,
+                        width: float = 0.01, n: int = 2001, max_switches: int = 4,
+                        max_inner: int = 2, max_rate: float = math.inf,
+                        max_phi: float = math.inf) -> list[tuple[list[int], list[float]]]:
+    """Candidate structures with one new singular arc for a bang-off extremal (an
+    :class:`~esail.transfer.dynamics.Extremal` with dense output) whose family ends where its
+    switching function grazes zero: a singular arc of length ``width`` t1 on the boundary of
+    ``on_mode`` at each switch between a coast and that mode, most tangential first (|d phi/dt|
+    small), then inside each such arc where |phi| is smallest (the first ``max_switches`` and
+    ``max_inner`` of each; only switches with |d phi/dt| t1 / |lam| <= ``max_rate`` and inner
+    points with |phi| / |lam| <= ``max_phi``)."""
+    from ..core.propagate import NUMPY_OPS
+
+    p = list(law.modes[on_mode].pars(a_c_nd))
+    modes = [int(m) for m in extremal.modes]
+    edges = [0.0, *[float(t) for t in extremal.switch_t], float(t1)]
+    t = np.linspace(0.0, t1, n)
+    Y, _ = extremal.sample(t)
+    lam = np.hypot(Y[:, 6], Y[:, 7])
+    phi = np.asarray(switching(list(Y.T), p, NUMPY_OPS), dtype=float) / lam
+    w = width * t1
+    off = {i for i, mo in enumerate(law.modes) if mo.tau == 0.0}
+    cands: list[tuple[float, list[int], list[float]]] = []
+    for j in range(1, len(edges) - 1):
+        if {modes[j - 1], modes[j]} - off != {on_mode} or not {modes[j - 1], modes[j]} & off:
+            continue                     # a singular arc lies between a coast and ``on_mode``
+        yj, _ = extremal.sample(np.array([edges[j]]))
+        rate = abs(float(switching_rate(list(yj[0]), p, NUMPY_OPS, law.exponent))) / math.hypot(yj[0, 6], yj[0, 7])
+        half = min(0.5 * w, 0.45 * (edges[j] - edges[j - 1]), 0.45 * (edges[j + 1] - edges[j]))
+        s = modes[:j] + [SINGULAR] + modes[j:]
+        tj = edges[1:j] + [edges[j] - half, edges[j] + half] + edges[j + 1:-1]
+        if rate * t1 <= max_rate:
+            cands.append((rate * t1, s, tj))
+    inner: list[tuple[float, list[int], list[float]]] = []
+    for i in range(len(modes)):
+        if modes[i] != on_mode and modes[i] not in off:
+            continue
+        m = (t > edges[i] + w) & (t < edges[i + 1] - w)
+        if not np.any(m):
+            continue
+        k = int(np.argmin(np.abs(phi[m])))
+        tc = float(t[m][k])
+        s, tj = insert_arc(modes, edges[1:-1], t1, i, SINGULAR, tc - 0.5 * w, tc + 0.5 * w)
+        if abs(phi[m][k]) <= max_phi:
+            inner.append((float(abs(phi[m][k])), s, tj))
+    return [(s, tj) for _, s, tj in sorted(cands, key=lambda c: c[0])[:max_switches]] + \
+        [(s, tj) for _, s, tj in sorted(inner, key=lambda c: c[0])[:max_inner]]
+
+
+def structure_repairs(mp: MultiArcProblem, z: np.ndarray, chk: dict[str, Any], off_mode: int,
+                      min_width: float = 2e-3) -> list[tuple[list[int], list[float]]]:
+    """Candidate structures for a multi-arc solution whose check failed because the singular
+    throttle leaves [0, 1] (a coast arc, or a full-thrust arc, starts inside or next to the
+    singular arc where tau_s < 0 or > 1) or a bang arc's mode disagrees with the control law
+    (the law's mode is inserted where it differs)."""
+    if "t" not in chk:
+        return []
+    t1 = mp.t1(z)
+    times = list(z[4:])
+    t, tau, arc = chk["t"], chk["tau"], chk["arc"]
+    out = []
+    law = mp.law
+    g = law.event_values(chk["Y"][:, 6], chk["Y"][:, 7])
+    law_mode = np.argmax(g, axis=1)
+    for i, mode in enumerate(mp.structure):
+        m = arc == i
+        ti = t[m]
+        if mode == SINGULAR:
+            lo, hi = float(ti[0]), float(ti[-1])
+            for bad, new in ((tau[m] < 0.0, off_mode), (tau[m] > 1.0, mp.on_mode)):
+                if not np.any(bad):
+                    continue
+                ta, tb = float(ti[bad].min()), float(ti[bad].max())
+                # the new arc is longer than the run of samples out of range (by about 1.6
+                # when it is born at an end of the singular arc): a few lengths are tried,
+                # as a short guess converges to the spurious zero-length root
+                for k in (1.5, 3.0, 6.0):
+                    w = max(k * (tb - ta), min_width * t1)
+                    if tb >= hi - 1e-9 * t1:
+                        out.append(insert_arc(mp.structure, times, t1, i, new, hi - w, hi))
+                    elif ta <= lo + 1e-9 * t1:
+                        out.append(insert_arc(mp.structure, times, t1, i, new, lo, lo + w))
+                    else:
+                        mid = 0.5 * (ta + tb)
+                        out.append(insert_arc(mp.structure, times, t1, i, new, mid - 0.5 * w, mid + 0.5 * w))
+        else:
+            wrong = (law_mode[m] != mode)
+            wrong[[0, -1]] = False
+            if np.any(wrong):
+                ta, tb = float(ti[wrong].min()), float(ti[wrong].max())
+                new = int(np.bincount(law_mode[m][wrong]).argmax())
+                half = max(0.5 * (tb - ta), 0.5 * min_width * t1)
+                out.append(insert_arc(mp.structure, times, t1, i, new, 0.5 * (ta + tb) - half,
+                                      0.5 * (ta + tb) + half))
+    return out
+
+
+JUMP = 0.02        # ln r1 step of a jump over a structure change (:func:`continue_in_r1`)
+
+
+@dataclass
+class StructureContinuation:
+    """Outcome of :func:`continue_in_r1`: the last verified solution (problem, z, check) and
+    where the continuation stopped (canonical final radius)."""
+
+    success: bool
+    message: str
+    problem: MultiArcProblem | None
+    z: np.ndarray | None
+    check: dict[str, Any] | None
+    r1_reached: float
+    steps: int
+    structures: list[tuple[int, ...]] = field(default_factory=list)
+
+
+def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: float,
+                   candidates: Sequence[tuple[Sequence[int], np.ndarray]], on_mode: int, off_mode: int,
+                   rtol: float = 1e-12, tol: float = 1e-10, deadline: float = math.inf,
+                   first_step: float = 0.005, max_step: float = 0.1, min_step: float = 1e-3,
+                   max_solves: int = 400, candidate_time: float = 8.0,
+                   log: Any = None) -> StructureContinuation:
+    """Continuation of the free-final-angle multi-arc extremal in ln r1 from ``r1_from`` to
+    ``r1_to``, starting from the first of ``candidates`` ((structure, z)) that converges to a
+    verified extremal one small step on (within ``candidate_time`` [s] of wall clock). Each
+    step is predicted by the secant through the last
+    two solutions of the same structure and halved when it fails; where the check of a
+    converged step fails because the structure changed (the singular throttle reaches 0 or 1,
+    or a bang arc's switching function crosses zero) the repaired structures of
+    :func:`structure_repairs` are solved at the same radius, and arcs that shrink to nothing
+    are dropped (:func:`solve_structure`)."""
+    x0, x_end = math.log(r1_from), math.log(r1_to)
+    sgn = 1.0 if x_end > x0 else -1.0
+    solves = 0
+
+    def solve(structure, z, x):
+        nonlocal solves
+        solves += 1
+        try:
+            mp, res = solve_structure(law, a_c_nd, r0, math.exp(x), None, 0.0, structure, on_mode, z, rtol,
+                                      tol=tol, deadline=deadline)
+        except ValueError:
+            return None, None, None
+        if res is None or not res.success:
+            return mp, res, None
+        return mp, res, check_structure(mp, res.z)
+
+    # the first step: the candidate structures
+    step = sgn * min(first_step, abs(x_end - x0))
+    start = None
+    t_cand = min(deadline, time.perf_counter() + candidate_time)
+    for _ in range(2):                   # the first step and a quarter of it
+        if start is not None or abs(step) < min_step:
+            break
+        xn = x0 + step
+        for structure, z in candidates:
+            if time.perf_counter() > t_cand:
+                break
+            mp, res, chk = solve(structure, np.asarray(z, dtype=float), xn)
+            if chk is not None and chk["ok"]:
+                start = (xn, mp, res.z, chk)
+                break
+        else:
+            step /= 4.0
+            continue
+        break
+    if start is None:
+        return StructureContinuation(False, "no candidate structure converged to a verified extremal", None,
+                                     None, None, r1_from, 0)
+    x, mp, z, chk = start
+    path = [(x, mp.structure, z)]
+    structures = [mp.structure]
+    step = sgn * min(abs(step) * 2.0, max_step)
+    n_steps, jumps = 1, 0
+    while abs(x_end - x) > 1e-12:
+        if time.perf_counter() > deadline or solves > max_solves:
+            return StructureContinuation(False, "time limit" if solves <= max_solves else "too many steps",
+                                         mp, z, chk, math.exp(x), n_steps, structures)
+        xn = x_end if abs(x_end - x) <= abs(step) * 1.0001 else x + step
+        if len(path) >= 2 and path[-2][1] == path[-1][1]:
+            (xa, _, za), (xb, _, zb) = path[-2], path[-1]
+            zg = zb + (zb - za) * (xn - xb) / (xb - xa)
+        else:
+            zg = z
+        mpn, res, chkn = solve(mp.structure, zg, xn)
+        if res is not None and res.success and (chkn is None or not chkn["ok"]) and chkn is not None:
+            for structure, zr in structure_repairs(mpn, res.z, chkn, off_mode):
+                zr = np.concatenate([res.z[:4], zr])
+                mpr, resr, chkr = solve(structure, zr, xn)
+                if chkr is not None and chkr["ok"]:
+                    mpn, res, chkn = mpr, resr, chkr
+                    break
+        if (chkn is None or not chkn["ok"]) and abs(step) < min_step:
+            # next to a structure change the new arc is short and its root lies next to a
+            # spurious zero-length one: the repairs are tried farther on, where it is longer
+            for k in (1, 2, 4):
+                if time.perf_counter() > deadline:
+                    break
+                xj = x + sgn * min(k * JUMP, abs(x_end - x))
+                mpj, resj, chkj = solve(mp.structure, z, xj)
+                if chkj is not None and not chkj["ok"]:
+                    for structure, zr in structure_repairs(mpj, resj.z, chkj, off_mode):
+                        mpr, resr, chkr = solve(structure, np.concatenate([resj.z[:4], zr]), xj)
+                        if chkr is not None and chkr["ok"]:
+                            mpj, resj, chkj = mpr, resr, chkr
+                            break
+                if chkj is not None and chkj["ok"]:
+                    mpn, res, chkn, xn = mpj, resj, chkj, xj
+                    path, step = [], sgn * first_step      # no secant across the jump
+                    jumps += 1
+                    break
+                if abs(xj - x_end) < 1e-12:
+                    break
+        if chkn is None or not chkn["ok"]:
+            if abs(step) < min_step:
+                note = chkn["note"] if chkn is not None else (res.message if res is not None else "not converged")
+                return StructureContinuation(False, f"lost at r1 = {math.exp(xn):.6g} ({note})", mp, z, chk,
+                                             math.exp(x), n_steps, structures)
+            step /= 2.0
+            continue
+        x, mp, z, chk = xn, mpn, res.z, chkn
+        if log is not None:
+            log(f"r1 = {math.exp(x):.6g}: {mp.structure}, t1 = {mp.t1(z):.6g}, junctions "
+                f"{np.round(z[4:], 4).tolist()}")
+        if mp.structure != structures[-1]:
+            structures.append(mp.structure)
+        path.append((x, mp.structure, z))
+        n_steps += 1
+        step = sgn * min(abs(step) * 1.5, max_step)
+    msg = "reached r1" + (f" ({jumps} jump(s) over a structure change)" if jumps else "")
+    return StructureContinuation(True, msg, mp, z, chk, math.exp(x), n_steps, structures)

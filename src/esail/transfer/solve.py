@@ -485,7 +485,7 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             return
     if p.chain:
         _chain_r1(p, deadline)
-    if p.found or time.perf_counter() > deadline - 1.0:
+    if p.found or p.found_multi or time.perf_counter() > deadline - 1.0:
         return
     _direct_seed(p, sp, deadline)
 
@@ -539,6 +539,9 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
     label = f"chain of final orbits from r1 = {p.r0 * math.exp(step) * sc.length / AU:.4g} au"
     n_ok = 0
     q = None
+    last = None                    # (r1, ShootingProblem, z, check) of the last solved orbit
+    tried_singular = False
+    step_at_loss = None
     while True:
         if time.perf_counter() > deadline:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
@@ -551,6 +554,25 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
             _from_seed(q, prev)
             if not q.found or x_new == ratio:          # competing extremals, as in the studies
                 _cold_start(q, "neighbour", deadline)
+        if not q.found and prev is not None and not tried_singular and _grazing(p, last) < NEAR_GRAZING:
+            # a switch of the followed family is nearly tangential, so a singular arc may be
+            # about to be born (refined, outward beyond 1.7 au at 1 mm/s^2): halve the step
+            # first; where the family still ends, the structure continuation from the last
+            # bang-off extremal, before the full cold starts of the steps as before
+            if step_at_loss is None:
+                step_at_loss = step
+            if abs(step) >= CHAIN_STEP / 16:
+                step /= 2.0
+                continue
+            tried_singular = True
+            if _grazing(p, last) > GRAZING_RATE or not _singular_branch(p, *last, deadline):
+                step = step_at_loss
+                continue
+            else:
+                p.attempts.insert(len(p.attempts) - 1, Attempt(
+                    label, False, False, math.nan, math.nan, n_ok,
+                    f"the bang-off family followed to r1 = {last[0] * sc.length / AU:.4g} au, where it ends"))
+                return
         if not q.found:      # next to r0, or the followed family ended: the full cold start
             _cold_start(q, "normal", deadline)
         if not q.found:
@@ -561,9 +583,11 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
             step /= 2.0
             continue
         n_ok += 1
+        step_at_loss = None
         t_min = min(f[0] for f in q.found)
         best = next(f for f in q.found if f[0] <= t_min * (1 + 1e-7))
         prev = Seed(tuple(float(v) for v in best[1]), p.r0 * sc.length, rk * sc.length, a_si, p.law.describe())
+        last = (rk, best[4], best[1], best[3])
         if x_new == ratio:
             break
         x = x_new
@@ -572,6 +596,66 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
     for tof, z, start, chk, sp in q.found:
         p.attempts.append(Attempt(f"{label}; last step: {start}", True, True, chk.residual, tof, 0, chk.note))
         p.found.append((tof, z, f"{label}; last step: {start}", chk, sp))
+
+
+GRAZING_RATE = 0.05    # largest |d phi/dt| t1 / |lam| at a switch where a singular arc is sought
+GRAZING_PHI = 1e-3     # largest |phi| / |lam| inside an arc where one is sought
+NEAR_GRAZING = 0.2     # the chain halves its step before any cold start below this rate
+
+
+def _grazing(p: _Problem, last: tuple) -> float:
+    from .singular import grazing_rate
+
+    _, sp, z, chk = last
+    return grazing_rate(p.law, p.a_c_nd, chk.extremal, sp.t1(z))
+
+
+def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndarray, chk: "_Check",
+                     deadline: float) -> bool:
+    """Where the chain of final orbits loses the bang-off family (its switching function grazes
+    zero, so a singular arc is born: outward beyond about 1.7 au at 1 mm/s^2), the structure
+    continuation of :mod:`esail.transfer.singular` goes on from the last bang-off extremal with a
+    singular arc inserted at each candidate place, and on to r1 with the structure changes it
+    meets (a coast arc shrinking to nothing, the singular throttle reaching 0 or 1)."""
+    from . import singular as sg
+
+    sc = p.scales
+    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    t1 = sp.t1(z)
+    modes = [int(m) for m in chk.extremal.modes]
+    # the thrust modes next to a coast arc (refined: "on"; classical: the clipped ones): the
+    # singular arc lies on the boundary between the coast and one of them
+    ons = [m for m in dict.fromkeys(modes) if p.law.modes[m].tau > 0.0
+           and any(p.law.modes[modes[k]].tau == 0.0 for k in (modes.index(m) - 1, modes.index(m) + 1)
+                   if 0 <= k < len(modes))] or [m for m in dict.fromkeys(modes) if p.law.modes[m].tau > 0.0]
+    label = (f"singular-arc continuation in r1 from the bang-off extremal at r1 = "
+             f"{r_last * sc.length / AU:.4g} au")
+    c = None
+    for on in ons:
+        # a grazing switch only (far outward, |d phi/dt| t1 ~ 1e-3; a fold of the family, as on
+        # the classical inward spirals, has 6 or more): else the search costs ~10 s for nothing
+        cands = [(s, np.concatenate([z[:3], [0.0], tj]))
+                 for s, tj in sg.singular_insertions(p.law, p.a_c_nd, chk.extremal, t1, on,
+                                                     max_rate=GRAZING_RATE, max_phi=GRAZING_PHI)]
+        if not cands:
+            continue
+        c = sg.continue_in_r1(p.law, p.a_c_nd, p.r0, r_last, p.r1, cands, on, off, p.rtol, tol=RESIDUAL_TOL,
+                              deadline=deadline)
+        if c.success:
+            break
+    if c is None or not c.success:
+        where = (f"; last verified at r1 = {c.r1_reached * sc.length / AU:.4g} au"
+                 if c is not None and c.problem is not None else "")
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0 if c is None else c.steps,
+                                  ("no grazing switch next to a coast arc" if c is None else c.message) + where))
+        return False
+    names = " -> ".join("(" + ", ".join("singular" if m == sg.SINGULAR else p.law.modes[m].name for m in s) + ")"
+                        for s in c.structures)
+    label += f" ({c.steps} steps; structures {names})"
+    tof = c.problem.t1(c.z) * sc.time
+    p.attempts.append(Attempt(label, True, True, c.check["residual"], tof, c.steps, c.check["note"]))
+    p.found_multi.append((tof, c.problem, c.z.copy(), c.check, label))
+    return True
 
 
 def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf) -> None:
@@ -988,6 +1072,11 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
     elif effort == "normal":   # competing extremals: two cheap cold starts beside the neighbour
         _cold_start(p, "neighbour", deadline)
     rate = 0.0
+    if theta1 is not None and not p.found and p.found_multi:
+        p.found_multi.clear()
+        p.attempts.append(Attempt("fixed final angle", False, False, math.nan, math.nan, 0,
+                                  "the free-angle optimum has singular arcs; a fixed final angle is "
+                                  "searched from bang-off free-angle extremals only"))
     if theta1 is not None and p.found:
         t_min = min(f[0] for f in p.found)
         z_free = next(f for f in p.found if f[0] <= t_min * (1 + 1e-7))[1]
@@ -1022,7 +1111,9 @@ def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None,
                     + "; ".join(f"{a.start}: {a.note}" for a in fixed[-3:]))
         kinds = [k for k, key in (("starts", "start "), ("time reversal", "time-reversed"),
                                   ("continuation in a_c", "continuation in a_c"),
-                                  ("continuation in r1", "continuation in r1"),
+                                  ("continuation in r1", "continuation in r1 from r1"),
+                                  ("chain of final orbits", "chain of"),
+                                  ("singular-arc continuation", "singular-arc continuation"),
                                   ("direct collocation", "direct collocation"), ("fixed final angle", "final angle"))
                  if any(key in a.start for a in attempts)]
         msg = (f"{what}; tried {len(attempts)} attempt(s) ({', '.join(kinds) or 'none'}); best residual "

@@ -1,0 +1,105 @@
+"""Outward transfers beyond the bang-off family (Earth to 2 au at 1 mm/s^2): the free-angle
+optimum has a singular arc, found by the structure continuation of esail.transfer.singular."""
+
+import math
+
+import numpy as np
+import pytest
+
+from esail.constants import AU, GM_SUN, MM_S2
+from esail.transfer import min_time_transfer
+from esail.transfer.singular import SINGULAR, insert_arc
+
+R1 = 2.0 * AU
+
+
+@pytest.fixture(scope="module")
+def far():
+    return min_time_transfer(AU, R1, 1.0 * MM_S2, "refined")
+
+
+def test_far_outward_cold_start_has_a_singular_arc(far):
+    res = far
+    assert res.success and res.status == 0 and res.solver == "indirect", res.message
+    assert "singular-arc continuation" in res.method
+    assert res.arc_modes == ("on", "off", "singular", "on")
+    assert len(res.singular_arcs) == 1
+    h = res.history
+    a, b = res.singular_arcs[0]
+    inner = (h.t > a) & (h.t < b)
+    assert np.all((h.tau[inner] > 0.0) & (h.tau[inner] < 1.0))
+    assert np.max(np.abs(h.switching[inner])) < 1e-6
+    assert np.max(np.abs(h.hamiltonian - 1.0)) < 1e-8 and res.residual < 1e-8 and res.structure_ok
+    # slower than the farthest bang-off transfer (1.69 au, 627.6 days) and than Eq. (49)'s
+    # spiral would suggest for a lower orbit; the apoapsis overshoots r1 (the E-sail cannot
+    # thrust sunward, so it falls back to r1 from outside)
+    assert res.tof_days > 627.6
+    assert np.max(h.r) > 1.05 * R1
+
+
+def test_far_outward_trajectory_replays_to_the_circular_orbit(far):
+    from scipy.integrate import solve_ivp
+
+    res = far
+    h = res.history
+    a_c = res.a_c * AU
+
+    def rhs(t, y):
+        r, _th, u, v = y
+        tau, alpha, gamma = (np.interp(t, h.t, c) for c in (h.tau, h.alpha, h.gamma))
+        acc = a_c / r * tau * gamma
+        return [u, v / r, v * v / r - GM_SUN / r ** 2 + acc * math.cos(alpha), -u * v / r + acc * math.sin(alpha)]
+
+    y1 = solve_ivp(rhs, (0.0, res.tof), [AU, 0.0, 0.0, math.sqrt(GM_SUN / AU)], rtol=1e-10, atol=1e-12,
+                   max_step=res.tof / 600).y[:, -1]
+    v1 = math.sqrt(GM_SUN / R1)
+    # linear interpolation of the controls between 1001 samples: O(1e-3)
+    assert y1[0] == pytest.approx(R1, rel=2e-3)
+    assert abs(y1[2]) < 3e-3 * v1 and y1[3] == pytest.approx(v1, rel=3e-3)
+
+
+def test_far_outward_agrees_with_direct_collocation(far):
+    # free midpoint controls resolve the switches; from the extremal the NLP ends at its own
+    # optimum (the spiral guess ends at a slower local optimum: 842.2 days on 120 segments)
+    from esail.transfer import direct
+
+    d = direct.direct_transfer(AU, R1, 1.0 * MM_S2, "refined", segments=160, initial=far)
+    assert d.success
+    assert d.tof == pytest.approx(far.tof, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_fixed_angle_from_a_singular_free_optimum_is_refused_clearly():
+    # the fixed-angle search starts from bang-off free-angle extremals only
+    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", theta1=1.0, time_limit=60)
+    assert not res.success and math.isnan(res.tof)
+    assert any("singular arcs" in a.note for a in res.attempts)
+
+
+def test_insert_arc():
+    S = SINGULAR
+    assert insert_arc([1, 0, 1], [2, 5], 10, 1, S, 3, 4) == ([1, 0, S, 0, 1], [2, 3, 4, 5])
+    assert insert_arc([1, 0, 1], [2, 5], 10, 1, S, 2, 3) == ([1, S, 0, 1], [2, 3, 5])
+    assert insert_arc([1, 0, 1], [2, 5], 10, 1, S, 4, 5) == ([1, 0, S, 1], [2, 4, 5])
+    # next to a neighbour of the same mode: their junction moves
+    assert insert_arc([1, 0, S, 1], [2, 3, 5], 10, 2, 0, 2.5, 3.5) == ([1, 0, S, 1], [2, 3.5, 5])
+    assert insert_arc([1, S, 1], [2, 5], 10, 1, 0, 4, 5.5) == ([1, S, 0, 1], [2, 4, 5])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model,r1_au,structure", [
+    # Jupiter's orbit: past two structure changes (the coast shrinks to nothing at ~2.6 au, and
+    # a coast is born at the end of the singular arc at 2.713 au)
+    ("refined", 5.2, ("on", "singular", "off", "on")),
+    # the classical law: the singular arc lies on the boundary of the clipped mode
+    ("classical", 2.5, ("clipped+", "off", "singular", "clipped+")),
+])
+def test_far_outward_singular_structures(model, r1_au, structure):
+    res = min_time_transfer(AU, r1_au * AU, 1.0 * MM_S2, model)
+    assert res.success and res.status == 0, res.message
+    assert res.arc_modes == structure
+    assert res.residual < 1e-8 and res.h_drift < 1e-8 and res.structure_ok
+    from esail.transfer import direct
+
+    d = direct.direct_transfer(AU, r1_au * AU, 1.0 * MM_S2, model, segments=160, initial=res)
+    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
