@@ -542,6 +542,8 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
     last = None                    # (r1, ShootingProblem, z, check) of the last solved orbit
     tried_singular = False
     step_at_loss = None
+    from . import direct
+    direct_ok = direct.available()
     while True:
         if time.perf_counter() > deadline:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
@@ -573,6 +575,15 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
                     label, False, False, math.nan, math.nan, n_ok,
                     f"the bang-off family followed to r1 = {last[0] * sc.length / AU:.4g} au, where it ends"))
                 return
+        if not q.found and prev is not None and direct_ok:
+            # the collocation started from the last extremal does not care about the switching
+            # structure, so it crosses the changes (revolutions, coast arcs) where the followed
+            # family ends; its multipliers seed the shooting (2-5 s against ~30 s of a failing
+            # full cold start on the classical inward spirals)
+            rl, spl, zl, chkl = last
+            hist = _history(spl, zl, chkl.extremal, 1.0 / chkl.scale, 401, sc)
+            _direct_seed(q, q.shooting(), deadline, initial=hist, max_wall=10.0,
+                         label=f", from the extremal at r1 = {rl * sc.length / AU:.4g} au")
         if not q.found:      # next to r0, or the followed family ended: the full cold start
             _cold_start(q, "normal", deadline)
         if not q.found:
@@ -658,9 +669,11 @@ def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndar
     return True
 
 
-def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf) -> None:
-    """Last resort: a coarse direct collocation from the tangential spiral; its multipliers
-    give the initial costates (direction) and its flight time t1."""
+def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf, initial: Any = None,
+                 label: str = "", max_wall: float = 30.0) -> None:
+    """Last resort: a coarse direct collocation from the tangential spiral (or from ``initial``,
+    a neighbouring extremal's TransferHistory); its multipliers give the initial costates
+    (direction) and its flight time t1."""
     from . import direct
 
     if not direct.available():
@@ -670,17 +683,17 @@ def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf) -
     sc = p.scales
     d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc),
                                p.law,
-                               segments=80, tol=1e-7, max_iter=1500, scales=sc,
-                               max_wall_time=max(1.0, min(30.0, deadline - time.perf_counter())))
+                               segments=80, tol=1e-7, max_iter=1500, scales=sc, initial=initial,
+                               max_wall_time=max(1.0, min(max_wall, deadline - time.perf_counter())))
+    name = "direct collocation seed" + label
     if not d.success or d.lam0_nd is None or not np.all(np.isfinite(d.lam0_nd)):
-        p.attempts.append(Attempt("direct collocation seed", False, False, math.nan, math.nan,
-                                  d.iterations, d.message))
+        p.attempts.append(Attempt(name, False, False, math.nan, math.nan, d.iterations, d.message))
         return
     lam = d.lam0_nd
     norm = math.hypot(lam[2], lam[3])
     z0 = np.array([math.atan2(lam[3], lam[2]), lam[0] / norm, math.log(d.tof / sc.time)])
     res = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=60)
-    _consider(p, sp, res, f"seeded by direct collocation (80 segments, {d.tof_days:.1f} days)")
+    _consider(p, sp, res, f"seeded by direct collocation (80 segments{label}, {d.tof_days:.1f} days)")
 
 
 def _from_seed(p: _Problem, seed: Seed) -> None:
