@@ -30,9 +30,8 @@ def test_far_outward_cold_start_has_a_singular_arc(far):
     assert np.all((h.tau[inner] > 0.0) & (h.tau[inner] < 1.0))
     assert np.max(np.abs(h.switching[inner])) < 1e-6
     assert np.max(np.abs(h.hamiltonian - 1.0)) < 1e-8 and res.residual < 1e-8 and res.structure_ok
-    # slower than the farthest bang-off transfer (1.69 au, 627.6 days) and than Eq. (49)'s
-    # spiral would suggest for a lower orbit; the apoapsis overshoots r1 (the E-sail cannot
-    # thrust sunward, so it falls back to r1 from outside)
+    # slower than the farthest bang-off transfer (1.69 au, 627.6 days); the trajectory
+    # overshoots r1 (to 2.37 au) and falls back to it on the final thrust arc
     assert res.tof_days > 627.6
     assert np.max(h.r) > 1.05 * R1
 
@@ -102,4 +101,39 @@ def test_far_outward_singular_structures(model, r1_au, structure):
     from esail.transfer import direct
 
     d = direct.direct_transfer(AU, r1_au * AU, 1.0 * MM_S2, model, segments=160, initial=res)
+    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+
+
+def test_grazing_rate_flags_the_end_of_the_bang_off_family():
+    # the switch back to thrust becomes tangential (d phi/dt -> 0) as r1 -> 1.6955 au, where
+    # the family ends and a singular arc is born; at Earth-Mars it is an ordinary switch
+    from esail.transfer.singular import grazing_rate
+    from esail.transfer.solve import _check
+    from esail.transfer.shooting import ShootingProblem
+    from esail.transfer.hamiltonian import law_for, thrust_scale_nd
+    from esail.scales import HELIO
+
+    law, _ = law_for("refined")
+    a = thrust_scale_nd(1.0 * MM_S2, law.exponent, HELIO)
+    rates = []
+    for r1_au in (1.524, 1.69):
+        res = min_time_transfer(AU, r1_au * AU, 1.0 * MM_S2, "refined")
+        assert res.success and res.arc_modes == ("on", "off", "on")
+        sp = ShootingProblem(law, a, 1.0, r1_au * AU / HELIO.length, None, 0.0, 1e-12)
+        z = np.array(res.seed.z[:3])
+        rates.append(grazing_rate(law, a, _check(sp, z).extremal, sp.t1(z)))
+    assert rates[0] > 0.05 > 0.01 > rates[1]
+
+
+@pytest.mark.slow
+def test_long_classical_inward_spiral_by_the_chain_and_collocation_steps():
+    # Earth to 0.3 au at 0.2 mm/s^2 (classical): the chain loses the followed family near
+    # 0.39 au, where the extremals change structure; the collocation started from the last
+    # extremal crosses the change (before: no cold start within 60 s, 300 s without a limit)
+    res = min_time_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical")
+    assert res.success and res.status == 0, res.message
+    assert "chain of" in res.method
+    from esail.transfer import direct
+
+    d = direct.direct_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical", segments=240, initial=res)
     assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)

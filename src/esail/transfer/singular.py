@@ -589,9 +589,6 @@ def structure_repairs(mp: MultiArcProblem, z: np.ndarray, chk: dict[str, Any], o
     return out
 
 
-JUMP = 0.02        # ln r1 step of a jump over a structure change (:func:`continue_in_r1`)
-
-
 @dataclass
 class StructureContinuation:
     """Outcome of :func:`continue_in_r1`: the last verified solution (problem, z, check) and
@@ -664,7 +661,7 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
     path = [(x, mp.structure, z)]
     structures = [mp.structure]
     step = sgn * min(abs(step) * 2.0, max_step)
-    n_steps, jumps = 1, 0
+    n_steps = 1
     while abs(x_end - x) > 1e-12:
         if time.perf_counter() > deadline or solves > max_solves:
             return StructureContinuation(False, "time limit" if solves <= max_solves else "too many steps",
@@ -676,33 +673,12 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
         else:
             zg = z
         mpn, res, chkn = solve(mp.structure, zg, xn)
-        if res is not None and res.success and (chkn is None or not chkn["ok"]) and chkn is not None:
+        if chkn is not None and not chkn["ok"]:          # converged, but the structure changed
             for structure, zr in structure_repairs(mpn, res.z, chkn, off_mode):
                 zr = np.concatenate([res.z[:4], zr])
                 mpr, resr, chkr = solve(structure, zr, xn)
                 if chkr is not None and chkr["ok"]:
                     mpn, res, chkn = mpr, resr, chkr
-                    break
-        if (chkn is None or not chkn["ok"]) and abs(step) < min_step:
-            # next to a structure change the new arc is short and its root lies next to a
-            # spurious zero-length one: the repairs are tried farther on, where it is longer
-            for k in (1, 2, 4):
-                if time.perf_counter() > deadline:
-                    break
-                xj = x + sgn * min(k * JUMP, abs(x_end - x))
-                mpj, resj, chkj = solve(mp.structure, z, xj)
-                if chkj is not None and not chkj["ok"]:
-                    for structure, zr in structure_repairs(mpj, resj.z, chkj, off_mode):
-                        mpr, resr, chkr = solve(structure, np.concatenate([resj.z[:4], zr]), xj)
-                        if chkr is not None and chkr["ok"]:
-                            mpj, resj, chkj = mpr, resr, chkr
-                            break
-                if chkj is not None and chkj["ok"]:
-                    mpn, res, chkn, xn = mpj, resj, chkj, xj
-                    path, step = [], sgn * first_step      # no secant across the jump
-                    jumps += 1
-                    break
-                if abs(xj - x_end) < 1e-12:
                     break
         if chkn is None or not chkn["ok"]:
             if abs(step) < min_step:
@@ -720,5 +696,4 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
         path.append((x, mp.structure, z))
         n_steps += 1
         step = sgn * min(abs(step) * 1.5, max_step)
-    msg = "reached r1" + (f" ({jumps} jump(s) over a structure change)" if jumps else "")
-    return StructureContinuation(True, msg, mp, z, chk, math.exp(x), n_steps, structures)
+    return StructureContinuation(True, "reached r1", mp, z, chk, math.exp(x), n_steps, structures)

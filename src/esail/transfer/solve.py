@@ -433,19 +433,24 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             return
     if (p.found and effort != "thorough") or effort in ("neighbour", "starts"):
         return
+    # the continuations below get shares of the time left, so that the chain of final orbits
+    # (the stage that reaches the long spirals) keeps one (Earth to 5.2 au at 0.2 mm/s^2, refined:
+    # the continuations took 40 s of the 60 without converging, the chain alone 24 s)
+    d_ac = _share(deadline, STAGE_SHARES[0]) if p.chain else deadline
     # continuation in a_c: seeds at a_c x 2^-k and 2^k (the spiral start is best at small a_c
     # for outward transfers, other starts at larger a_c), followed back to a_c
     for k in (-1, 1, -2, 2, -3, 3):
-        if time.perf_counter() > deadline:
-            return
+        if time.perf_counter() > d_ac:
+            break
         a_seed = p.a_c_nd * 2.0 ** k
         sps = p.shooting(a_seed)
         f = f"x {2 ** k}" if k > 0 else f"/ {2 ** -k}"
         label = f"continuation in a_c from a_c {f}"
         for i, (dd, rate, tf) in enumerate(starts[:4]):
-            res = lm_solve(sps, _spiral_start(p, a_seed, dd, rate, tf), tol=RESIDUAL_TOL, max_iter=40)
+            res = lm_solve(sps, _spiral_start(p, a_seed, dd, rate, tf), tol=RESIDUAL_TOL, max_iter=40,
+                           deadline=d_ac)
             if res.success:
-                z = _continue_ac(p, res.z, a_seed, p.a_c_nd, deadline=deadline)
+                z = _continue_ac(p, res.z, a_seed, p.a_c_nd, deadline=d_ac)
                 if z is None:
                     p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
                                               "the continuation stalled"))
@@ -458,8 +463,9 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
         else:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
     # continuation in r1 from a closer final orbit, r0 (r1/r0)^(1/2^k)
+    d_r1 = _share(deadline, STAGE_SHARES[1]) if p.chain else deadline
     for k in (1, 2, 3):
-        if p.found or time.perf_counter() > deadline:
+        if p.found or time.perf_counter() > d_r1:
             break
         r1_s = p.r0 * (p.r1 / p.r0) ** (0.5 ** k)
         sps = p.shooting(r1=r1_s)
@@ -468,7 +474,7 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             q = _Problem(p.law, p.model, p.r0, r1_s, p.a_c_nd, p.scales, p.rtol)
             res = _lm_both(sps, _spiral_start(q, p.a_c_nd, dd, rate, tf), 40)
             if res.success:
-                z = _continue_ac(p, res.z, p.a_c_nd, p.a_c_nd, r1_from=r1_s, deadline=deadline)
+                z = _continue_ac(p, res.z, p.a_c_nd, p.a_c_nd, r1_from=r1_s, deadline=d_r1)
                 if z is None:
                     p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
                                               "the continuation stalled"))
@@ -488,6 +494,14 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
     if p.found or p.found_multi or time.perf_counter() > deadline - 1.0:
         return
     _direct_seed(p, sp, deadline)
+
+
+STAGE_SHARES = (0.35, 0.3)    # of the time left: the continuation in a_c, then in r1
+
+
+def _share(deadline: float, frac: float) -> float:
+    now = time.perf_counter()
+    return deadline if not math.isfinite(deadline) else now + frac * max(deadline - now, 0.0)
 
 
 def _time_reversed(p: _Problem, deadline: float) -> bool:
