@@ -68,11 +68,23 @@ def test_far_outward_agrees_with_direct_collocation(far):
 
 
 @pytest.mark.slow
-def test_fixed_angle_from_a_singular_free_optimum_is_refused_clearly():
-    # the fixed-angle search starts from bang-off free-angle extremals only
-    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", theta1=1.0, time_limit=60)
-    assert not res.success and math.isnan(res.tof)
-    assert any("singular arcs" in a.note for a in res.attempts)
+def test_fixed_angle_from_a_free_optimum_with_a_singular_arc(far):
+    # +0.5 rad: the direct search continued in the goal from the free multi-arc extremal, then
+    # the multi-arc shooting on its structure (861.75 days here, an initial coast added)
+    from esail.transfer import direct
+
+    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", theta1=(far.theta_final + 0.5) % (2 * math.pi))
+    assert res.success and res.status == 0 and res.solver == "indirect", res.message
+    assert res.theta_final == pytest.approx(far.theta_final + 0.5, abs=1e-7)
+    assert res.tof > far.tof and "singular" in res.arc_modes
+    assert res.residual < 1e-8 and res.h_drift < 1e-8 and res.structure_ok
+    # the fixed-angle NLP has slower local optima (120 and 160 segments end 1.6-2.3% slower
+    # from the extremal): none is faster, and the best matches it
+    ds = [direct.direct_transfer(AU, R1, 1.0 * MM_S2, "refined", segments=n, initial=res,
+                                 theta1=res.theta_final, interpolate_controls=True) for n in (80, 120)]
+    assert all(d.success for d in ds)
+    assert min(d.tof for d in ds) >= res.tof * (1 - 1e-4)
+    assert min(d.tof for d in ds) == pytest.approx(res.tof, rel=1e-4)
 
 
 def test_insert_arc():

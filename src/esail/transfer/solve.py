@@ -735,15 +735,19 @@ def _from_seed(p: _Problem, seed: Seed) -> None:
     _consider(p, sp, res, label + " in small steps")
 
 
-def _fixed_angle(p: _Problem, z_free: np.ndarray, theta1: float, moving: bool, deadline: float) -> None:
+def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: bool, deadline: float,
+                 free_history: Any = None) -> None:
     """Fixed final angle: two revolution counts are tried, theta1 + 2 pi m just below and just
     above the free solution's final angle. For each, the bang-off extremals are followed in
     lam_theta from the free solution (:func:`_fixed_goal_indirect`); where that family ends
     (the optimum grows a singular arc, or the goal is out of its reach), direct collocation
     continued in the goal takes over (:func:`_fixed_goal_direct`)."""
     rate = p.r1 ** -1.5 if moving else 0.0
-    ex = p.shooting().evaluate(z_free, jacobian=False)[2]
-    base = float(ex.y1[1]) - rate * math.exp(z_free[2])
+    if free_history is not None:          # (with singular arcs: the direct search only)
+        base = float(free_history.theta[-1]) - rate * float(free_history.t[-1]) / p.scales.time
+    else:
+        ex = p.shooting().evaluate(z_free, jacobian=False)[2]
+        base = float(ex.y1[1]) - rate * math.exp(z_free[2])
     m_lo = math.floor((base - theta1) / (2 * math.pi))
     for m in (m_lo, m_lo + 1):
         goal = theta1 + 2 * math.pi * m
@@ -751,7 +755,9 @@ def _fixed_angle(p: _Problem, z_free: np.ndarray, theta1: float, moving: bool, d
         if time.perf_counter() > deadline:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "time limit reached"))
             continue
-        if not _fixed_goal_indirect(p, z_free, base, goal, rate, deadline, label):
+        if free_history is not None:
+            _fixed_goal_direct(p, None, base, goal, rate, deadline, label, free_history=free_history)
+        elif not _fixed_goal_indirect(p, z_free, base, goal, rate, deadline, label):
             _fixed_goal_direct(p, z_free, base, goal, rate, deadline, label)
 
 
@@ -830,8 +836,8 @@ DIRECT_H_ACCEPT = 0.05       # |H/H(t0) - 1| from the multipliers at most (their
 SINGULAR_TAU = 0.01          # a node with tau in (this, 1 - this) lies on a singular arc
 
 
-def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float, rate: float,
-                       deadline: float, label: str) -> None:
+def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal: float, rate: float,
+                       deadline: float, label: str, free_history: Any = None) -> None:
     """Direct collocation continued in the goal angle from the free solution (warm starts, steps
     of at most DIRECT_STEP), then solved again on a finer mesh. The fine mesh's multipliers seed
     the four-unknown shooting; if that gives a verified extremal it is kept, else the direct
@@ -845,9 +851,12 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray, base: float, goal: float
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "skipped: CasADi is not installed"))
         return
     sc = p.scales
-    sp_free = p.shooting()
-    chk = _check(sp_free, z_free)
-    prev: Any = _history(sp_free, z_free, chk.extremal, 1.0 / chk.scale, 401, sc)
+    if free_history is not None:        # a free-angle extremal with singular arcs
+        prev: Any = free_history
+    else:
+        sp_free = p.shooting()
+        chk = _check(sp_free, z_free)
+        prev = _history(sp_free, z_free, chk.extremal, 1.0 / chk.scale, 401, sc)
     a_c = p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc)
     kw = dict(scales=sc, target_rate=rate / sc.time, interpolate_controls=True)
     n_steps = max(1, math.ceil(abs(goal - base) / DIRECT_STEP))
@@ -1100,10 +1109,16 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
         _cold_start(p, "neighbour", deadline)
     rate = 0.0
     if theta1 is not None and not p.found and p.found_multi:
+        # the free-angle optimum has singular arcs: direct collocation continued in the goal
+        # from it, then the multi-arc shooting on the structure it shows
+        t_min = min(f[0] for f in p.found_multi)
+        free = next(f for f in p.found_multi if f[0] == t_min)
         p.found_multi.clear()
-        p.attempts.append(Attempt("fixed final angle", False, False, math.nan, math.nan, 0,
-                                  "the free-angle optimum has singular arcs; a fixed final angle is "
-                                  "searched from bang-off free-angle extremals only"))
+        common = dict(r0=r0, r1=r1, a_c=a_c, law=p.law.describe(), model=p.model, theta1=None,
+                      moving_target=False, attempts=())
+        hist = _multiarc_result(p, *free[1:], common, t_start).history
+        _fixed_angle(p, None, theta1, moving_target, deadline, free_history=hist)
+        rate = p.r1 ** -1.5 if moving_target else 0.0
     if theta1 is not None and p.found:
         t_min = min(f[0] for f in p.found)
         z_free = next(f for f in p.found if f[0] <= t_min * (1 + 1e-7))[1]
