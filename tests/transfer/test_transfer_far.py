@@ -149,3 +149,17 @@ def test_long_classical_inward_spiral_by_the_chain_and_collocation_steps():
 
     d = direct.direct_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical", segments=240, initial=res)
     assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_ten_au_cold_start():
+    # a 26-year transfer: the starts get a share of the budget, so the chain and the structure
+    # continuation run (before, three starts used the whole 60 s)
+    from esail.transfer import direct
+
+    res = min_time_transfer(AU, 10.0 * AU, 1.0 * MM_S2, "refined")
+    assert res.success and res.status == 0, res.message
+    assert res.arc_modes == ("on", "singular", "off", "on")
+    # 160 segments (60 days each) end 0.6% slower; 240 agree to 1e-6
+    d = direct.direct_transfer(AU, 10.0 * AU, 1.0 * MM_S2, "refined", segments=240, initial=res)
+    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)

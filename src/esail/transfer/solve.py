@@ -410,23 +410,27 @@ def _deadline() -> float:
     return getattr(_SEARCH, "deadline", math.inf)
 
 
-def _lm_both(sp: ShootingProblem, z0: np.ndarray, max_iter: int) -> ShootResult:
+def _lm_both(sp: ShootingProblem, z0: np.ndarray, max_iter: int, deadline: float | None = None) -> ShootResult:
     """Levenberg-Marquardt with relative damping, then with strong damping if that fails."""
-    res = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, deadline=_deadline())
+    deadline = _deadline() if deadline is None else min(deadline, _deadline())
+    res = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, deadline=deadline)
     if res.success:
         return res
-    res2 = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, damping="strong", deadline=_deadline())
+    res2 = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, damping="strong", deadline=deadline)
     return res2 if res2.success or res2.residual < res.residual else res
 
 
 def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
     sp = p.shooting()
     starts = _STARTS[p.law.name]
+    # the starts get a share of the time too: on a decade-long transfer (Earth to 10 au at
+    # 1 mm/s^2) one iteration takes seconds and three starts used the whole budget
+    d_st = _share(deadline, STAGE_SHARES[0]) if p.chain else deadline
     for i, (dd, rate, tf) in enumerate(starts[:_N_STARTS[effort]]):
-        if time.perf_counter() > deadline:
-            return
+        if time.perf_counter() > d_st:
+            break
         z0 = _spiral_start(p, p.a_c_nd, dd, rate, tf)
-        res = _lm_both(sp, z0, 50)
+        res = _lm_both(sp, z0, 50, d_st)
         ok = _consider(p, sp, res, f"start {i + 1}: delta0 = {math.degrees(z0[0]):.0f} deg, "
                                    f"primer rate {rate:+.1f} n0, t1 = {tf:.2f} x Eq. (49)")
         if ok and effort == "quick":
@@ -496,7 +500,7 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
     _direct_seed(p, sp, deadline)
 
 
-STAGE_SHARES = (0.35, 0.3)    # of the time left: the continuation in a_c, then in r1
+STAGE_SHARES = (0.35, 0.3)    # of the time left: the starts and the continuation in a_c each, then in r1
 
 
 def _share(deadline: float, frac: float) -> float:
