@@ -470,15 +470,13 @@ def insert_arc(structure: Sequence[int], times: Sequence[float], t1: float, i: i
     return s, sorted(t + new)
 
 
-def grazing_rate(law: Any, a_c_nd: float, extremal: Any, t1: float) -> float:
-    """min over the switches between a coast and a thrust mode of |d phi/dt| t1 / |lam| (phi
-    that thrust mode's switching function): near 0 where the bang-off family is about to end
-    because a singular arc is born there (refined, Earth to 1.69 au at 1 mm/s^2: 1e-3; 1.5 au:
-    0.12), O(1) or more at an ordinary switch."""
+def coast_switch_rates(law: Any, a_c_nd: float, extremal: Any, t1: float) -> list[tuple[int, int, float]]:
+    """(j, thrust mode, |d phi/dt| t1 / |lam|) at each switch j (index into ``switch_t``) between
+    a coast and a thrust mode, phi that thrust mode's switching function."""
     from ..core.propagate import NUMPY_OPS
 
     modes = [int(m) for m in extremal.modes]
-    best = math.inf
+    out = []
     for j, t in enumerate(extremal.switch_t):
         a, b = modes[j], modes[j + 1]
         taus = (law.modes[a].tau, law.modes[b].tau)
@@ -488,8 +486,16 @@ def grazing_rate(law: Any, a_c_nd: float, extremal: Any, t1: float) -> float:
         yj, _ = extremal.sample(np.array([float(t)]))
         y = list(yj[0])
         rate = float(switching_rate(y, list(law.modes[on].pars(a_c_nd)), NUMPY_OPS, law.exponent))
-        best = min(best, abs(rate) * t1 / math.hypot(y[6], y[7]))
-    return best
+        out.append((j, on, abs(rate) * t1 / math.hypot(y[6], y[7])))
+    return out
+
+
+def grazing_rate(law: Any, a_c_nd: float, extremal: Any, t1: float) -> float:
+    """min over the switches between a coast and a thrust mode of |d phi/dt| t1 / |lam|
+    (:func:`coast_switch_rates`): near 0 where the bang-off family is about to end because a
+    singular arc is born there (refined, Earth to 1.69 au at 1 mm/s^2: 1e-3; 1.5 au: 0.12), O(1)
+    or more at an ordinary switch."""
+    return min((r for _, _, r in coast_switch_rates(law, a_c_nd, extremal, t1)), default=math.inf)
 
 
 def singular_insertions(law: Any, a_c_nd: float, extremal: Any, t1: float, on_mode: int,
@@ -515,16 +521,14 @@ def singular_insertions(law: Any, a_c_nd: float, extremal: Any, t1: float, on_mo
     w = width * t1
     off = {i for i, mo in enumerate(law.modes) if mo.tau == 0.0}
     cands: list[tuple[float, list[int], list[float]]] = []
-    for j in range(1, len(edges) - 1):
-        if {modes[j - 1], modes[j]} - off != {on_mode} or not {modes[j - 1], modes[j]} & off:
+    for js, on, rate in coast_switch_rates(law, a_c_nd, extremal, t1):
+        j = js + 1                       # the switch is edges[j]
+        if on != on_mode or rate > max_rate:
             continue                     # a singular arc lies between a coast and ``on_mode``
-        yj, _ = extremal.sample(np.array([edges[j]]))
-        rate = abs(float(switching_rate(list(yj[0]), p, NUMPY_OPS, law.exponent))) / math.hypot(yj[0, 6], yj[0, 7])
         half = min(0.5 * w, 0.45 * (edges[j] - edges[j - 1]), 0.45 * (edges[j + 1] - edges[j]))
         s = modes[:j] + [SINGULAR] + modes[j:]
         tj = edges[1:j] + [edges[j] - half, edges[j] + half] + edges[j + 1:-1]
-        if rate * t1 <= max_rate:
-            cands.append((rate * t1, s, tj))
+        cands.append((rate, s, tj))
     inner: list[tuple[float, list[int], list[float]]] = []
     for i in range(len(modes)):
         if modes[i] != on_mode and modes[i] not in off:

@@ -574,7 +574,8 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
             _from_seed(q, prev)
             if not q.found or x_new == ratio:          # competing extremals, as in the studies
                 _cold_start(q, "neighbour", deadline)
-        if not q.found and prev is not None and not tried_singular and _grazing(p, last) < NEAR_GRAZING:
+        grazing = _grazing(p, last) if not q.found and prev is not None and not tried_singular else math.inf
+        if grazing < NEAR_GRAZING:
             # a switch of the followed family is nearly tangential, so a singular arc may be
             # about to be born (refined, outward beyond 1.7 au at 1 mm/s^2): halve the step
             # first; where the family still ends, the structure continuation from the last
@@ -585,7 +586,7 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
                 step /= 2.0
                 continue
             tried_singular = True
-            if _grazing(p, last) > GRAZING_RATE or not _singular_branch(p, *last, deadline):
+            if grazing > GRAZING_RATE or not _singular_branch(p, *last, deadline):
                 step = step_at_loss
                 continue
             else:
@@ -651,12 +652,10 @@ def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndar
     sc = p.scales
     off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
     t1 = sp.t1(z)
-    modes = [int(m) for m in chk.extremal.modes]
     # the thrust modes next to a coast arc (refined: "on"; classical: the clipped ones): the
     # singular arc lies on the boundary between the coast and one of them
-    ons = [m for m in dict.fromkeys(modes) if p.law.modes[m].tau > 0.0
-           and any(p.law.modes[modes[k]].tau == 0.0 for k in (modes.index(m) - 1, modes.index(m) + 1)
-                   if 0 <= k < len(modes))] or [m for m in dict.fromkeys(modes) if p.law.modes[m].tau > 0.0]
+    ons = list(dict.fromkeys(on for _, on, _ in sg.coast_switch_rates(p.law, p.a_c_nd, chk.extremal, t1))) or \
+        [m for m in dict.fromkeys(int(m) for m in chk.extremal.modes) if p.law.modes[m].tau > 0.0]
     label = (f"singular-arc continuation in r1 from the bang-off extremal at r1 = "
              f"{r_last * sc.length / AU:.4g} au")
     c = None
@@ -959,6 +958,23 @@ def _singular_extremal(p: _Problem, df: Any, dc: dict[str, Any], goal: float, ra
     return chk["ok"]
 
 
+def _multiarc_history(p: _Problem, chk: dict[str, Any]) -> TransferHistory:
+    """The SI history of a verified multi-arc extremal from its check's samples."""
+    sc = p.scales
+    L, T = sc.length, sc.time
+    V = L / T
+    c = 1.0 / chk["scale"]
+    Y = chk["Y"]
+    delta = np.arctan2(Y[:, 7], Y[:, 6])
+    ctl = p.law.controls(delta)
+    return TransferHistory(
+        t=chk["t"] * T, r=Y[:, 0] * L, theta=Y[:, 1], u=Y[:, 2] * V, v=Y[:, 3] * V,
+        lam_r=Y[:, 4] * c * T / L, lam_theta=Y[:, 5] * c * T, lam_u=Y[:, 6] * c * T * T / L,
+        lam_v=Y[:, 7] * c * T * T / L, delta=delta, alpha=ctl["alpha"], alpha_n=ctl["alpha_n"],
+        gamma=ctl["gamma"], tau=chk["tau"], switching=ctl["switching"], h=Y[:, 0] * Y[:, 3] * L * V,
+        hamiltonian=chk["H"] * c, arc=chk["arc"])
+
+
 def _multiarc_result(p: _Problem, mp: Any, z: np.ndarray, chk: dict[str, Any], label: str,
                      common: dict[str, Any], t_start: float) -> TransferResult:
     """A TransferResult from a verified multi-arc extremal (bang and singular arcs)."""
@@ -966,17 +982,9 @@ def _multiarc_result(p: _Problem, mp: Any, z: np.ndarray, chk: dict[str, Any], l
 
     sc = p.scales
     L, T = sc.length, sc.time
-    V = L / T
     c = 1.0 / chk["scale"]
-    Y, tau, arc = chk["Y"], chk["tau"], chk["arc"]
-    delta = np.arctan2(Y[:, 7], Y[:, 6])
-    ctl = p.law.controls(delta)
-    hist = TransferHistory(
-        t=chk["t"] * T, r=Y[:, 0] * L, theta=Y[:, 1], u=Y[:, 2] * V, v=Y[:, 3] * V,
-        lam_r=Y[:, 4] * c * T / L, lam_theta=Y[:, 5] * c * T, lam_u=Y[:, 6] * c * T * T / L,
-        lam_v=Y[:, 7] * c * T * T / L, delta=delta, alpha=ctl["alpha"], alpha_n=ctl["alpha_n"],
-        gamma=ctl["gamma"], tau=tau, switching=ctl["switching"], h=Y[:, 0] * Y[:, 3] * L * V,
-        hamiltonian=chk["H"] * c, arc=arc)
+    tau, arc = chk["tau"], chk["arc"]
+    hist = _multiarc_history(p, chk)
     edges = [e * T for e in mp.times(z)]
     is_sing = [m == SINGULAR for m in mp.structure]
     names = tuple("singular" if s else p.law.modes[m].name for s, m in zip(is_sing, mp.structure))
@@ -1118,10 +1126,7 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
         t_min = min(f[0] for f in p.found_multi)
         free = next(f for f in p.found_multi if f[0] == t_min)
         p.found_multi.clear()
-        common = dict(r0=r0, r1=r1, a_c=a_c, law=p.law.describe(), model=p.model, theta1=None,
-                      moving_target=False, attempts=())
-        hist = _multiarc_result(p, *free[1:], common, t_start).history
-        _fixed_angle(p, None, theta1, moving_target, deadline, free_history=hist)
+        _fixed_angle(p, None, theta1, moving_target, deadline, free_history=_multiarc_history(p, free[3]))
         rate = p.r1 ** -1.5 if moving_target else 0.0
     if theta1 is not None and p.found:
         t_min = min(f[0] for f in p.found)
