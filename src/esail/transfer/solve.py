@@ -392,7 +392,11 @@ def _continue_ac(p: _Problem, z_seed: np.ndarray, a_from: float, a_to: float, la
         else:   # secant predictor
             zp = z + (s_next - s) / (s - prev[0]) * (z - prev[1])
         a, r1 = at(s_next)
-        res = _lm_both(p.shooting(a, r1=r1), zp, 40)
+        # one Levenberg-Marquardt run per step, without the strongly damped second one of
+        # _lm_both: a failed step is halved anyway, and on the long spirals the second run
+        # rescued 9 of 157 failed steps for 14 s (classical Earth to 0.3 au at 0.1 mm/s^2)
+        res = lm_solve(p.shooting(a, r1=r1), zp, tol=RESIDUAL_TOL, max_iter=40,
+                       deadline=min(deadline, _deadline()))
         if res.success:
             prev, z, s = (s, z), res.z, s_next
             ds = min(ds * 1.5, 0.5)
@@ -420,7 +424,7 @@ def _lm_both(sp: ShootingProblem, z0: np.ndarray, max_iter: int, deadline: float
     return res2 if res2.success or res2.residual < res.residual else res
 
 
-def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
+def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool = True) -> None:
     sp = p.shooting()
     starts = _STARTS[p.law.name]
     # the starts get a share of the time too: on a decade-long transfer (Earth to 10 au at
@@ -495,7 +499,7 @@ def _cold_start(p: _Problem, effort: str, deadline: float) -> None:
             return
     if p.chain:
         _chain_r1(p, deadline)
-    if p.found or p.found_multi or time.perf_counter() > deadline - 1.0:
+    if p.found or p.found_multi or time.perf_counter() > deadline - 1.0 or not spiral_direct:
         return
     _direct_seed(p, sp, deadline)
 
@@ -604,7 +608,10 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
             _direct_seed(q, q.shooting(), deadline, initial=hist, max_wall=10.0,
                          label=f", from the extremal at r1 = {rl * sc.length / AU:.4g} au")
         if not q.found:      # next to r0, or the followed family ended: the full cold start
-            _cold_start(q, "normal", deadline)
+            # without its last resort, the collocation from the tangential spiral, where the one
+            # from the last extremal has just failed (on the long inward spirals it cost 2-9 s at
+            # each lost step and never succeeded: classical Earth to 0.3 au at 0.1 mm/s^2)
+            _cold_start(q, "normal", deadline, spiral_direct=prev is None or not direct_ok)
         if not q.found:
             if prev is None or abs(step) < CHAIN_STEP / 16:
                 p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
