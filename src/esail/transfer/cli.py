@@ -67,7 +67,7 @@ def _data(scenario: Path | None, case: str | None, options: dict[str, Any]) -> t
 @click.option("--effort", type=click.Choice(["quick", "normal", "thorough"]),
               help="Search effort: stop at the first verified extremal, the default, or try every start.")
 @click.option("--time-limit-s", "time_limit_s", type=FLOAT,
-              help="Wall-clock budget of the search [s], (0, 3600]; default 60.")
+              help="Wall-clock budget of the search [s], (0, 3600]; default 120.")
 @click.option("--direct/--no-direct", "direct", default=False, show_default=True,
               help="Also solve by direct collocation (CasADi/IPOPT) and compare the flight times.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-transfer"), show_default=True,

@@ -42,8 +42,8 @@ class TransferSpec(ScenarioModel):
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
     # wall-clock budget of the search (as in the API: a chain of final orbits or a fixed final
-    # angle's direct continuation takes 5-60 s)
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 60.0
+    # angle's direct continuation takes 5-75 s)
+    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 120.0
 
     @property
     def search_seconds(self) -> float:

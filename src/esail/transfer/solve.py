@@ -58,6 +58,10 @@ EFFORTS = ("quick", "normal", "thorough")
 
 # verification thresholds (canonical units; see docs/transfer.md, "Decisions")
 RESIDUAL_TOL = 1e-10        # shooting tolerance on |F|_inf (relative radius and velocities)
+# the wall-clock budget of a search [s]: the longest cold start of the surveys (classical, Earth to
+# 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) takes 63-75 s
+# alone here, so 60 s (the budget before) failed it; a failure now takes up to this long
+DEFAULT_TIME_LIMIT = 120.0
 RESIDUAL_ACCEPT = 1e-8      # a verified extremal: boundary residual at most this
 H_DRIFT_ACCEPT = 1e-8       # |H(t)/H(t0) - 1| along the extremal at most this
 R_MIN = 0.05                # au: an extremal diving closer to the Sun is rejected
@@ -1088,7 +1092,7 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
                       alpha_max: float | None = None, theta1: float | None = None,
                       moving_target: bool = False, guess: "TransferResult | Seed | None" = None,
                       effort: str = "normal", rtol: float = 1e-12, n_output: int = 1001,
-                      time_limit: float = 60.0, scales: Scales = HELIO) -> TransferResult:
+                      time_limit: float = DEFAULT_TIME_LIMIT, scales: Scales = HELIO) -> TransferResult:
     """Minimum-time coplanar transfer between circular orbits of radii ``r0`` and ``r1`` [m].
 
     ``a_c`` [m/s^2]: characteristic acceleration; ``model``: "refined" (= "circle": the
@@ -1102,7 +1106,7 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
     ``effort``: "quick" (stop at the first verified extremal), "normal" (4 starts, or the guesses
     and 2 starts; more starts, a_c continuation and a direct-collocation seed only if none
     converges) or "thorough" (every start and the continuation; keep the fastest). ``rtol``: integration tolerance; ``n_output``: samples of the history.
-    ``time_limit`` [s]: wall-clock budget of the search.
+    ``time_limit`` [s]: wall-clock budget of the search (:data:`DEFAULT_TIME_LIMIT`).
     """
     t_start = time.perf_counter()
     r0, r1, a_c, theta1 = _check_inputs(r0, r1, a_c, theta1)
