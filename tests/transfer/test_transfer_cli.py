@@ -87,6 +87,17 @@ def test_examples_load():
         assert spec.analysis == "transfer"
 
 
+def test_scenario_and_api_share_the_default_budget():
+    import inspect
+
+    from esail.transfer.scenario import TransferSpec
+    from esail.transfer.solve import DEFAULT_TIME_LIMIT, min_time_transfer
+
+    spec = TransferSpec(r1_au=1.5, a_c_mm_s2=1.0)
+    assert spec.search_seconds == DEFAULT_TIME_LIMIT
+    assert inspect.signature(min_time_transfer).parameters["time_limit"].default == DEFAULT_TIME_LIMIT
+
+
 def test_sweep_target_transfer(tmp_path, capsys):
     s = tmp_path / "sw.toml"
     s.write_text('analysis = "sweep"\ntarget = "transfer"\n[fixed]\na_c_mm_s2 = 1.0\nmodel = "refined"\n'

@@ -41,8 +41,8 @@ class TransferSpec(ScenarioModel):
     theta1_deg: float | None = None
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
-    # wall-clock budget of the search (as in the API: a chain of final orbits or a fixed final
-    # angle's direct continuation takes 5-75 s)
+    # wall-clock budget of the search, the API's solve.DEFAULT_TIME_LIMIT (a chain of final orbits
+    # or a fixed final angle's direct continuation takes 5-75 s)
     time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 120.0
 
     @property

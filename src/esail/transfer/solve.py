@@ -55,13 +55,13 @@ STATUS_NOT_CONVERGED = 1
 STATUS_NOT_VERIFIED = 2
 STATUS_DIRECT = 3          # converged by direct collocation only (fixed final angle, singular arcs)
 EFFORTS = ("quick", "normal", "thorough")
-
-# verification thresholds (canonical units; see docs/transfer.md, "Decisions")
-RESIDUAL_TOL = 1e-10        # shooting tolerance on |F|_inf (relative radius and velocities)
 # the wall-clock budget of a search [s]: the longest cold start of the surveys (classical, Earth to
 # 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) takes 63-75 s
 # alone here, so 60 s (the budget before) failed it; a failure now takes up to this long
 DEFAULT_TIME_LIMIT = 120.0
+
+# verification thresholds (canonical units; see docs/transfer.md, "Decisions")
+RESIDUAL_TOL = 1e-10        # shooting tolerance on |F|_inf (relative radius and velocities)
 RESIDUAL_ACCEPT = 1e-8      # a verified extremal: boundary residual at most this
 H_DRIFT_ACCEPT = 1e-8       # |H(t)/H(t0) - 1| along the extremal at most this
 R_MIN = 0.05                # au: an extremal diving closer to the Sun is rejected
