@@ -109,3 +109,23 @@ def test_sweep_target_transfer(tmp_path, capsys):
     table, _ = read_table(out / "table.parquet")
     assert table["success"].all()
     assert list(table["tof_days"].round(2)) == [307.96, 373.63]
+
+
+def test_sweep_chain_carries_a_singular_arc_structure(tmp_path):
+    # beyond 1.7 au at 1 mm/s^2 (refined) the optima have singular arcs; the chain passes the
+    # multi-arc structure on, so only the first point is a cold start
+    s = tmp_path / "far.toml"
+    s.write_text('analysis = "sweep"\ntarget = "transfer"\n[fixed]\na_c_mm_s2 = 1.0\nmodel = "refined"\n'
+                 '[grid]\nr1_au = [2.0, 2.5, 3.0]\n[run]\nchain = "r1_au"\n')
+    out = tmp_path / "faro"
+    assert main(["sweep", str(s), "--serial", "--out", str(out), "--quiet"]) == 0
+    from esail.sweep import read_table
+
+    table, _ = read_table(out / "table.parquet")
+    table = table.sort_values("r1")
+    assert table["success"].all() and (table["n_singular_arcs"] == 1).all()
+    methods = list(table["method"])
+    assert "singular-arc continuation" in methods[0]
+    assert all(m.startswith("structure continuation from the neighbour") for m in methods[1:])
+    # the cold-start values of docs/transfer.md (837.84, 1199.75, 1591.89 days)
+    assert list(table["tof_days"].round(2)) == [837.84, 1199.75, 1591.89]

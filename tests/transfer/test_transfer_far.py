@@ -87,6 +87,32 @@ def test_fixed_angle_from_a_free_optimum_with_a_singular_arc(far):
     assert min(d.tof for d in ds) == pytest.approx(res.tof, rel=1e-4)
 
 
+def test_a_neighbour_with_a_singular_arc_seeds_the_next_radius(far):
+    # the free-angle multi-arc extremal passes its structure on, so a sweep over r1 continues
+    # it instead of cold-starting every point (2.2 au: 0.6 s against 4.6 s here)
+    from esail.transfer.targets import transfer_point
+
+    seed = far.seed
+    assert seed is not None and seed.structure == (1, 0, SINGULAR, 1) and len(seed.z) == 4 + 3
+    near = min_time_transfer(AU, 2.2 * AU, 1.0 * MM_S2, "refined", guess=far)
+    assert near.success and near.status == 0, near.message
+    assert near.method.startswith("structure continuation from the neighbour r1 = 2 au")
+    assert near.arc_modes == ("on", "off", "singular", "on")
+    cold = min_time_transfer(AU, 2.2 * AU, 1.0 * MM_S2, "refined")
+    assert cold.success and "singular-arc continuation" in cold.method
+    assert near.tof == pytest.approx(cold.tof, rel=1e-8)
+    # the same radius again (a study recomputing a point's trajectory), and through the sweep target
+    again = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", guess=seed, effort="quick")
+    assert again.success and again.tof == pytest.approx(far.tof, rel=1e-10)
+    pt = transfer_point(2.2 * AU, 1.0 * MM_S2, guess=seed)
+    assert pt.success and pt.outputs["n_singular_arcs"] == 1
+    assert pt.outputs["tof"] == pytest.approx(cold.tof, rel=1e-8)
+    assert pt.carry.structure is not None
+    # another a_c: skipped (the continuation runs in r1 only); the cold start answers
+    other = min_time_transfer(AU, R1, 0.9 * MM_S2, "refined", guess=seed, effort="quick")
+    assert any(a.note.startswith("skipped: the structure continuation") for a in other.attempts)
+
+
 def test_insert_arc():
     S = SINGULAR
     assert insert_arc([1, 0, 1], [2, 5], 10, 1, S, 3, 4) == ([1, 0, S, 0, 1], [2, 3, 4, 5])

@@ -639,6 +639,15 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
             return mp, res, None
         return mp, res, check_structure(mp, res.z)
 
+    def solve_repaired(structure, z, x):
+        mp, res, chk = solve(structure, z, x)
+        if chk is not None and not chk["ok"]:          # converged, but the structure changed
+            for s_r, z_r in structure_repairs(mp, res.z, chk, off_mode):
+                mp_r, res_r, chk_r = solve(s_r, np.concatenate([res.z[:4], z_r]), x)
+                if chk_r is not None and chk_r["ok"]:
+                    return mp_r, res_r, chk_r
+        return mp, res, chk
+
     # the first step: the candidate structures
     step = sgn * min(first_step, abs(x_end - x0))
     start = None
@@ -650,7 +659,9 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
         for structure, z in candidates:
             if time.perf_counter() > t_cand:
                 break
-            mp, res, chk = solve(structure, np.asarray(z, dtype=float), xn)
+            # repaired too: next to a singular arc a short arc may collapse onto its spurious
+            # zero-length root (a neighbour at 2.5 au, 1 mm/s^2, whose coast vanishes at 2.6 au)
+            mp, res, chk = solve_repaired(structure, np.asarray(z, dtype=float), xn)
             if chk is not None and chk["ok"]:
                 start = (xn, mp, res.z, chk)
                 break
@@ -676,14 +687,7 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
             zg = zb + (zb - za) * (xn - xb) / (xb - xa)
         else:
             zg = z
-        mpn, res, chkn = solve(mp.structure, zg, xn)
-        if chkn is not None and not chkn["ok"]:          # converged, but the structure changed
-            for structure, zr in structure_repairs(mpn, res.z, chkn, off_mode):
-                zr = np.concatenate([res.z[:4], zr])
-                mpr, resr, chkr = solve(structure, zr, xn)
-                if chkr is not None and chkr["ok"]:
-                    mpn, res, chkn = mpr, resr, chkr
-                    break
+        mpn, res, chkn = solve_repaired(mp.structure, zg, xn)
         if chkn is None or not chkn["ok"]:
             if abs(step) < min_step:
                 note = chkn["note"] if chkn is not None else (res.message if res is not None else "not converged")

@@ -69,7 +69,12 @@ R_MIN = 0.05                # au: an extremal diving closer to the Sun is reject
 
 @dataclass(frozen=True)
 class Seed:
-    """What a neighbouring solution passes on: the canonical unknowns and its problem."""
+    """What a neighbouring solution passes on: the canonical unknowns and its problem.
+
+    A free-angle extremal with singular arcs passes its arc ``structure`` (the law's mode per
+    arc, :data:`esail.transfer.singular.SINGULAR` for a singular arc on the boundary of
+    ``on_mode``); ``z`` then holds (delta0, lam_r0, ln t1, lam_theta, junction times), the
+    unknowns of :class:`~esail.transfer.singular.MultiArcProblem`."""
 
     z: tuple[float, ...]
     r0: float       # m
@@ -77,6 +82,8 @@ class Seed:
     a_c: float      # m/s^2
     law: str
     theta_goal: float | None = None   # canonical total angle goal (fixed-angle problems)
+    structure: tuple[int, ...] | None = None
+    on_mode: int | None = None
 
 
 @dataclass(frozen=True)
@@ -733,6 +740,9 @@ def _from_seed(p: _Problem, seed: Seed) -> None:
         return
     label = (f"continued from the neighbour r1 = {seed.r1 / AU:.4g} au, "
              f"a_c = {seed.a_c / MM_S2:.4g} mm/s^2")
+    if seed.structure is not None:
+        _from_structure_seed(p, old, seed, label)
+        return
     z0 = np.array(seed.z[:3], dtype=float)
     z0[2] += math.log(p.t49() / old.t49())           # rescale the flight time by Eq. (49)
     sp = p.shooting()
@@ -747,6 +757,39 @@ def _from_seed(p: _Problem, seed: Seed) -> None:
         return
     res = lm_solve(sp, z, tol=RESIDUAL_TOL, max_iter=20)
     _consider(p, sp, res, label + " in small steps")
+
+
+def _from_structure_seed(p: _Problem, old: _Problem, seed: Seed, label: str) -> None:
+    """A neighbour with singular arcs (far outward, free final angle): its multi-arc extremal
+    continued in r1 to this problem (:func:`~esail.transfer.singular.continue_in_r1`, with the
+    structure changes it meets), or solved again at the same radius."""
+    from . import singular as sg
+
+    label = label.replace("continued", "structure continuation")
+    if abs(old.a_c_nd - p.a_c_nd) > 1e-12 * p.a_c_nd:
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
+                                  "skipped: the structure continuation runs in r1 at the neighbour's a_c only"))
+        return
+    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    z = np.array(seed.z, dtype=float)
+    dx = abs(math.log(p.r1 / old.r1))
+    if dx < 1e-12:
+        mp, res = sg.solve_structure(p.law, p.a_c_nd, p.r0, p.r1, None, 0.0, seed.structure, seed.on_mode, z,
+                                     p.rtol, tol=RESIDUAL_TOL, deadline=_deadline())
+        chk = sg.check_structure(mp, res.z) if res is not None and res.success else None
+        c = sg.StructureContinuation(chk is not None and chk["ok"], "solved again" if chk else "not converged",
+                                     mp, None if res is None else res.z, chk, p.r1, 1, [mp.structure])
+    else:
+        c = sg.continue_in_r1(p.law, p.a_c_nd, p.r0, old.r1, p.r1, [(seed.structure, z)], seed.on_mode, off,
+                              p.rtol, tol=RESIDUAL_TOL, deadline=_deadline(), first_step=min(0.005, dx))
+    if not c.success:
+        note = c.message if c.check is None or c.check.get("ok") else c.check.get("note", c.message)
+        p.attempts.append(Attempt(label, False, False, math.nan, math.nan, c.steps, note))
+        return
+    tof = c.problem.t1(c.z) * p.scales.time
+    label += f" ({c.steps} step(s))"
+    p.attempts.append(Attempt(label, True, True, c.check["residual"], tof, c.steps, c.check["note"]))
+    p.found_multi.append((tof, c.problem, c.z.copy(), c.check, label))
 
 
 def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: bool, deadline: float,
@@ -1006,6 +1049,9 @@ def _multiarc_result(p: _Problem, mp: Any, z: np.ndarray, chk: dict[str, Any], l
     lam0 = (z[1] * c * T / L, z[3] * c * T, math.cos(z[0]) * c * T * T / L, math.sin(z[0]) * c * T * T / L)
     tof = edges[-1]
     ex = chk["extremal"]
+    # a free-angle extremal passes its structure on (a neighbour continues it in r1)
+    seed = (Seed(tuple(float(v) for v in z), common["r0"], common["r1"], common["a_c"], p.law.describe(),
+                 structure=tuple(mp.structure), on_mode=mp.on_mode) if mp.theta_goal is None else None)
     msg = (f"converged and verified: {tof / DAY:.2f} days, {len(sing)} singular arc(s) (throttle "
            f"{np.min(tau_s):.3g}-{np.max(tau_s):.3g}), {len(edges) - 2} switch(es), residual "
            f"{chk['residual']:.1e}, H drift {chk['h_drift']:.1e}")
@@ -1013,7 +1059,7 @@ def _multiarc_result(p: _Problem, mp: Any, z: np.ndarray, chk: dict[str, Any], l
                           theta_final=float(ex.y1[1]), switch_times=tuple(edges[1:-1]), coast_arcs=coasts,
                           arc_modes=names, delta0=float(z[0]), lam0=lam0, residual=chk["residual"],
                           h_drift=chk["h_drift"], structure_ok=chk["structure_ok"],
-                          seconds=time.perf_counter() - t_start, history=hist, seed=None,
+                          seconds=time.perf_counter() - t_start, history=hist, seed=seed,
                           solver="indirect", singular_arcs=sing, **common)
 
 
@@ -1126,7 +1172,7 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
     _SEARCH.deadline = deadline
     for seed in _seeds(guess):
         _from_seed(p, seed)
-    if not p.found or effort == "thorough":
+    if not (p.found or p.found_multi) or effort == "thorough":
         _cold_start(p, effort, deadline)
     elif effort == "normal":   # competing extremals: two cheap cold starts beside the neighbour
         _cold_start(p, "neighbour", deadline)
