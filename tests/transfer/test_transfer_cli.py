@@ -98,15 +98,22 @@ def test_scenario_and_api_share_the_default_budget():
     assert inspect.signature(min_time_transfer).parameters["time_limit"].default == DEFAULT_TIME_LIMIT
 
 
-def test_sweep_target_transfer(tmp_path, capsys):
-    s = tmp_path / "sw.toml"
-    s.write_text('analysis = "sweep"\ntarget = "transfer"\n[fixed]\na_c_mm_s2 = 1.0\nmodel = "refined"\n'
-                 '[grid]\nr1_au = [1.2, 1.3]\n[run]\nchain = "r1_au"\n')
-    out = tmp_path / "swo"
-    assert main(["sweep", str(s), "--serial", "--out", str(out), "--quiet"]) == 0
+def _r1_sweep(tmp_path, r1_au):
+    """An `esail sweep` of the transfer target over r1 at 1 mm/s^2 (refined), chained in r1:
+    its table sorted by r1."""
     from esail.sweep import read_table
 
+    s = tmp_path / "sw.toml"
+    s.write_text('analysis = "sweep"\ntarget = "transfer"\n[fixed]\na_c_mm_s2 = 1.0\nmodel = "refined"\n'
+                 f'[grid]\nr1_au = {list(r1_au)}\n[run]\nchain = "r1_au"\n')
+    out = tmp_path / "swo"
+    assert main(["sweep", str(s), "--serial", "--out", str(out), "--quiet"]) == 0
     table, _ = read_table(out / "table.parquet")
+    return table.sort_values("r1")
+
+
+def test_sweep_target_transfer(tmp_path, capsys):
+    table = _r1_sweep(tmp_path, [1.2, 1.3])
     assert table["success"].all()
     assert list(table["tof_days"].round(2)) == [307.96, 373.63]
 
@@ -114,15 +121,7 @@ def test_sweep_target_transfer(tmp_path, capsys):
 def test_sweep_chain_carries_a_singular_arc_structure(tmp_path):
     # beyond 1.7 au at 1 mm/s^2 (refined) the optima have singular arcs; the chain passes the
     # multi-arc structure on, so only the first point is a cold start
-    s = tmp_path / "far.toml"
-    s.write_text('analysis = "sweep"\ntarget = "transfer"\n[fixed]\na_c_mm_s2 = 1.0\nmodel = "refined"\n'
-                 '[grid]\nr1_au = [2.0, 2.5, 3.0]\n[run]\nchain = "r1_au"\n')
-    out = tmp_path / "faro"
-    assert main(["sweep", str(s), "--serial", "--out", str(out), "--quiet"]) == 0
-    from esail.sweep import read_table
-
-    table, _ = read_table(out / "table.parquet")
-    table = table.sort_values("r1")
+    table = _r1_sweep(tmp_path, [2.0, 2.5, 3.0])
     assert table["success"].all() and (table["n_singular_arcs"] == 1).all()
     methods = list(table["method"])
     assert "singular-arc continuation" in methods[0]
