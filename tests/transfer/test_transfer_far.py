@@ -182,7 +182,7 @@ def test_longest_classical_inward_spiral_within_the_default_budget():
     # Earth to 0.3 au at 0.1 mm/s^2 (classical), the longest cold start of the surveys: the
     # chain of final orbits meets a fold of the followed family every few percent of r1 (more
     # revolutions); 60 s was not enough before the continuation steps got cheaper, and it
-    # needs 63-75 s alone here, so the default budget is 120 s
+    # needs 63-76 s alone here, so the default budget is 120 s
     from esail.transfer.solve import DEFAULT_TIME_LIMIT
 
     res = min_time_transfer(AU, 0.3 * AU, 0.1 * MM_S2, "classical")

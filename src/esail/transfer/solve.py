@@ -56,7 +56,7 @@ STATUS_NOT_VERIFIED = 2
 STATUS_DIRECT = 3          # converged by direct collocation only (fixed final angle, singular arcs)
 EFFORTS = ("quick", "normal", "thorough")
 # the wall-clock budget of a search [s]: the longest cold start of the surveys (classical, Earth to
-# 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) takes 63-75 s
+# 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) takes 63-76 s
 # alone here, so 60 s (the budget before) failed it; a failure now takes up to this long
 DEFAULT_TIME_LIMIT = 120.0
 
