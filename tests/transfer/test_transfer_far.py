@@ -18,6 +18,14 @@ def far():
     return min_time_transfer(AU, R1, 1.0 * MM_S2, "refined")
 
 
+def _assert_collocation_agrees(res, segments):
+    """Direct collocation started from the returned extremal ends at the same minimum time (0.1%)."""
+    from esail.transfer import direct
+
+    d = direct.direct_transfer(res.r0, res.r1, res.a_c, res.model, segments=segments, initial=res)
+    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+
+
 def test_far_outward_cold_start_has_a_singular_arc(far):
     res = far
     assert res.success and res.status == 0 and res.solver == "indirect", res.message
@@ -136,10 +144,7 @@ def test_far_outward_singular_structures(model, r1_au, structure):
     assert res.success and res.status == 0, res.message
     assert res.arc_modes == structure
     assert res.residual < 1e-8 and res.h_drift < 1e-8 and res.structure_ok
-    from esail.transfer import direct
-
-    d = direct.direct_transfer(AU, r1_au * AU, 1.0 * MM_S2, model, segments=160, initial=res)
-    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+    _assert_collocation_agrees(res, 160)
 
 
 def test_grazing_rate_flags_the_end_of_the_bang_off_family():
@@ -171,10 +176,7 @@ def test_long_classical_inward_spiral_by_the_chain_and_collocation_steps():
     res = min_time_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical")
     assert res.success and res.status == 0, res.message
     assert "chain of" in res.method
-    from esail.transfer import direct
-
-    d = direct.direct_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical", segments=240, initial=res)
-    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+    _assert_collocation_agrees(res, 240)
 
 
 @pytest.mark.slow
@@ -191,21 +193,15 @@ def test_longest_classical_inward_spiral_within_the_default_budget():
     assert res.seconds < DEFAULT_TIME_LIMIT
     assert res.revolutions > 10 and res.arc_modes.count("off") >= 5
     assert res.h_drift < 1e-8 and res.structure_ok
-    from esail.transfer import direct
-
-    d = direct.direct_transfer(AU, 0.3 * AU, 0.1 * MM_S2, "classical", segments=320, initial=res)
-    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+    _assert_collocation_agrees(res, 320)
 
 
 @pytest.mark.slow
 def test_ten_au_cold_start():
     # a 26-year transfer: the starts get a share of the budget, so the chain and the structure
     # continuation run (before, three starts used the whole 60 s)
-    from esail.transfer import direct
-
     res = min_time_transfer(AU, 10.0 * AU, 1.0 * MM_S2, "refined")
     assert res.success and res.status == 0, res.message
     assert res.arc_modes == ("on", "singular", "off", "on")
     # 160 segments (60 days each) end 0.6% slower; 240 agree to 1e-6
-    d = direct.direct_transfer(AU, 10.0 * AU, 1.0 * MM_S2, "refined", segments=240, initial=res)
-    assert d.success and d.tof == pytest.approx(res.tof, rel=1e-3)
+    _assert_collocation_agrees(res, 240)

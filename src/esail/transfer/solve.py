@@ -668,7 +668,7 @@ def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndar
     from . import singular as sg
 
     sc = p.scales
-    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    off = _coast_mode(p.law)
     t1 = sp.t1(z)
     # the thrust modes next to a coast arc (refined: "on"; classical: the clipped ones): the
     # singular arc lies on the boundary between the coast and one of them
@@ -697,11 +697,20 @@ def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndar
         return False
     names = " -> ".join("(" + ", ".join("singular" if m == sg.SINGULAR else p.law.modes[m].name for m in s) + ")"
                         for s in c.structures)
-    label += f" ({c.steps} steps; structures {names})"
-    tof = c.problem.t1(c.z) * sc.time
+    _keep_structure(p, c, label + f" ({c.steps} steps; structures {names})")
+    return True
+
+
+def _coast_mode(law: ControlLaw) -> int:
+    """The index of the law's thrust-off mode."""
+    return next(i for i, m in enumerate(law.modes) if m.tau == 0.0)
+
+
+def _keep_structure(p: _Problem, c: Any, label: str) -> None:
+    """Record the verified multi-arc extremal of a successful structure continuation ``c``."""
+    tof = c.problem.t1(c.z) * p.scales.time
     p.attempts.append(Attempt(label, True, True, c.check["residual"], tof, c.steps, c.check["note"]))
     p.found_multi.append((tof, c.problem, c.z.copy(), c.check, label))
-    return True
 
 
 def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf, initial: Any = None,
@@ -770,7 +779,7 @@ def _from_structure_seed(p: _Problem, old: _Problem, seed: Seed, label: str) -> 
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
                                   "skipped: the structure continuation runs in r1 at the neighbour's a_c only"))
         return
-    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    off = _coast_mode(p.law)
     z = np.array(seed.z, dtype=float)
     dx = abs(math.log(p.r1 / old.r1))
     if dx < 1e-12:
@@ -786,10 +795,7 @@ def _from_structure_seed(p: _Problem, old: _Problem, seed: Seed, label: str) -> 
         note = c.message if c.check is None or c.check.get("ok") else c.check.get("note", c.message)
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, c.steps, note))
         return
-    tof = c.problem.t1(c.z) * p.scales.time
-    label += f" ({c.steps} step(s))"
-    p.attempts.append(Attempt(label, True, True, c.check["residual"], tof, c.steps, c.check["note"]))
-    p.found_multi.append((tof, c.problem, c.z.copy(), c.check, label))
+    _keep_structure(p, c, label + f" ({c.steps} step(s))")
 
 
 def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: bool, deadline: float,
@@ -976,7 +982,7 @@ def _singular_extremal(p: _Problem, df: Any, dc: dict[str, Any], goal: float, ra
 
     sc = p.scales
     T = sc.time
-    off = next(i for i, m in enumerate(p.law.modes) if m.tau == 0.0)
+    off = _coast_mode(p.law)
     on = next(i for i, m in enumerate(p.law.modes) if m.tau > 0.0)
     arcs = [(k, a / T, b / T) for k, a, b in dc["arcs"]]
     label = label.replace(" by direct collocation", ", singular arcs by multi-arc shooting seeded by direct "
