@@ -33,7 +33,7 @@ __all__ = [
     "PitchBranch", "DisplacedOrbit", "design_orbit", "type2_orbit", "ecliptic_radius",
     "heliostationary_distance", "StabilityMap", "stability_map", "NonlinearGrowth", "nonlinear_growth",
     "branches_of", "default_model", "original_model", "critical_elevation", "linear_growth",
-    "characteristic_roots",
+    "characteristic_roots", "hz_drift",
 ]
 
 HALF_PI = 0.5 * math.pi
@@ -354,6 +354,24 @@ class NonlinearGrowth:
     growth_corrected: float       # linear, corrected coefficients
     t: np.ndarray                 # units of 1/omega_tilde
     deviation: np.ndarray         # distance from the nominal orbit in the meridian plane, units of r0
+    hz_drift: float = math.nan    # max |h_z(t) - h_z(0)| / h_scale over the samples (see hz_drift)
+
+
+def hz_drift(y: np.ndarray) -> float:
+    """Largest change of the axial angular momentum h_z = x v_y - y v_x = rho^2 dphi/dt along samples.
+
+    ``y`` (m, 6): canonical states (x, y, z, v_x, v_y, v_z) with mu = 1, r0 = 1. A thrust in the
+    meridian plane (the plane of the Sun line and the orbit axis) has no component along phi_hat,
+    so its torque about the axis vanishes and h_z is an integral of the motion (docs/design.md,
+    "The Eq. (24) question"). Returned relative to |h_z(0)|, or to the circular-orbit value
+    sqrt(mu r0) = 1 where h_z(0) = 0 (a heliostationary start); NaN for fewer than one sample.
+    """
+    y = np.asarray(y, dtype=float)
+    if y.ndim != 2 or y.shape[1] != 6 or len(y) == 0:
+        return math.nan
+    hz = y[:, 0] * y[:, 4] - y[:, 1] * y[:, 3]
+    scale = abs(hz[0]) if hz[0] != 0.0 else 1.0
+    return float(np.max(np.abs(hz - hz[0])) / scale)
 
 
 def _meridian_rhs(t: Any, y: Any, p: Any, ops: Any) -> list[Any]:
@@ -382,7 +400,8 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     The sail keeps the nominal cone angle relative to the current Sun line, with the thrust in the
     meridian plane, and the nominal K = f. The initial state is the nominal orbit displaced by
     ``perturbation`` (units of r0) along rho and z, at the nominal h_z; the rate is measured by
-    :func:`_fit_growth`.
+    :func:`_fit_growth`. The result carries ``hz_drift`` (:func:`hz_drift` of the output samples):
+    the thrust lies in the meridian plane, so h_z is kept to the integration tolerance.
     """
     from .core.propagate import OdeSystem, Propagator
 
@@ -411,7 +430,7 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     rho = np.hypot(res.y[:, 0], res.y[:, 1])
     dev = np.hypot(rho - rho0, res.y[:, 2] - z0)
     growth = _fit_growth(res.t, dev, d0)
-    return NonlinearGrowth(True, 0, "ok", psi, w, growth, g_paper, g_corr, res.t, dev)
+    return NonlinearGrowth(True, 0, "ok", psi, w, growth, g_paper, g_corr, res.t, dev, hz_drift(res.y))
 
 
 def _fit_growth(t: np.ndarray, dev: np.ndarray, d0: float) -> float:
@@ -501,6 +520,7 @@ class GrowthComparison:
     paper: np.ndarray
     corrected: np.ndarray
     success: np.ndarray
+    hz_drift: np.ndarray          # per point, :func:`hz_drift` of its propagation (NaN where infeasible)
 
 
 def growth_point(psi: float, w: float) -> dict[str, float]:
@@ -508,7 +528,8 @@ def growth_point(psi: float, w: float) -> dict[str, float]:
     g = nonlinear_growth(psi, w)
     from .sweep import PointResult
 
-    return PointResult({"growth": g.growth, "growth_paper": g.growth_paper, "growth_corrected": g.growth_corrected},
+    return PointResult({"growth": g.growth, "growth_paper": g.growth_paper, "growth_corrected": g.growth_corrected,
+                        "hz_drift": g.hz_drift},
                        success=g.success, status=g.status, message=g.message)
 
 
@@ -522,4 +543,4 @@ def growth_comparison(psi: Any, w: Any, *, workers: int | None = 1, progress: bo
     t = res.table
     return GrowthComparison(t["psi"].to_numpy(), t["w"].to_numpy(), t["growth"].to_numpy(),
                             t["growth_paper"].to_numpy(), t["growth_corrected"].to_numpy(),
-                            t["success"].to_numpy(bool))
+                            t["success"].to_numpy(bool), t["hz_drift"].to_numpy(dtype=float))

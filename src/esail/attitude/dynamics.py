@@ -41,7 +41,7 @@ __all__ = [
 ]
 
 FORMS = ("quaternion", "euler312")
-TORQUE_MODELS = ("eq10", "shape")
+TORQUE_MODELS = ("eq10", "shape", "none")   # "none": the torque-free control case (h = 0)
 
 STATUS_OK = 0
 STATUS_INTEGRATION_FAILED = 1
@@ -63,6 +63,13 @@ class AttitudeHistory:
     (Omega_x, Omega_y, omega) in T_B; ``k_inertial`` (n, 3): (k_x, k_y, k_z) in T_I;
     ``thrust`` (n, 3): (F_x, F_y, F_z) in T_I; ``t_alpha_max`` / ``t_alpha_min``: times of the
     pitch-angle maxima and minima (turning points, located as events).
+
+    Invariants, from the output samples: ``angular_momentum`` (n, 3) [N m s] in T_I and ``energy``
+    (n,) [J] = (1/2)(I_t (Omega_x^2 + Omega_y^2) + I_z omega^2) - C cos(alpha_n), C = h I_t omega0^2
+    (the torque of Eq. 10 derives from -C cos alpha_n). The torque C k x r_hat is normal to the Sun
+    line and to the spin axis, so the energy, the momentum about the Sun line
+    (``sun_line_momentum_drift``) and omega (``spin_drift``) are kept in every run; the whole vector
+    (``angular_momentum_drift``) only in the torque-free case (``torque="none"``).
     """
 
     success: bool
@@ -88,6 +95,35 @@ class AttitudeHistory:
     n_steps: int
     label: str = ""
     warnings: tuple[str, ...] = ()
+    angular_momentum: np.ndarray = field(default=None, repr=False)   # N m s, (n, 3) in T_I
+    energy: np.ndarray = field(default=None, repr=False)             # J, (n,)
+    I_t: float = math.nan                                            # kg m^2, the sail's transverse inertia
+
+    @property
+    def angular_momentum_drift(self) -> float:
+        """max |L(t) - L(0)| / |L(0)|: an invariant of the torque-free motion only."""
+        L = self.angular_momentum
+        return float(np.max(np.linalg.norm(L - L[0], axis=1)) / np.linalg.norm(L[0])) if len(L) else math.nan
+
+    @property
+    def sun_line_momentum_drift(self) -> float:
+        """max |L_z(t) - L_z(0)| / |L(0)|, L_z the angular momentum about the Sun line (z of T_I)."""
+        L = self.angular_momentum
+        return float(np.max(np.abs(L[:, 2] - L[0, 2])) / np.linalg.norm(L[0])) if len(L) else math.nan
+
+    @property
+    def energy_drift(self) -> float:
+        """max |E(t) - E(0)| over the spin kinetic energy (1/2) I_z omega0^2 plus the potential depth C."""
+        e = self.energy
+        if not len(e):
+            return math.nan
+        scale = self.I_t * self.omega0**2 * (0.5 * (1.0 - self.lam) + self.h)
+        return float(np.max(np.abs(e - e[0])) / scale)
+
+    @property
+    def spin_drift(self) -> float:
+        """max |omega(t)/omega0 - 1| (ATT Eq. 16: no torque about the spin axis)."""
+        return float(np.max(np.abs(self.omega / self.omega0 - 1.0))) if len(self.t) else math.nan
 
     @property
     def omega(self) -> np.ndarray:
@@ -113,6 +149,8 @@ class AttitudeHistory:
 def _coefficients(sail: SpinningSail, torque: str, shape: TetherShape | None) -> tuple[float, float, float]:
     """(h, P, M) for the torque model: Eq. (10)/(17) or Eq. (6) with the shape's M."""
     check_choice("torque", torque, TORQUE_MODELS)
+    if torque == "none":
+        return 0.0, 1.0, 0.0
     if torque == "eq10":
         return sail.h, 1.0, sail.M_eq8
     ints = (shape or sail.shape()).integrals()
@@ -148,7 +186,9 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     and not psi0: it only turns the k_x, k_y curves about the Sun line); ``Omega0`` the initial
     transverse rates [rad/s] (the paper: 0); the spin rate starts at ``sail.omega``.
     ``torque="eq10"`` is the paper's Eq. (10) with the thrust of Eq. (9); ``"shape"`` uses P and M
-    of ``shape`` (default the sail's logarithmic arc). ``num`` output points, uniform in time.
+    of ``shape`` (default the sail's logarithmic arc); ``"none"`` removes the torque (h = 0, thrust of
+    Eq. 9): the control case in which the whole angular momentum is an invariant.
+    ``num`` output points, uniform in time.
     ``rtol``: the propagation layer's tolerance. Never raises for an integration failure: the result
     says ``success=False`` with the reason (status 1: integration failed; 2: Euler singularity).
     """
@@ -197,9 +237,23 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     rates = y[:, -3:] * w0
     thrust = _thrust_inertial(sail, k_i, P)
     _, _, k_ev = _attitude_of(form, res.y_events["alpha_max"]) if len(res.t_events["alpha_max"]) else (None, None, np.zeros((0, 3)))
+    L = _inertial_momentum(form, y, sail.lam) * (sail.I_t * w0)
+    energy = sail.I_t * w0**2 * (0.5 * (y[:, -3] ** 2 + y[:, -2] ** 2 + (1.0 - sail.lam) * y[:, -1] ** 2)
+                                 - h * np.cos(alpha))
     return AttitudeHistory(success, status, message, t, alpha, delta, euler, rates, k_i, thrust,
                            res.t_events["alpha_max"] / w0, res.t_events["alpha_min"] / w0, k_ev, form, torque,
-                           h, sail.lam, w0, P, M, res.n_steps, label, tuple(warnings))
+                           h, sail.lam, w0, P, M, res.n_steps, label, tuple(warnings), L, energy, sail.I_t)
+
+
+def _inertial_momentum(form: str, y: np.ndarray, lam: float) -> np.ndarray:
+    """Angular momentum in T_I over I_t omega0, (n, 3), of non-dimensional states (n, n_state)."""
+    y = np.atleast_2d(y)
+    if form == "euler312":
+        rot = np.array([k.dcm_euler312(ps, ph, th).T for ph, th, ps in y[:, :3]]).reshape(-1, 3, 3)
+    else:
+        rot = k.dcm_from_quat(y[:, :4]) if len(y) else np.zeros((0, 3, 3))
+    hb = np.stack([y[:, -3], y[:, -2], (1.0 - lam) * y[:, -1]], axis=-1)
+    return np.einsum("nij,nj->ni", rot, hb)
 
 
 def _attitude_of(form: str, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

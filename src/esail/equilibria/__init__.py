@@ -46,7 +46,7 @@ _NAMES = {
                "unstable_eigenvalue", "out_of_plane_frequency", "critical_gain", "CriticalGain", "EigenvalueCurves",
                "eigenvalue_curves"),
     "control": ("Feedback", "VoltageLaw", "Perturbation", "PAPER_PERTURBATION"),
-    "dynamics": ("jacobi_constant", "synodic_scales"),
+    "dynamics": ("jacobi_constant", "jacobi_drift", "synodic_scales"),
     "closed_loop": ("ClosedLoopResult", "RandomWindResult", "simulate", "simulate_random_wind", "AnomalyScan",
                  "anomaly_scan", "STATUS_OK", "STATUS_LOST", "STATUS_FAILED"),
     "montecarlo": ("run_monte_carlo", "monte_carlo_run", "random_wind_point", "random_wind_run", "MonteCarloResult",

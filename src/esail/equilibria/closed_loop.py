@@ -45,6 +45,7 @@ STATUS_FAILED = 2     # the integrator failed (message from the propagation laye
 MERGE_CAP = 1.25      # least "safe" shared cap of merged legs, over beta0 (see simulate_random_wind)
 MAX_DURATION = 1000.0 * YEAR
 MAX_LEGS = 1_000_000
+LOST_DISTANCE_MAX = 10.0 * AU   # m; beyond 3 au from the AEP a run near 1 au never goes: "never lost"
 
 
 # --- Hermite helpers --------------------------------------------------------------------------------
@@ -126,6 +127,10 @@ class ClosedLoopResult:
     pulsating offset times r(f), i.e. a physical length); ``distance`` = |offset| [m]; ``beta`` the
     lightness number applied, ``beta_nominal`` its nominal (feedforward) value; ``max_beta_variation``
     = max |beta - beta0| / beta0 with beta0 of Eq. (12), including any feedforward part.
+    ``jacobi_drift`` = max |C(t) - C(0)| / |C(0)| over the samples (:func:`~esail.equilibria.dynamics.jacobi_drift`)
+    where the Jacobi constant is an integral: the circular problem without feedback (k1 = k2 = 0,
+    constant beta0); NaN otherwise (the feedback does work on the sail; the elliptic problem has
+    no such integral).
     """
 
     success: bool
@@ -154,6 +159,7 @@ class ClosedLoopResult:
     n_steps: int
     s_nd: np.ndarray = field(repr=False)          # independent variable at the samples (canonical time or f)
     y_nd: np.ndarray = field(repr=False)          # canonical states (m, n_state)
+    jacobi_drift: float = math.nan                # -, see the class docstring
 
     def last_time_above(self, d: float) -> float:
         """The last sample time [s] at which the distance exceeds ``d`` [m], refined linearly to the
@@ -216,7 +222,7 @@ def _check_common(aep: Any, feedback: Any, duration: Any, sample_interval: Any, 
         raise InputError(f"sample_interval = {sample_interval!r} s: more than 2e7 samples over {duration:g} s")
     if lost_distance is None:
         lost_distance = 0.25 * aep.earth_distance
-    lost_distance = float(check_range("lost_distance", lost_distance, 0.0, 0.5 * AU, lo_open=True, unit="m"))
+    lost_distance = float(check_range("lost_distance", lost_distance, 0.0, LOST_DISTANCE_MAX, lo_open=True, unit="m"))
     if spatial is None:
         spatial = perturbation.out_of_plane
     spatial = bool(spatial)
@@ -313,14 +319,19 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
     s, y = _samples(res)
     pars_rows = np.broadcast_to(pars, (len(s), len(pars)))
     post = _postprocess(aep, feedback, elliptic, spatial, ecc if elliptic else 0.0, s, y, pars_rows, t_of)
-    if status == STATUS_OK:
+    uncontrolled = not elliptic and feedback.k1 == 0.0 and feedback.k2 == 0.0
+    jd = dyn.jacobi_drift(y, aep.beta0, aep.mass_ratio) if uncontrolled else math.nan
+    if status == STATUS_OK and uncontrolled:
+        message = (f"uncontrolled for {duration / YEAR:.6g} years within {lost_distance / 1e3:.6g} km of the AEP: max "
+                   f"distance {post['max_distance'] / 1e3:.6g} km, Jacobi constant kept to {jd:.1e}")
+    elif status == STATUS_OK:
         message = (f"held the AEP for {duration / YEAR:.6g} years: max distance {post['max_distance'] / 1e3:.6g} km, "
                    f"max |delta beta|/beta0 {post['max_beta_variation']:.4%}")
     return ClosedLoopResult(
         success=status == STATUS_OK, status=status, message=message, aep=aep, feedback=feedback,
         model="elliptic" if elliptic else "circular", eccentricity=ecc if elliptic else 0.0, f0=f0 if elliptic else 0.0,
         feedforward=bool(feedforward) and elliptic, spatial=spatial, duration=duration, lost_distance=lost_distance,
-        t_lost=t_lost, n_steps=res.n_steps, s_nd=s, y_nd=y, **post)
+        t_lost=t_lost, n_steps=res.n_steps, s_nd=s, y_nd=y, jacobi_drift=jd, **post)
 
 
 @lru_cache(maxsize=8)

@@ -49,7 +49,7 @@ from ..scales import Scales
 
 __all__ = [
     "CIRCULAR_PARS", "ELLIPTIC_PARS", "circular_system", "elliptic_system", "events_for", "propagator",
-    "synodic_scales", "jacobi_constant", "pulsating_distance_factor", "true_to_mean_anomaly",
+    "synodic_scales", "jacobi_constant", "jacobi_drift", "pulsating_distance_factor", "true_to_mean_anomaly",
     "mean_to_true_anomaly", "NO_CAP", "NO_EVENT",
 ]
 
@@ -202,6 +202,19 @@ def jacobi_constant(y: Any, beta: float, mass_ratio: float) -> Any:
     re = np.sqrt((x - 1 + mu) ** 2 + yy**2 + z**2)
     u = 0.5 * (x**2 + yy**2) + (1 - mu) / rs + mu / re + beta * (1 - mu) * np.log(rs)
     return 2 * u - (vx**2 + vy**2 + vz**2)
+
+
+def jacobi_drift(y: Any, beta: float, mass_ratio: float) -> float:
+    """Largest relative change max |C(t) - C(0)| / |C(0)| of :func:`jacobi_constant` along samples.
+
+    An integral of the motion only in the circular problem with beta constant (no feedback, no
+    cap reached): the uncontrolled run is the case in which esail checks it (docs/equilibria.md,
+    "Invariants"). ``y``: canonical states (m, 4) or (m, 6). NaN for no samples.
+    """
+    c = np.atleast_1d(jacobi_constant(y, beta, mass_ratio))
+    if c.size == 0:
+        return math.nan
+    return float(np.max(np.abs(c - c[0])) / abs(c[0]))
 
 
 def pulsating_distance_factor(f: Any, ecc: float) -> Any:
