@@ -71,7 +71,76 @@ def test_reproduce_writes_the_report(full_report):
     assert "Reproduces MT Fig. 3." in html
     rows = list(csv.DictReader(open(out / "numbers.csv")))
     assert rows and set(rows[0]) == {"paper", "ref", "quantity", "unit", "published", "computed", "rel_diff",
-                                     "verdict", "reason"}
+                                     "verdict", "reason", "invariant", "drift"}
+
+
+def test_invariant_verdicts_and_the_drift_beside_a_number(tmp_path):
+    from esail.papers.report import PaperResult, Report, write_report
+
+    p = Paper("X", "t", "c")
+
+    def part(ctx):
+        ok = ctx.invariant("run A", "H", 3e-13, 1e-9)
+        ctx.invariant("run B", "h_z", 2e-6, 1e-9)
+        ctx.invariant("run C", "none (controlled)", float("nan"), float("nan"), case="control run above")
+        ctx.number("Eq. 1", "q", "", "0.7477", 0.74774, invariant=ok)
+
+    result = p.run_part("t", part)
+    assert [i.verdict for i in result.invariants] == ["kept", "EXCEEDED", "no invariant"]
+    out = tmp_path / "rep"
+    out.mkdir()
+    write_report(Report([PaperResult(p, [result])]), out)
+    rows = list(csv.DictReader(open(out / "numbers.csv")))
+    assert rows[0]["invariant"] == "H" and rows[0]["drift"] == "3.0e-13"
+    inv = list(csv.DictReader(open(out / "invariants.csv")))
+    assert [r["verdict"] for r in inv] == ["kept", "EXCEEDED", "no invariant"]
+    assert inv[1]["drift"] == "2.0e-06" and inv[1]["tol"] == "1.0e-09"
+    html = (out / "index.html").read_text()
+    assert "class='EXCEEDED'" in html and "1 exceed it" in html
+
+
+def test_the_csv_files_do_not_depend_on_timings(tmp_path):
+    """numbers.csv and invariants.csv hold only what the inputs decide: the same results with
+    other part timings give the same bytes (timings are in index.html only)."""
+    from esail.papers.report import PaperResult, Report, write_report
+
+    p = Paper("X", "t", "c")
+
+    def part(ctx):
+        inv = ctx.invariant("run A", "H", 3.14159e-13, 1e-9)
+        ctx.number("Eq. 1", "q", "", "0.7477", 0.74774, invariant=inv)
+
+    outs = []
+    for k, seconds in enumerate((0.5, 123.4)):
+        result = p.run_part("t", part)
+        result.seconds = seconds
+        out = tmp_path / f"rep{k}"
+        out.mkdir()
+        write_report(Report([PaperResult(p, [result])]), out)
+        outs.append(out)
+    for name in ("numbers.csv", "invariants.csv"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes()
+    assert (outs[0] / "index.html").read_text() != (outs[1] / "index.html").read_text()
+
+
+def test_every_long_propagation_keeps_its_invariant(full_report):
+    """Issue 14, point 5: each paper's long propagations declare their invariant (or that they have
+    none, with the control experiment that checks the integration), and every drift is within its
+    stated tolerance."""
+    code, out = full_report
+    rows = list(csv.DictReader(open(out / "invariants.csv")))
+    assert {r["paper"] for r in rows if r["verdict"] == "kept"} == {"ATT", "MT", "DNKO", "AEP"}
+    assert all(r["verdict"] in ("kept", "no invariant") for r in rows), [r for r in rows if r["verdict"] == "EXCEEDED"]
+    assert all(r["case"] for r in rows if r["verdict"] == "no invariant")
+    names = " ".join(r["invariant"] for r in rows if r["verdict"] == "kept")
+    for inv in ("H (maximised Hamiltonian", "Jacobi constant", "h_z = rho^2 dphi/dt", "angular momentum vector",
+                "L_z", "energy"):
+        assert inv in names
+    numbers = list(csv.DictReader(open(out / "numbers.csv")))
+    with_drift = [r for r in numbers if r["invariant"] and r["drift"]]
+    assert {r["paper"] for r in with_drift} == {"MT"}        # AEP's numbers come from controlled runs
+    assert all(float(r["drift"]) <= 1e-8 for r in with_drift)
+    assert any(r["paper"] == "AEP" and r["invariant"] == "none (controlled)" for r in numbers)
 
 
 def test_reproduce_one_paper(tmp_path, capsys):

@@ -26,6 +26,10 @@ POINTS = ((0.987730, "0.1", "6.272", "1.27"), (0.980521, "0.3", "3.816", "2.02")
 RHO_FIG = 0.980521
 MC_RUNS, MC_SEED = 100, 0
 F0_SCAN_DEG = np.arange(0.0, 360.0, 15.0)
+# Tolerance of the Jacobi-constant drift (docs/design.md, "Invariants in the report"): error per
+# step within rtol = 1e-12, adding at worst linearly over the ~500 steps of the 50-year run.
+INVARIANT_TOL = 1e-9
+NO_INVARIANT = "none (controlled)"
 
 
 @AEP.part("Constants (Eqs. 11-12)")
@@ -129,19 +133,35 @@ def circular_control(ctx: PartContext) -> None:
     for r in (p, pd):
         if not r.success:
             raise RuntimeError(r.message)
+    free = simulate(a, Feedback(0.0, 0.0), 50 * YEAR, lost_distance=10 * AU)
+    if free.status == 2:
+        raise RuntimeError(free.message)
+    case = ("the feedback does work on the sail: no integral; the uncontrolled run below checks the same "
+            "integration where the Jacobi constant is one")
+    inv_p = ctx.invariant(f"P control k1 = 5, 50 years ({p.n_steps} steps)", NO_INVARIANT, p.jacobi_drift,
+                          float("nan"), case=case)
+    inv_pd = ctx.invariant(f"PD control k1 = k2 = 5, 50 years ({pd.n_steps} steps)", NO_INVARIANT, pd.jacobi_drift,
+                           float("nan"), case=case)
+    ctx.invariant(f"uncontrolled (k1 = k2 = 0, constant beta0), the same start, 50 years ({free.n_steps} steps; "
+                  f"it leaves the AEP, largest distance {free.max_distance / AU:.2f} au)",
+                  "Jacobi constant C = 2U - v^2 with beta0 (1 - mu) ln rho_s in U", free.jacobi_drift, INVARIANT_TOL,
+                  case="control experiment: the circular problem without feedback")
     ctx.number("Sec. IV-A, Fig. 4", "P control (k1 = 5): largest distance from the AEP in 50 years", "au", "4.93e-5",
-               p.max_distance / AU)
+               p.max_distance / AU, invariant=inv_p)
     ctx.number("Sec. IV-A, Fig. 4", "P control (k1 = 5): the same in km, as printed", "km", "7.381", p.max_distance / KM,
                reason="misprint: 4.93e-5 au is 7375 km, and the printed '7.381 km' is 7381 km with the thousands "
-                      "separator read as a decimal point; esail's continuous maximum is 7381.6 km (4.934e-5 au)")
-    ctx.number("Sec. IV-A", "P control: largest |beta - beta0| / beta0", "%", "0.35", 100 * p.max_beta_variation)
-    ctx.number("Sec. IV-B, Fig. 6", "PD control (k1 = k2 = 5): largest distance", "au", "3.02e-5", pd.max_distance / AU)
-    ctx.number("Sec. IV-B, Fig. 6", "PD control: largest distance", "km", "4514", pd.max_distance / KM)
+                      "separator read as a decimal point; esail's continuous maximum is 7381.6 km (4.934e-5 au)",
+               invariant=inv_p)
+    ctx.number("Sec. IV-A", "P control: largest |beta - beta0| / beta0", "%", "0.35", 100 * p.max_beta_variation,
+               invariant=inv_p)
+    ctx.number("Sec. IV-B, Fig. 6", "PD control (k1 = k2 = 5): largest distance", "au", "3.02e-5", pd.max_distance / AU,
+               invariant=inv_pd)
+    ctx.number("Sec. IV-B, Fig. 6", "PD control: largest distance", "km", "4514", pd.max_distance / KM, invariant=inv_pd)
     ctx.number("Sec. IV-B", "PD control: largest grid-voltage change (V proportional to beta)", "%", "0.40",
-               100 * pd.max_beta_variation)
+               100 * pd.max_beta_variation, invariant=inv_pd)
     t1000 = pd.last_time_above(1000 * KM)
     ctx.number("Sec. IV-B", "PD control: time after which the distance stays below 1000 km ('still larger than "
-               "1000 km after 1 year')", "years", "1", t1000 / YEAR)
+               "1000 km after 1 year')", "years", "1", t1000 / YEAR, invariant=inv_pd)
     ctx.note(f"PD settling: {pd.distance_at(YEAR) / KM:.0f} km after 1 year (above 1000 km, as the paper says), "
              f"{pd.distance_at(4 * YEAR) / KM:.0f} km after 4 years ('practically negligible'), "
              f"{pd.distance[-1] / KM:.2g} km after 50 years. P control keeps oscillating: time-mean distance "
@@ -176,6 +196,10 @@ def elliptic(ctx: PartContext) -> None:
     fbs = (Feedback(5.0, 0.0), Feedback(5.0, 5.0))
     p, pd = (simulate(a, fb, 50 * YEAR, elliptic=True, eccentricity=e, f0=0.0) for fb in fbs)
     scan = anomaly_scan(a, fbs, F0_SCAN_DEG * DEG, 50 * YEAR, eccentricity=e, sample_interval=5 * DAY)
+    ctx.invariant(f"elliptic, P and PD, f0 = 0 and the scan over {len(F0_SCAN_DEG)} start anomalies, 50 years",
+                  NO_INVARIANT, math.nan, math.nan,
+                  case="the elliptic problem has no Jacobi integral and the feedback does work; the circular "
+                       "part's uncontrolled run checks the integrator")
     lo, hi = np.nanmin(scan.max_distance, axis=1), np.nanmax(scan.max_distance, axis=1)
     blo, bhi = np.nanmin(scan.max_beta_variation, axis=1), np.nanmax(scan.max_beta_variation, axis=1)
     why = ("the paper 'adapts' its elliptic model from another paper without stating it, nor the starting true "
@@ -236,6 +260,9 @@ def random_wind(ctx: PartContext) -> None:
     mc = _mc()
     if not mc.success:
         raise RuntimeError(mc.message)
+    ctx.invariant(f"Monte Carlo, {MC_RUNS} runs of 10 years, 1-day legs (and the variants below)", NO_INVARIANT,
+                  math.nan, math.nan, case="the feedback and the leg-wise pressure do work on the sail; the circular "
+                                           "part's uncontrolled run checks the integrator")
     why = ("the paper's pressure distribution (from its Ref. [34]) is not given; esail draws each 1-day leg from the "
            f"measured OMNI days 2014-2026 ({mc.pressure}), where the voltage saturates (p < 0.195 nPa) on "
            f"{100 * mc.saturated_fraction:.2f} % of the legs; 100 runs, seed {MC_SEED}; the result depends on the "

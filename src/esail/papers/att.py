@@ -95,17 +95,15 @@ def free_motion(ctx: PartContext) -> None:
         m = measure_periods(h)
         lp = linear_periods(s.h, s.lam, s.omega)
         ex = heavy_top_periods(s.h, s.lam, s.omega, 10 * DEG)
-        # invariants: angular momentum about the Sun line, energy, spin rate
-        hz = s.I_t * (h.rates[:, 0] * _rb(h)[:, 0] + h.rates[:, 1] * _rb(h)[:, 1]) + s.I_z * h.rates[:, 2] * _rb(h)[:, 2]
-        energy = 0.5 * s.I_t * (h.rates[:, 0] ** 2 + h.rates[:, 1] ** 2) - s.torque_coefficient * np.cos(h.alpha_n)
+        _free_motion_invariants(ctx, s, name, span, num, h, he)
         lines.append(
             f"{name} (h = {s.h:.4g}): alpha_n in [{np.min(h.alpha_n) / DEG:.3f}, 10] deg (heavy top: "
             f"{ex.alpha_min / DEG:.3f}); pitch period {m.nutation:.4f} s measured, {ex.nutation:.4f} s exact, "
             f"{lp.pitch:.4f} s linear ({(lp.pitch / m.nutation - 1):+.2%}); precession period {m.precession:.3f} s "
             f"measured, {ex.precession:.3f} s exact, {lp.precession:.3f} s linear ({(lp.precession / m.precession - 1):+.2%}); "
             f"inertial nutation period (linear) {lp.nutation_inertial:.3f} s; over {span:g} s the angular momentum "
-            f"about the Sun line drifts {np.ptp(hz) / abs(hz[0]):.1e}, the energy {np.ptp(energy) / abs(energy[0]):.1e} "
-            f"(relative), omega {np.ptp(h.omega) / s.omega:.0e}; quaternion and 3-1-2 forms agree to "
+            f"about the Sun line drifts {h.sun_line_momentum_drift:.1e}, the energy {h.energy_drift:.1e} "
+            f"(relative), omega {h.spin_drift:.0e}; quaternion and 3-1-2 forms agree to "
             f"{np.max(np.abs(h.alpha_n - he.alpha_n)) / DEG:.1e} deg")
         fig, (a, b) = new_axes(2)
         plot_pitch(h, ax=a)
@@ -130,11 +128,32 @@ def free_motion(ctx: PartContext) -> None:
              "within 8.1-10 deg) to 182 (sail 5, close to a spherical pendulum through the Sun line).")
 
 
-def _rb(h) -> np.ndarray:
-    """r_hat in T_B of a history, from pitch and clock angles."""
-    from ..attitude.kernels import rhat_body
+# Tolerance of an invariant's drift over a report run (docs/design.md, "Invariants in the report"):
+# heyoka's error per step is within rtol = 1e-12 of the state; over the few hundred steps of a run
+# the errors add at worst linearly, so 1000 rtol.
+INVARIANT_TOL = 1e-9
+TORQUE_FREE_RATES = (0.1, -0.05)   # transverse rates of the torque-free control runs, over omega0
 
-    return rhat_body(h.alpha_n, h.delta_n)
+
+def _free_motion_invariants(ctx: PartContext, s, name: str, span: float, num: int, h, he) -> None:
+    """Invariant records of the two runs of ``name`` and of its torque-free control runs."""
+    from ..attitude import simulate_attitude
+
+    for hist, form in ((h, "quaternions"), (he, "3-1-2 Euler angles")):
+        run = f"{name}, {span:g} s, {form}"
+        ctx.invariant(run, "L_z, angular momentum about the Sun line (/|L|)", hist.sun_line_momentum_drift,
+                      INVARIANT_TOL, case="Eq. (10) torque: normal to the Sun line")
+        ctx.invariant(run, "energy T - C cos(alpha_n)", hist.energy_drift, INVARIANT_TOL,
+                      case="Eq. (10) torque derives from -C cos(alpha_n)")
+    om = tuple(x * s.omega for x in TORQUE_FREE_RATES)
+    for form, label in (("quaternion", "quaternions"), ("euler312", "3-1-2 Euler angles")):
+        free = simulate_attitude(s, span, num=num, form=form, torque="none", Omega0=om)
+        if not free.success:
+            raise RuntimeError(f"{name}, torque-free: {free.message}")
+        ctx.invariant(f"{name}, {span:g} s, {label}, torque-free control run (transverse rates "
+                      f"{TORQUE_FREE_RATES[0]:g}, {TORQUE_FREE_RATES[1]:g} omega0)", "angular momentum vector L (/|L|)",
+                      free.angular_momentum_drift, INVARIANT_TOL,
+                      case="torque-free (h = 0): the control experiment for the whole vector")
 
 
 @ATT.part("Torque removal (Sec. 4, Fig. 9, Eqs. 40 and 42)")
@@ -215,6 +234,10 @@ def closed_loop(ctx: PartContext) -> None:
                          f"{c.predicted_drift_ripple / DEG * HOUR:+.2f}); max | |F|/|F_equal| - 1 | = {c.thrust_change:.1e}; "
                          f"spin rate within {c.spin_change:.1e}")
     free = simulate_attitude(s5, 120.0, num=1201)
+    ctx.invariant(f"E-sail 5 held at 10 deg, {len(runs)} runs of {span / HOUR:.2f} h and the runs over N",
+                  "none (controlled)", float("nan"), float("nan"),
+                  case="the modulation torque has components along the Sun line and the spin axis, so no integral "
+                       "is left; the free-motion part checks the same integrator")
     ctx.note(f"E-sail 5 held at alpha_n = 10 deg for {CLOSED_LOOP_SPIN_PERIODS} spin periods ({span / HOUR:.2f} h), "
              "from rest, under the tether-by-tether torque of the logarithmic shape (exact tip), each tether switching "
              "between sigma1 and sigma2 = 2 sigma - sigma1 as it crosses the partition plane through k and T "

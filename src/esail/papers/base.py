@@ -8,6 +8,13 @@ A paper module creates one :class:`Paper` and registers parts on it::
     def thrust_models(ctx: PartContext) -> None:
         ctx.number("Eq. (29)", "d", "", published="0.7477", computed=d, reason="...")
         ctx.figure("MT-fig3", "Fig. 3", "Cone angle and gamma against pitch angle", fig)
+        ctx.invariant("Earth-Mars, a_c = 0.1 mm/s^2", "H", res.h_drift, tol=1e-8)
+
+Every long propagation a part reports declares its invariant with :meth:`PartContext.invariant`
+(the drift is taken from the result object, never recomputed here); a number computed from that
+propagation names it with ``invariant=`` so the drift stands beside it in ``numbers.csv``. A
+propagation without an invariant (a controlled run) is declared with ``drift=nan`` and the
+control experiment that checks the same integration in the case where one exists.
 
 A later issue adds its paper's analyses as further parts; nothing else changes.
 """
@@ -20,7 +27,7 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-__all__ = ["Number", "FigureItem", "PartResult", "PartContext", "Paper", "PAPERS", "register_paper"]
+__all__ = ["Number", "Invariant", "FigureItem", "PartResult", "PartContext", "Paper", "PAPERS", "register_paper"]
 
 
 def _printed_tolerance(published: str) -> float:
@@ -44,6 +51,8 @@ class Number:
     computed: float
     tol: float          # absolute tolerance in ``unit``
     reason: str = ""    # why esail's value differs, when it does
+    invariant: str = "" # the invariant of the propagation this number comes from ("" if none)
+    drift: float = math.nan   # its largest relative change along that propagation
 
     @property
     def published_value(self) -> float:
@@ -70,6 +79,30 @@ class Number:
 
 
 @dataclass(frozen=True)
+class Invariant:
+    """The drift of an integral of the motion along one long propagation of the report.
+
+    ``drift`` is the largest relative change over the propagation's samples (NaN: the run has no
+    invariant, e.g. a controlled one, and ``case`` names the control experiment that checks it);
+    ``tol`` the bound it must stay under, justified by the integration tolerance (docs/design.md,
+    "Invariants in the report").
+    """
+
+    paper: str
+    result: str         # which propagation (e.g. "E-sail 1, 2000 s, quaternions")
+    invariant: str      # e.g. "h_z = rho^2 dphi/dt", "Jacobi constant", "H"
+    drift: float
+    tol: float
+    case: str = ""      # where the invariant holds, when only in a special case
+
+    @property
+    def verdict(self) -> str:
+        if math.isnan(self.drift):
+            return "no invariant"
+        return "kept" if self.drift <= self.tol else "EXCEEDED"
+
+
+@dataclass(frozen=True)
 class FigureItem:
     """A figure of esail's, reproducing ``paper_figure`` of the paper."""
 
@@ -86,6 +119,7 @@ class PartResult:
     numbers: list[Number] = field(default_factory=list)
     figures: list[FigureItem] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    invariants: list[Invariant] = field(default_factory=list)
     error: str = ""
     seconds: float = 0.0
 
@@ -98,13 +132,21 @@ class PartContext:
         self._result = result
 
     def number(self, ref: str, quantity: str, unit: str, published: str, computed: float,
-               tol: float | None = None, reason: str = "") -> Number:
+               tol: float | None = None, reason: str = "", invariant: "Invariant | None" = None) -> Number:
         """Record ``computed`` beside ``published`` (a string as printed). ``tol`` defaults to
-        half a unit of the last printed digit."""
+        half a unit of the last printed digit. ``invariant``: the :meth:`invariant` record of the
+        propagation the number comes from (its drift is shown beside the number)."""
+        inv_name, drift = ("", math.nan) if invariant is None else (invariant.invariant, invariant.drift)
         n = Number(self._paper.key, ref, quantity, unit, published, float(computed),
-                   _printed_tolerance(published) if tol is None else float(tol), reason)
+                   _printed_tolerance(published) if tol is None else float(tol), reason, inv_name, float(drift))
         self._result.numbers.append(n)
         return n
+
+    def invariant(self, result: str, invariant: str, drift: float, tol: float, case: str = "") -> Invariant:
+        """Record the drift of ``invariant`` along the propagation ``result`` (a description)."""
+        inv = Invariant(self._paper.key, result, invariant, float(drift), float(tol), case)
+        self._result.invariants.append(inv)
+        return inv
 
     def figure(self, id: str, paper_figure: str, caption: str, figure: Any, notes: str = "") -> None:
         self._result.figures.append(FigureItem(id, paper_figure, caption, figure, notes))

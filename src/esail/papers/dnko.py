@@ -51,6 +51,9 @@ MAP_PSI_DEG = (0.0, 90.0, 361)
 MAP_W = (0.0, 3.0, 601)
 CHECK_PSI_DEG = (2.0, 8.0, 12.0, 14.0, 17.0, 20.0, 30.0, 45.0, 60.0)
 CHECK_W = (0.2, 0.4, 0.55, 0.62, 0.7, 0.9, 1.0)
+# Tolerance of the h_z drift (docs/design.md, "Invariants in the report"): error per step within
+# rtol = 1e-12, adding at worst linearly over the few hundred steps of a run.
+INVARIANT_TOL = 1e-9
 
 
 @DNKO.part("Displaced orbits: design and the special families (Secs. 2.1 and 3)")
@@ -164,6 +167,9 @@ def stability(ctx: PartContext) -> None:
                "for both sets of coefficients.", fig)
     comp = growth_comparison(np.array(CHECK_PSI_DEG) * DEG, np.array(CHECK_W))
     ok = comp.success
+    ctx.invariant(f"nonlinear check, {int(ok.sum())} perturbed orbits, 60-400 / omega_tilde each",
+                  "h_z = rho^2 dphi/dt (/|h_z(0)|)", float(np.max(comp.hz_drift[ok])) if ok.any() else float("nan"),
+                  INVARIANT_TOL, case="thrust in the meridian plane: no torque about the orbit axis")
     scale = np.maximum(comp.measured[ok], 0.05)
     err_c = np.max(np.abs(comp.measured[ok] - comp.corrected[ok]) / scale)
     err_p = np.max(np.abs(comp.measured[ok] - comp.paper[ok]) / scale)

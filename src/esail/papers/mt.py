@@ -117,6 +117,22 @@ def thrust_models(ctx: PartContext) -> None:
 # Minimum-time transfers (Secs. 3-5): issue 6
 # --------------------------------------------------------------------------------------------
 
+# Tolerance of the H drift (docs/design.md, "Invariants in the report"): the transfer solver's own
+# acceptance bound for an indirect extremal (H_DRIFT_ACCEPT of esail.transfer.solve). The direct
+# collocation cross-check is not a propagation and has no invariant here.
+H_TOL = 1e-8
+H_NAME = "H (maximised Hamiltonian, H/H(t0) - 1)"
+
+
+def _study_invariant(ctx: PartContext, st, label: str):
+    """One invariant record per study: the largest H drift over its verified indirect extremals."""
+    t = st.table
+    ok = t[t["success"].astype(bool)]
+    ind = ok[ok["solver"].astype(str) != "direct"] if "solver" in ok else ok
+    drift = float(np.max(ind["h_drift"].to_numpy(dtype=float))) if len(ind) else float("nan")
+    return ctx.invariant(f"{label}: {len(ind)} extremals ({', '.join(st.models)})", H_NAME, drift, H_TOL)
+
+
 def _r1_values() -> np.ndarray:
     from ..constants import AU
 
@@ -184,6 +200,9 @@ def transfers(ctx: PartContext) -> None:
     for st, fig_ref in ((st13, "Fig. 13"), (st15, "Fig. 15")):
         ctx.note(f"{fig_ref}: {st.message} ({st.seconds:.1f} s through the sweep layer, two passes along "
                  f"the continuation chains).")
+    inv13 = _study_invariant(ctx, st13, "Fig. 13 study, a_c = 1 mm/s^2, r1 = 0.3-1.6 au")
+    inv15 = _study_invariant(ctx, st15, "Fig. 15 study, Earth-Mars, a_c = 0.1-1 mm/s^2")
+    del inv13   # Fig. 13 has no published number; its drift is in the invariants table
     t_ref = st15.tof("refined")
     t_cla = st15.tof("classical")
     i01 = int(np.argmin(np.abs(ac_vals - 0.1 * MM_S2)))
@@ -196,22 +215,26 @@ def transfers(ctx: PartContext) -> None:
     printed = CircleLaw(0.7477, 0.2523)
     em_printed = min_time_transfer(AU, r_mars, 0.1 * MM_S2, printed, guess=em_low,
                                    effort="quick", n_output=2)
+    inv_low = ctx.invariant(f"Earth-Mars, refined, a_c = 0.1 mm/s^2 ({em_low.tof_days:.1f} days)", H_NAME,
+                            em_low.h_drift, H_TOL)
+    inv_pr = ctx.invariant("Earth-Mars, a_c = 0.1 mm/s^2, printed d = 0.7477, R = 0.2523", H_NAME,
+                           em_printed.h_drift, H_TOL)
     ctx.number("Sec. 5, Fig. 17", "Earth-Mars minimum time, refined model, a_c = 0.1 mm/s^2 ('about'; "
-               "d, R at full precision)", "days", "3281", tof_low, tol=0.001 * 3281)
+               "d, R at full precision)", "days", "3281", tof_low, tol=0.001 * 3281, invariant=inv_low)
     ctx.number("Sec. 5, Fig. 17", "the same with MT's printed d = 0.7477, R = 0.2523", "days", "3281",
-               em_printed.tof_days)
+               em_printed.tof_days, invariant=inv_pr)
     ctx.note(f"Earth-Mars at a_c = 0.1 mm/s^2: {tof_low:.2f} days with d, R from the polynomial at full "
              f"precision, {em_printed.tof_days:.2f} days with the printed 4-digit values: the 0.08% "
              f"difference is the shift REFERENCE warns of. esail uses the full-precision values.")
     diff_low = (t_ref[i01] - t_cla[i01]) / DAY
     ctx.number("Sec. 5, Fig. 15", "refined minus classical time at a_c = 0.1 mm/s^2 ('about')", "days", "1500",
-               diff_low, tol=50.0)
+               diff_low, tol=50.0, invariant=inv15)
     ctx.number("Sec. 5, Fig. 15", "increase over the classical time at a_c = 0.1 mm/s^2", "%", "100",
                100.0 * (t_ref[i01] / t_cla[i01] - 1.0), tol=5.0,
                reason="the paper's own numbers (3281 days, about 1500 days shorter) give +84%, "
-                      "not 100%: the 100% is loose wording")
+                      "not 100%: the 100% is loose wording", invariant=inv15)
     ctx.number("Sec. 5, Fig. 15", "increase of the refined over the classical time at a_c = 1 mm/s^2 ('about')",
-               "%", "30", 100.0 * (t_ref[i1] / t_cla[i1] - 1.0), tol=2.0)
+               "%", "30", 100.0 * (t_ref[i1] / t_cla[i1] - 1.0), tol=2.0, invariant=inv15)
     law = law_for("refined")[0]
     e49_paper = eq49_flight_time(AU, r_mars, 0.1 * MM_S2, gamma_bar=0.7891, alpha_bar=18.6 * DEG) / DAY
     e49_tan = eq49_flight_time(AU, r_mars, 0.1 * MM_S2, gamma_bar=0.7891, alpha_bar=18.65 * DEG) / DAY
@@ -221,19 +244,20 @@ def transfers(ctx: PartContext) -> None:
     ctx.number("Eq. (49)", "approximate time with gamma_bar = 0.7891, alpha_bar = 18.6 deg (REFERENCE)", "days",
                "3212", e49_paper)
     ctx.number("Eq. (49)", "error of Eq. (49) (3204-day form) against the actual time (printed d, R)", "%", "2.3",
-               100.0 * (em_printed.tof_days - e49_tan) / em_printed.tof_days)
+               100.0 * (em_printed.tof_days - e49_tan) / em_printed.tof_days, invariant=inv_pr)
     ctx.number("Eq. (49)", "error of Eq. (49) (3204-day form) against the actual time (full-precision d, R)", "%",
                "2.3", 100.0 * (tof_low - e49_tan) / tof_low,
-               reason=f"the full-precision actual time {tof_low:.1f} days is 0.08% above the printed-d, R one")
+               reason=f"the full-precision actual time {tof_low:.1f} days is 0.08% above the printed-d, R one",
+               invariant=inv_low)
     ctx.note(f"Eq. (49) with the circle form's exact largest transverse thrust R = {law.R:.6f} (gamma_bar "
              f"sin(alpha_bar) at alpha_n = 45 deg): {e49_exact:.1f} days. MT's remark on the error of Eq. (49) "
              f"(2.3%, with a stray '75 days') reads as 77 days, 2.3% of 3281 days (REFERENCE).")
     h = em_low.history
     on = h.tau > 0
     ctx.number("Fig. 17", "mean optimal cone angle at a_c = 0.1 mm/s^2 ('about 18')", "deg", "18",
-               float(np.mean(h.alpha[on])) / DEG, tol=0.5)
+               float(np.mean(h.alpha[on])) / DEG, tol=0.5, invariant=inv_low)
     ctx.number("Fig. 16-17", "coast arcs at a_c = 0.1 mm/s^2 (a spiral without coasting)", "", "0",
-               len(em_low.coast_arcs))
+               len(em_low.coast_arcs), invariant=inv_low)
     # Eq. (49) validity (Fig. 18)
     e49 = st15.eq49("refined")
     err = (t_ref - e49) / t_ref
