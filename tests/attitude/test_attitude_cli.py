@@ -32,6 +32,9 @@ def test_attitude_case_writes_outputs_and_summary(tmp_path, capsys):
     assert summary["sail"]["N"] == 100
     assert round(summary["removal_at_alpha_n0"]["sigma1_ratio_eq40"], 4) == 0.9938
     assert summary["closed_loop"]["pitch_range_deg"] < 0.05
+    drift = summary["free"]["invariant_drift"]          # issue 14: the run's invariants, 1000 rtol
+    assert drift["sun_line_momentum"] < 1e-9 and drift["energy"] < 1e-9 and drift["spin_rate"] < 1e-9
+    assert "invariants kept to" in printed
     rem = _rows(out / "removal.csv")
     assert float(rem[-1]["alpha_n_deg"]) == pytest.approx(10.0)
     assert float(rem[-1]["sigma1_ratio_root"]) == pytest.approx(0.993787, abs=1e-6)

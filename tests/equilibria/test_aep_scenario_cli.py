@@ -51,6 +51,7 @@ def test_cli_deterministic_run_writes_outputs(tmp_path, capsys):
     s = json.loads((out / "summary.json").read_text())
     assert s["aep"]["k_star"] == pytest.approx(3.8159, abs=1e-4)
     assert s["run"]["status"] == 0 and s["run"]["max_distance_km"] == pytest.approx(4513.8, abs=0.5)
+    assert s["run"]["jacobi_drift"] is None           # controlled: no integral (issue 14)
     for f in ("trajectory.csv", "trajectory.png", "distance_beta.png", "eigenvalues.png"):
         assert (out / f).stat().st_size > 1000
     text = capsys.readouterr().out

@@ -153,7 +153,9 @@ def _run(data: dict[str, Any], source: str, out: Path) -> None:
                                     "exact": exact.nutation if exact else None},
                  "precession_period_s": {"measured": meas.precession, "linear": lin.precession,
                                          "exact": exact.precession if exact else None},
-                 "nutation_inertial_period_s": lin.nutation_inertial, "period_message": meas.message},
+                 "nutation_inertial_period_s": lin.nutation_inertial, "period_message": meas.message,
+                 "invariant_drift": {"sun_line_momentum": hist.sun_line_momentum_drift, "energy": hist.energy_drift,
+                                     "spin_rate": hist.spin_drift}},
     }
     a0 = init["alpha_n0"]
     if 0.0 < a0 < 0.5 * math.pi:
@@ -195,6 +197,8 @@ def _run(data: dict[str, Any], source: str, out: Path) -> None:
                f"{np.max(hist.alpha_n) / DEG:.4f}] deg")
     click.echo(f"  pitch period {meas.nutation:.6g} s (linear {lin.pitch:.6g} s), precession period "
                f"{meas.precession:.6g} s (linear {lin.precession:.6g} s)")
+    click.echo(f"  invariants kept to: angular momentum about the Sun line {hist.sun_line_momentum_drift:.1e}, "
+               f"energy {hist.energy_drift:.1e}, spin rate {hist.spin_drift:.1e} (relative)")
     if "removal_at_alpha_n0" in summary:
         r = summary["removal_at_alpha_n0"]
         click.echo(f"torque removal at alpha_n = {a0 / DEG:g} deg: sigma1/sigma = {r['sigma1_ratio_eq40']:.6f} (Eq. 40), "

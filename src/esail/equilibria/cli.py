@@ -90,7 +90,9 @@ def _run_summary(r: Any) -> dict[str, Any]:
            "t_max_distance_years": r.t_max_distance / YEAR, "mean_distance_km": r.mean_distance / KM,
            "final_distance_km": float(r.distance[-1]) / KM, "max_beta_variation_percent": 100 * r.max_beta_variation,
            "t_end_years": r.t_end / YEAR, "t_lost_years": None if r.t_lost != r.t_lost else r.t_lost / YEAR,
-           "steps": r.n_steps}
+           "steps": r.n_steps,
+           # the Jacobi constant is an integral only without feedback in the circular problem
+           "jacobi_drift": None if r.jacobi_drift != r.jacobi_drift else r.jacobi_drift}
     if hasattr(r, "saturated_fraction"):
         out.update(saturated_legs=int(r.saturated.sum()), saturated_fraction=r.saturated_fraction,
                    voltage_mean_kv=r.voltage_mean / 1e3, voltage_std_kv=r.voltage_std / 1e3,
