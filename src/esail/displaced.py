@@ -360,11 +360,20 @@ class NonlinearGrowth:
 def hz_drift(y: np.ndarray) -> float:
     """Largest change of the axial angular momentum h_z = x v_y - y v_x = rho^2 dphi/dt along samples.
 
-    ``y`` (m, 6): canonical states (x, y, z, v_x, v_y, v_z) with mu = 1, r0 = 1. A thrust in the
-    meridian plane (the plane of the Sun line and the orbit axis) has no component along phi_hat,
-    so its torque about the axis vanishes and h_z is an integral of the motion (docs/design.md,
-    "The Eq. (24) question"). Returned relative to |h_z(0)|, or to the circular-orbit value
-    sqrt(mu r0) = 1 where h_z(0) = 0 (a heliostationary start); NaN for fewer than one sample.
+    A thrust in the meridian plane (the plane of the Sun line and the orbit axis) has no component
+    along phi_hat, so its torque about the axis vanishes and h_z is an integral of the motion
+    (docs/design.md, "The Eq. (24) question").
+
+    Parameters
+    ----------
+    y : array_like, shape (m, 6)
+        Canonical states (x, y, z, v_x, v_y, v_z), mu = 1, r0 = 1.
+
+    Returns
+    -------
+    float
+        max |h_z(t) - h_z(0)| relative to |h_z(0)|, or to the circular-orbit value sqrt(mu r0) = 1
+        where h_z(0) = 0 (a heliostationary start); NaN for no samples or a wrong shape.
     """
     y = np.asarray(y, dtype=float)
     if y.ndim != 2 or y.shape[1] != 6 or len(y) == 0:

@@ -205,11 +205,25 @@ def jacobi_constant(y: Any, beta: float, mass_ratio: float) -> Any:
 
 
 def jacobi_drift(y: Any, beta: float, mass_ratio: float) -> float:
-    """Largest relative change max |C(t) - C(0)| / |C(0)| of :func:`jacobi_constant` along samples.
+    """Largest relative change of :func:`jacobi_constant` along samples.
 
     An integral of the motion only in the circular problem with beta constant (no feedback, no
     cap reached): the uncontrolled run is the case in which esail checks it (docs/equilibria.md,
-    "Invariants"). ``y``: canonical states (m, 4) or (m, 6). NaN for no samples.
+    "Closed-loop runs").
+
+    Parameters
+    ----------
+    y : array_like, shape (m, 4) or (m, 6)
+        Canonical states of the circular problem, planar or spatial.
+    beta : float
+        The constant lightness number [-] whose potential beta (1 - mu) ln rho_s enters C.
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-].
+
+    Returns
+    -------
+    float
+        max |C(t) - C(0)| / |C(0)|; NaN for no samples.
     """
     c = np.atleast_1d(jacobi_constant(y, beta, mass_ratio))
     if c.size == 0:

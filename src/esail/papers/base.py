@@ -143,7 +143,27 @@ class PartContext:
         return n
 
     def invariant(self, result: str, invariant: str, drift: float, tol: float, case: str = "") -> Invariant:
-        """Record the drift of ``invariant`` along the propagation ``result`` (a description)."""
+        """Record the drift of an invariant along one propagation of the part.
+
+        Parameters
+        ----------
+        result : str
+            Which propagation (shown in the report), e.g. "E-sail 1, 2000 s, quaternions".
+        invariant : str
+            The integral, e.g. "h_z = rho^2 dphi/dt", or "none (controlled)".
+        drift : float
+            Its largest relative change over the propagation's samples [-], taken from the
+            result object; NaN where the run has no integral.
+        tol : float
+            The bound the drift must stay under [-] (NaN with no integral).
+        case : str
+            Where the invariant holds, or the control experiment that checks a run without one.
+
+        Returns
+        -------
+        Invariant
+            The record, to pass as ``invariant=`` to :meth:`number`.
+        """
         inv = Invariant(self._paper.key, result, invariant, float(drift), float(tol), case)
         self._result.invariants.append(inv)
         return inv
