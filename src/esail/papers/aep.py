@@ -260,7 +260,7 @@ def random_wind(ctx: PartContext) -> None:
     mc = _mc()
     if not mc.success:
         raise RuntimeError(mc.message)
-    ctx.invariant(f"Monte Carlo, {MC_RUNS} runs of 10 years, 1-day legs (and the variants below)", NO_INVARIANT,
+    ctx.invariant(f"Monte Carlo, {MC_RUNS} runs of 10 years, 1-day legs, and its two variants", NO_INVARIANT,
                   math.nan, math.nan, case="the feedback and the leg-wise pressure do work on the sail; the circular "
                                            "part's uncontrolled run checks the integrator")
     why = ("the paper's pressure distribution (from its Ref. [34]) is not given; esail draws each 1-day leg from the "
@@ -320,6 +320,10 @@ def tail(ctx: PartContext) -> None:
               "lognormal fit to OMNI", *[f"lognormal, mean 2 nPa, sigma {s:g}" for s in sigmas]]
     study = tail_sensitivity(models, labels, law=law, runs=MC_RUNS, seed=MC_SEED, aep=aep_at_distance(RHO_FIG),
                              feedback=Feedback(5.0, 0.0), duration=10 * YEAR, leg=DAY, workers=1)
+    ctx.invariant(f"Monte Carlo for each of the {len(models)} pressure models, {MC_RUNS} runs of 10 years",
+                  NO_INVARIANT, math.nan, math.nan,
+                  case="the feedback and the leg-wise pressure do work on the sail; the circular part's "
+                       "uncontrolled run checks the integrator")
     ctx.note(f"The voltage saturates on legs with p < p_mean (V0/V_max)^2 = {law.saturation_pressure / NPA:.4f} nPa. "
              "Same 100 runs (seed 0), 10 years, 1-day legs, k1 = 5, V0 = 25 kV, V_max = 80 kV, for each model. Columns: "
              "model P(p < p_sat); mean thrust shortfall 1 - sqrt(p/p_sat) of a saturated leg; saturated legs drawn; "
