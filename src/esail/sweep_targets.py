@@ -167,6 +167,7 @@ register_target(Target(
     "dnko-growth", dnko_growth_point,
     {"psi_deg": Param("psi", DEG, 0.0, 89.9, "deg"), "w": Param("w", 1.0, 0.0, 1000.0)},
     {"growth": "omega_tilde, simulated growth rate", "growth_paper": "omega_tilde, linear (paper's a_ij)",
-     "growth_corrected": "omega_tilde, linear (corrected a_ij)"},
+     "growth_corrected": "omega_tilde, linear (corrected a_ij)",
+     "hz_drift": "-, largest relative change of h_z = rho^2 dphi/dt along the run (an integral)"},
     "growth of a perturbed displaced orbit in the full 3-D motion against the linear predictions",
 ))
