@@ -16,6 +16,7 @@ import click
 from . import __version__
 from .constants import DEG, MM_S2
 from .errors import EsailError, InputError
+from .io import OutputError, atomic_write, check_output_dir
 
 EXIT_USAGE = 2
 EXIT_FAILED = 1
@@ -98,6 +99,7 @@ def thrust(scenario: Path | None, name: str | None, case: str | None, out: Path,
 
     if name is not None:
         options["name"] = name
+    check_output_dir(out)
     data, source = _thrust_scenario_data(scenario, case, options)
     spec = parse_scenario(data, source)
     assert isinstance(spec, ThrustScenario)
@@ -138,6 +140,7 @@ def reproduce(paper: str, out: Path, quiet: bool) -> None:
     from .io import atomic_output_dir
     from .papers import PAPER_KEYS, run_report, write_report
 
+    check_output_dir(out)  # before minutes of work, not after
     keys = list(PAPER_KEYS) if paper.lower() == "all" else [paper.upper()]
     console = Console(stderr=True, quiet=quiet)
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
@@ -196,6 +199,8 @@ def dnko(scenario: Path | None, r_au: float | None, psi_deg: float | None, perio
     from .displaced import design_orbit, stability_map, type2_orbit
     from .scenario import DnkoScenario, parse_scenario
 
+    if out is not None:
+        check_output_dir(out)
     data: dict[str, Any] = {"analysis": "dnko"}
     source = "command line"
     if scenario is not None:
@@ -299,6 +304,7 @@ def sweep(scenario: Path, scheduler: str | None, workers: int | None, serial: bo
     from .scenario import SweepScenario, ScenarioError, load_scenario
     from .sweep import run_sweep
 
+    check_output_dir(out)
     spec = load_scenario(scenario)
     if not isinstance(spec, SweepScenario):
         raise ScenarioError(f"{scenario}: analysis = {spec.analysis!r}: esail sweep needs analysis = \"sweep\"")
@@ -310,8 +316,11 @@ def sweep(scenario: Path, scheduler: str | None, workers: int | None, serial: bo
                        batch_size=batch_size or spec.run.batch_size, progress=not quiet,
                        metadata={"scenario": spec.model_dump(mode="json"), "target": target.name,
                                  "outputs": dict(target.outputs)})
-    result.table.to_csv(out / ".table.csv.tmp")
-    (out / ".table.csv.tmp").replace(out / "table.csv")
+    try:
+        atomic_write(out / "table.csv", result.table.to_csv)
+    except OutputError:
+        (out / "table.parquet").unlink(missing_ok=True)  # both tables or neither; the parts stay for a re-run
+        raise
     click.echo(f"{result.message}; wrote {out}/table.parquet and {out}/table.csv")
 
 
@@ -372,8 +381,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         cli.main(args=list(argv) if argv is not None else None, prog_name="esail", standalone_mode=False)
     except click.exceptions.Exit as exc:
         return int(exc.exit_code)
-    except click.exceptions.Abort:
-        click.echo("esail: aborted", err=True)
+    except click.exceptions.Abort:  # click's form of a KeyboardInterrupt (Ctrl-C)
+        click.echo("esail: interrupted", err=True)
         return 130
     except click.ClickException as exc:
         click.echo(f"esail: error: {exc.format_message()}", err=True)
@@ -387,6 +396,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         click.echo("esail: interrupted", err=True)
         return 130
+    except OSError as exc:  # an output or input the system refused, outside the paths above
+        where = f" ({exc.filename})" if exc.filename else ""
+        click.echo(f"esail: error: {exc.strerror or exc}{where}", err=True)
+        return EXIT_FAILED
     return 0
 
 

@@ -13,7 +13,10 @@ output, and ``success``, ``status``, ``message``.
 * Nothing lost: a point that raises or does not converge is a row with its status and message;
   finished tasks are written to ``out/parts/`` as they complete and a re-run into the same
   directory computes only the missing points; a task lost with a killed worker is re-run by
-  Dask, and if it cannot be, its points are recorded as failed (status ``STATUS_WORKER_LOST``).
+  Dask (each task carries its own slice of the design, so no worker holds data others need),
+  then submitted again up to three times, and only then are its points recorded as failed
+  (status ``STATUS_WORKER_LOST``; such rows are not saved in the parts, so a re-run computes
+  them). A damaged part file is deleted, recomputed and named in the result's message.
 * Chains: points that form a continuation chain run in order in one task, each receiving the
   previous point's ``carry`` as ``guess``; chains run in parallel.
 * Batching: short points are grouped into tasks so per-task overhead stays small.
@@ -167,9 +170,12 @@ def point_rng(seed: int, i: int) -> np.random.Generator:
 
 
 # --- running one task (on a worker or in-process) ----------------------------------------
-def _point_params(design: Design, i: int) -> tuple[dict[str, Any], np.random.Generator]:
-    """Point i's parameters (swept and sampled) and its generator, after the sampler's draws."""
-    params = design.point(i)
+def _point_params(design: Design, i: int, row: int | None = None) -> tuple[dict[str, Any], np.random.Generator]:
+    """Point i's parameters (swept and sampled) and its generator, after the sampler's draws.
+
+    ``row`` is where point i's swept values sit in ``design.params`` (default i; a task's own
+    slice of the design holds them at 0, 1, ...)."""
+    params = design.point(i if row is None else row)
     rng = point_rng(design.seed if design.seed is not None else 0, i)
     if design.sampler is not None:
         params.update({k: _py(v) for k, v in dict(design.sampler(rng)).items()})
@@ -195,15 +201,26 @@ def _call(fn: Callable[..., Any], kw: Mapping[str, Any], rng: Any, guess: Any, w
     return PointResult(dict(out))
 
 
+def _task_design(design: Design, ids: Sequence[int]) -> Design:
+    """The part of ``design`` that points ``ids`` need: their swept values only, in that order.
+
+    A task carries it by value, so it depends on no data held by a worker that may be killed."""
+    sel = np.asarray(ids, dtype=np.int64)
+    return Design({k: v[sel] for k, v in design.params.items()}, len(ids), None, design.sampler, design.seed,
+                  design.labels)
+
+
 def _run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], ids: Sequence[int],
-              chained: bool) -> list[dict[str, Any]]:
-    """Run points ``ids`` (in order; a chain when ``chained``); return one record per point."""
+              chained: bool, sliced: bool = False) -> list[dict[str, Any]]:
+    """Run points ``ids`` (in order; a chain when ``chained``); return one record per point.
+
+    ``sliced``: ``design`` is :func:`_task_design` of ``ids`` (row j holds point ``ids[j]``)."""
     sig = inspect.signature(fn).parameters
     wants = ("rng" in sig, "guess" in sig)
     rows = []
     carry = None
-    for i in ids:
-        params, rng = _point_params(design, i)
+    for j, i in enumerate(ids):
+        params, rng = _point_params(design, i, j if sliced else None)
         kw = {k: v for k, v in params.items() if k not in design.labels}
         res = _call(fn, {**kw, **fixed}, rng, carry, wants)
         if chained and res.success:
@@ -232,6 +249,7 @@ class SweepResult:
     n_resumed: int
     out: Path | None = None
     metadata: dict[str, Any] = field(default_factory=dict)
+    damaged_parts: tuple[str, ...] = ()   # part files found unreadable, deleted and recomputed
 
 
 def _fingerprint(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any]) -> str:
@@ -255,62 +273,92 @@ def _tasks(design: Design, todo: set[int], batch_size: int) -> list[tuple[tuple[
 
 
 class _Parts:
-    """The incremental store: one Parquet file per finished task under ``out/parts``."""
+    """The incremental store: one Parquet file per finished task under ``out/parts``.
 
-    def __init__(self, out: Path | None, fingerprint: str, meta: dict[str, Any]) -> None:
+    A part that cannot be read back (truncated, garbage, rows that are not this sweep's points)
+    is deleted, its points are recomputed, and its name is kept in ``damaged`` for the summary.
+    """
+
+    def __init__(self, out: Path | None, fingerprint: str, meta: dict[str, Any], n: int) -> None:
         self.out = out
         self.rows: list[dict[str, Any]] = []
         self.done: set[int] = set()
+        self.damaged: list[str] = []
         if out is None:
             return
         self.dir = out / "parts"
-        manifest = out / "sweep.json"
         try:
             out.mkdir(parents=True, exist_ok=True)
             self.dir.mkdir(exist_ok=True)
+        except FileExistsError:
+            raise InputError(f"out = {str(out)!r}: exists and is not a directory") from None
         except OSError as exc:
             raise InputError(f"out = {str(out)!r}: cannot create the sweep directory ({exc.strerror})") from None
+        self._check_manifest(out / "sweep.json", fingerprint, meta)
+        for tmp in self.dir.glob(".part-*.tmp"):  # a write cut short by an interruption
+            tmp.unlink(missing_ok=True)
+        for part in sorted(self.dir.glob("part-*.parquet")):
+            recs = _read_part(part, n)
+            if recs is None:
+                self.damaged.append(part.name)
+                part.unlink(missing_ok=True)
+                continue
+            new = [r for r in recs if r["point_id"] not in self.done]
+            self.rows.extend(new)
+            self.done.update(r["point_id"] for r in new)
+
+    def _check_manifest(self, manifest: Path, fingerprint: str, meta: dict[str, Any]) -> None:
+        from .io import atomic_write
+
         if manifest.exists():
-            old = json.loads(manifest.read_text())
-            if old.get("fingerprint") != fingerprint:
+            try:
+                old = json.loads(manifest.read_text())
+            except (ValueError, UnicodeDecodeError):
+                raise InputError(f"out = {str(self.out)!r}: its sweep.json is damaged, so its parts cannot be "
+                                 f"trusted; choose another --out or delete it") from None
+            if not isinstance(old, dict) or old.get("fingerprint") != fingerprint:
                 raise InputError(
-                    f"out = {str(out)!r}: holds a different sweep (other function, points, seed or esail "
+                    f"out = {str(self.out)!r}: holds a different sweep (other function, points, seed or esail "
                     f"version); choose another --out or delete it"
                 )
         else:
-            _atomic_write_text(manifest, json.dumps({**meta, "fingerprint": fingerprint}, indent=2, default=repr))
-        import pandas as pd
+            text = json.dumps({**meta, "fingerprint": fingerprint}, indent=2, default=repr)
+            atomic_write(manifest, lambda tmp: tmp.write_text(text))
 
-        for part in sorted(self.dir.glob("part-*.parquet")):
-            try:
-                df = pd.read_parquet(part)
-            except Exception:
-                part.unlink(missing_ok=True)  # an unreadable part is recomputed
-                continue
-            recs = df.to_dict("records")
-            new = [r for r in recs if int(r["point_id"]) not in self.done]
-            self.rows.extend(new)
-            self.done.update(int(r["point_id"]) for r in new)
-
-    def add(self, rows: list[dict[str, Any]]) -> None:
+    def add(self, rows: list[dict[str, Any]], save: bool = True) -> None:
+        """Record finished rows; ``save=False`` keeps them out of the parts (recomputed on resume)."""
         rows = [r for r in rows if r["point_id"] not in self.done]
         if not rows:
             return
-        self.rows.extend(rows)
-        self.done.update(r["point_id"] for r in rows)
-        if self.out is not None:
+        if self.out is not None and save:
             import pandas as pd
 
+            from .io import atomic_write
+
             name = f"part-{rows[0]['point_id']:09d}-{uuid.uuid4().hex[:8]}.parquet"
-            tmp = self.dir / f".{name}.tmp"
-            pd.DataFrame(rows).to_parquet(tmp, index=False)
-            os.replace(tmp, self.dir / name)
+            frame = pd.DataFrame(rows)
+            atomic_write(self.dir / name, lambda tmp: frame.to_parquet(tmp, index=False))
+        self.rows.extend(rows)
+        self.done.update(r["point_id"] for r in rows)
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+def _read_part(part: Path, n: int) -> list[dict[str, Any]] | None:
+    """The rows of one part file, or None when it is damaged."""
+    import pandas as pd
+
+    try:
+        df = pd.read_parquet(part)
+        ids = df["point_id"]
+        ok = (ids.dtype.kind in "iu" and len(df) > 0 and {"success", "status", "message"} <= set(df.columns)
+              and bool(((ids >= 0) & (ids < n)).all()) and ids.is_unique)
+    except Exception:  # truncated or garbage: anything the Parquet reader refuses
+        return None
+    if not ok:
+        return None
+    recs = df.to_dict("records")
+    for r in recs:
+        r["point_id"] = int(r["point_id"])
+    return recs
 
 
 class _Progress:
@@ -361,9 +409,37 @@ def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
         except ValueError as exc:
             raise InputError(f"scheduler = {scheduler!r}: not a scheduler address ({exc})") from None
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=50)
-    return Client(cluster), cluster
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=50, preload=[__name__])  # runs dask_setup in each worker
+    except (RuntimeError, OSError, TimeoutError) as exc:  # e.g. a worker process killed while it started
+        raise EsailError(f"workers = {n}: the local Dask cluster could not start ({exc}); "
+                         f"run again, or use --serial") from None
+    try:
+        return Client(cluster), cluster
+    except BaseException:
+        cluster.close()
+        raise
+
+
+def dask_setup(worker: Any) -> None:
+    """Dask preload hook, run in each worker process of the embedded cluster when it starts.
+
+    The worker ignores SIGINT: a Ctrl-C at the terminal reaches the whole process group, and the
+    esail process, not each worker, stops the sweep and closes the cluster (one line, no worker
+    tracebacks). A worker started by hand (``dask worker``) keeps its own handling.
+
+    Parameters
+    ----------
+    worker : distributed.Worker
+        The worker being started (unused).
+    """
+    import signal
+
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread of the worker process: leave it
+        pass
 
 
 def run_sweep(
@@ -410,7 +486,7 @@ def run_sweep(
         client, own = _connect(scheduler, workers)  # before anything is written: a bad address writes nothing
     bar = None
     try:
-        parts = _Parts(out_path, _fingerprint(fn, design, fixed), meta)
+        parts = _Parts(out_path, _fingerprint(fn, design, fixed), meta, design.n)
         n_resumed = len(parts.done)
         todo = set(range(design.n)) - parts.done
         n_exec = 1 if serial else max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
@@ -427,6 +503,13 @@ def run_sweep(
                 bar.update(rows)
         else:
             _run_distributed(client, fn, design, fixed, tasks, parts, bar)
+    except KeyboardInterrupt:
+        # the pending gathers of a closed client are reported by asyncio when collected; an
+        # interrupted sweep is said in one line by the caller instead
+        import logging
+
+        logging.getLogger("asyncio").setLevel(logging.CRITICAL + 1)
+        raise
     finally:
         if bar is not None:
             bar.close()
@@ -445,28 +528,52 @@ def run_sweep(
     if out_path is not None:
         _write_table(table, out_path / "table.parquet", {**meta, "n_failed": n_failed})
     msg = f"{design.n} points, {n_failed} failed" + (f", {n_resumed} resumed from {out_path}" if n_resumed else "")
-    return SweepResult(table, True, STATUS_OK, msg, design.n, n_failed, n_resumed, out_path, meta)
+    msg += _damaged_note(parts.damaged)
+    return SweepResult(table, True, STATUS_OK, msg, design.n, n_failed, n_resumed, out_path, meta,
+                       tuple(parts.damaged))
+
+
+def _damaged_note(names: Sequence[str], shown: int = 3) -> str:
+    if not names:
+        return ""
+    listed = ", ".join(names[:shown]) + (f" and {len(names) - shown} more" if len(names) > shown else "")
+    return f", {len(names)} damaged part file{'s' if len(names) > 1 else ''} recomputed ({listed})"
+
+
+_RESUBMITS = 3   # a task lost with its workers (or cancelled) is submitted again this many times
 
 
 def _run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any],
                      tasks: list[tuple[tuple[int, ...], bool]], parts: _Parts, bar: _Progress) -> None:
+    """Run ``tasks`` on ``client``; each task carries its own slice of the design (nothing is
+    scattered, so a killed worker takes no shared data with it)."""
     from dask.distributed import as_completed
 
-    [fn_f, design_f] = client.scatter([fn, design], broadcast=True)
-    futures = {}
-    for ids, chained in tasks:
-        f = client.submit(_run_task, fn_f, design_f, fixed, ids, chained, pure=False,
+    def submit(ids: tuple[int, ...], chained: bool) -> Any:
+        f = client.submit(_run_task, fn, _task_design(design, ids), fixed, ids, chained, True, pure=False,
                           key=f"esail-sweep-{ids[0]}-{uuid.uuid4().hex[:8]}")
-        futures[f.key] = (f, ids)
-    for f in as_completed([f for f, _ in futures.values()]):
-        ids = futures[f.key][1]
+        pending[f.key] = (ids, chained, tries.get(ids, 0))
+        return f
+
+    pending: dict[str, tuple[tuple[int, ...], bool, int]] = {}
+    tries: dict[tuple[int, ...], int] = {}
+    queue = as_completed([submit(ids, chained) for ids, chained in tasks])
+    for f in queue:
+        ids, chained, tried = pending.pop(f.key)
         try:
             rows = f.result()
-        except Exception as exc:  # KilledWorker after the allowed retries, or a lost scheduler
+        except Exception as exc:  # KilledWorker after the allowed retries, a cancelled task, a lost scheduler
+            if tried < _RESUBMITS and client.status == "running":
+                tries[ids] = tried + 1
+                queue.add(submit(ids, chained))
+                f.release()
+                continue
             msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
             rows = [{"point_id": int(i), **_point_params(design, i)[0], "success": False, "status": STATUS_WORKER_LOST,
                      "message": f"task lost: {msg}"} for i in ids]
-        parts.add(rows)
+            parts.add(rows, save=False)  # in the table, not in the parts: a re-run computes them again
+        else:
+            parts.add(rows)
         bar.update(rows)
         f.release()
 
@@ -479,9 +586,9 @@ def _write_table(table: Any, path: Path, meta: Mapping[str, Any]) -> None:
     md = dict(t.schema.metadata or {})
     md[b"esail"] = json.dumps(meta, default=repr).encode()
     t = t.replace_schema_metadata(md)
-    tmp = path.with_name(f".{path.name}.tmp")
-    pq.write_table(t, tmp)
-    os.replace(tmp, path)
+    from .io import atomic_write
+
+    atomic_write(path, lambda tmp: pq.write_table(t, tmp))
 
 
 def read_table(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
