@@ -5,6 +5,7 @@ no traceback, no hang, no half-written output directory.
 """
 
 import math
+import os
 import string
 from pathlib import Path
 
@@ -15,9 +16,11 @@ from hypothesis import strategies as st
 from esail.cli import main
 from esail.scenario import ScenarioError, load_scenario, parse_scenario
 
-FUZZ = settings(max_examples=600, deadline=5000, suppress_health_check=[HealthCheck.function_scoped_fixture],
+# ESAIL_FUZZ_SCALE multiplies every example count (the slow run, tests/test_fuzz_scale.py)
+SCALE = float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))
+FUZZ = settings(max_examples=round(600 * SCALE), deadline=5000, suppress_health_check=[HealthCheck.function_scoped_fixture],
                 derandomize=True)
-CLI_FUZZ = settings(max_examples=120, deadline=10000,
+CLI_FUZZ = settings(max_examples=round(120 * SCALE), deadline=10000,
                     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
                     derandomize=True)
 

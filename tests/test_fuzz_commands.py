@@ -7,6 +7,7 @@ output directory if one was asked for) or one line on stderr and a non-zero exit
 traceback and no half-written output. ``reproduce`` is left out (its only inputs are choices).
 """
 
+import os
 from pathlib import Path
 
 import click
@@ -22,6 +23,12 @@ SKIP = {"reproduce"}
 COMMANDS = sorted(name for name in cli.commands if name not in SKIP)
 # options that would make a run long on purpose, replaced by a fixed cheap value
 CHEAP = {"--workers": "1", "--runs": "2", "--samples": "2", "--num": "5"}
+# ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py); at scale
+# the transfer search gets a 1 s budget so the many runs stay off its long searches
+SCALE = float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))
+TIME_LIMIT_S = "5" if SCALE <= 1 else "1"
+if SCALE > 1:
+    CHEAP["--time-limit-s"] = TIME_LIMIT_S
 
 number_words = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr), st.integers(-10**9, 10**9).map(str),
@@ -70,11 +77,11 @@ def _argv(command: click.Command, data: st.DataObject, tmp_path: Path) -> list[s
             argv.append(flag)
     # a search budget that fits the deadline (a fixed-angle transfer may otherwise use 60 s)
     if any("--time-limit-s" in p.opts for p in command.params) and "--time-limit-s" not in argv:
-        argv += ["--time-limit-s", "5"]
+        argv += ["--time-limit-s", TIME_LIMIT_S]
     return argv
 
 
-FUZZ = settings(max_examples=60, deadline=20000, derandomize=True,
+FUZZ = settings(max_examples=round(60 * SCALE), deadline=20000, derandomize=True,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 
 

@@ -502,7 +502,7 @@ def run_sweep(
                 parts.add(rows)
                 bar.update(rows)
         else:
-            _run_distributed(client, fn, design, fixed, tasks, parts, bar)
+            _run_distributed(client, fn, design, fixed, tasks, parts, bar, own, workers)
     except KeyboardInterrupt:
         # the pending gathers of a closed client are reported by asyncio when collected; an
         # interrupted sweep is said in one line by the caller instead
@@ -543,8 +543,40 @@ def _damaged_note(names: Sequence[str], shown: int = 3) -> str:
 _RESUBMITS = 3   # a task lost with its workers (or cancelled) is submitted again this many times
 
 
+_WORKERLESS_RESTORE_S = 10.0   # an own cluster short of workers this long gets new ones
+_WORKERLESS_GIVE_UP_S = 300.0  # no worker at all this long: the sweep stops (its parts stay)
+
+
+class _Watchdog:
+    """Keeps an embedded cluster at its size when killed workers are not restarted by their nanny
+    (one killed again while it starts is not), and stops a sweep that has had no worker for
+    ``_WORKERLESS_GIVE_UP_S`` instead of waiting forever."""
+
+    def __init__(self, client: Any, own: Any, wanted: int) -> None:
+        self.client, self.own, self.wanted = client, own, wanted
+        self.next_check = time.monotonic() + 1.0
+        self.short_since: float | None = None
+        self.none_since: float | None = None
+
+    def check(self) -> None:
+        now = time.monotonic()
+        if now < self.next_check:
+            return
+        self.next_check = now + 1.0
+        live = len(self.client.nthreads())
+        self.short_since = None if live >= self.wanted else (self.short_since or now)
+        self.none_since = None if live else (self.none_since or now)
+        if self.own is not None and self.short_since is not None and now - self.short_since > _WORKERLESS_RESTORE_S:
+            self.own.scale(len(self.own.worker_spec) + self.wanted - live)
+            self.short_since = None
+        if self.none_since is not None and now - self.none_since > _WORKERLESS_GIVE_UP_S:
+            raise EsailError(f"no Dask worker for {_WORKERLESS_GIVE_UP_S:g} s; the sweep stopped (the points "
+                             f"finished so far are saved: re-run the same command to go on)")
+
+
 def _run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any],
-                     tasks: list[tuple[tuple[int, ...], bool]], parts: _Parts, bar: _Progress) -> None:
+                     tasks: list[tuple[tuple[int, ...], bool]], parts: _Parts, bar: _Progress,
+                     own: Any = None, workers: int | None = None) -> None:
     """Run ``tasks`` on ``client``; each task carries its own slice of the design (nothing is
     scattered, so a killed worker takes no shared data with it)."""
     from dask.distributed import as_completed
@@ -557,25 +589,39 @@ def _run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed:
 
     pending: dict[str, tuple[tuple[int, ...], bool, int]] = {}
     tries: dict[tuple[int, ...], int] = {}
+    wanted = len(own.worker_spec) if own is not None else max(1, len(client.nthreads()))
+    watchdog = _Watchdog(client, own, wanted)
     queue = as_completed([submit(ids, chained) for ids, chained in tasks])
-    for f in queue:
-        ids, chained, tried = pending.pop(f.key)
-        try:
-            rows = f.result()
-        except Exception as exc:  # KilledWorker after the allowed retries, a cancelled task, a lost scheduler
-            if tried < _RESUBMITS and client.status == "running":
-                tries[ids] = tried + 1
-                queue.add(submit(ids, chained))
-                f.release()
-                continue
-            msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
-            rows = [{"point_id": int(i), **_point_params(design, i)[0], "success": False, "status": STATUS_WORKER_LOST,
-                     "message": f"task lost: {msg}"} for i in ids]
-            parts.add(rows, save=False)  # in the table, not in the parts: a re-run computes them again
-        else:
-            parts.add(rows)
-        bar.update(rows)
-        f.release()
+    while not queue.is_empty():
+        batch = queue.next_batch(block=False)
+        if not batch:
+            watchdog.check()
+            time.sleep(0.02)
+            continue
+        for f in batch:
+            _collect(f, pending, tries, submit, queue, client, design, parts, bar)
+
+
+def _collect(f: Any, pending: dict, tries: dict, submit: Callable[..., Any], queue: Any, client: Any,
+             design: Design, parts: _Parts, bar: _Progress) -> None:
+    """Save one finished task's rows, or submit a lost task again (up to ``_RESUBMITS`` times)."""
+    ids, chained, tried = pending.pop(f.key)
+    try:
+        rows = f.result()
+    except Exception as exc:  # KilledWorker after the allowed retries, a cancelled task, a lost scheduler
+        if tried < _RESUBMITS and client.status == "running":
+            tries[ids] = tried + 1
+            queue.add(submit(ids, chained))
+            f.release()
+            return
+        msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
+        rows = [{"point_id": int(i), **_point_params(design, i)[0], "success": False, "status": STATUS_WORKER_LOST,
+                 "message": f"task lost: {msg}"} for i in ids]
+        parts.add(rows, save=False)  # in the table, not in the parts: a re-run computes them again
+    else:
+        parts.add(rows)
+    bar.update(rows)
+    f.release()
 
 
 def _write_table(table: Any, path: Path, meta: Mapping[str, Any]) -> None:
