@@ -422,6 +422,26 @@ def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
         raise
 
 
+_CLOSE_TIMEOUT_S = 10.0
+
+
+def _close_own(client: Any, own: Any) -> None:
+    """Close the embedded cluster; if it does not close in time (a nanny stuck restarting a
+    killed worker), end its worker processes so none outlives the sweep."""
+    import multiprocessing
+
+    try:
+        client.close(timeout=_CLOSE_TIMEOUT_S / 2)
+        own.close(timeout=_CLOSE_TIMEOUT_S)
+    except Exception:  # it did not close in time: its worker processes are ended instead
+        for proc in multiprocessing.active_children():
+            proc.kill()
+    except BaseException:  # a second Ctrl-C while closing
+        for proc in multiprocessing.active_children():
+            proc.kill()
+        raise
+
+
 def dask_setup(worker: Any) -> None:
     """Dask preload hook, run in each worker process of the embedded cluster when it starts.
 
@@ -514,8 +534,7 @@ def run_sweep(
         if bar is not None:
             bar.close()
         if own is not None:
-            client.close()
-            own.close()
+            _close_own(client, own)
 
     table = pd.DataFrame(parts.rows)
     if len(table):
