@@ -183,14 +183,13 @@ def test_long_classical_inward_spiral_by_the_chain_and_collocation_steps():
 def test_longest_classical_inward_spiral_within_the_default_budget():
     # Earth to 0.3 au at 0.1 mm/s^2 (classical), the longest cold start of the surveys: the
     # chain of final orbits meets a fold of the followed family every few percent of r1 (more
-    # revolutions); 60 s was not enough before the continuation steps got cheaper, and it
-    # needs 63-76 s alone here, so the default budget is 120 s
-    from esail.transfer.solve import DEFAULT_TIME_LIMIT
+    # revolutions); it sets the default work budget (docs/design.md, "Determinism")
+    from esail.transfer.solve import DEFAULT_MAX_WORK
 
     res = min_time_transfer(AU, 0.3 * AU, 0.1 * MM_S2, "classical")
     assert res.success and res.status == 0, res.message
     assert "chain of" in res.method
-    assert res.seconds < DEFAULT_TIME_LIMIT
+    assert res.work < DEFAULT_MAX_WORK
     assert res.revolutions > 10 and res.arc_modes.count("off") >= 5
     assert res.h_drift < 1e-8 and res.structure_ok
     _assert_collocation_agrees(res, 320)

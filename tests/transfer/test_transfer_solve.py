@@ -9,7 +9,9 @@ import pytest
 from esail.constants import AU, DAY, DEG, MM_S2
 from esail.errors import InputError
 from esail.transfer import CircleLaw, eq49_flight_time, law_for, min_time_transfer, verify
-from esail.transfer.solve import STATUS_NOT_CONVERGED
+from esail.transfer.solve import STATUS_NOT_CONVERGED, STATUS_TIME_LIMIT
+
+FIXED_ANGLE_WORK = 2e5   # work units: the free problem converges, the fixed-angle continuation cannot
 
 MARS = 1.524 * AU
 
@@ -123,12 +125,13 @@ def test_goal_below_the_fold_takes_the_next_revolution(em_pair):
 
 
 def test_unreachable_fixed_angle_is_a_result_not_an_exception(em_pair):
-    # a time limit too short for the direct continuation: a reported failure with what was tried
+    # a work budget too small for the direct continuation: a reported failure with what was tried
     free = em_pair[0]
     res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 2.5) % (2 * math.pi),
-                            time_limit=1.5)
+                            max_work=FIXED_ANGLE_WORK)
     assert not res.success and res.status in (1, 2)
     assert "fixed final angle" in res.message and math.isnan(res.tof)
+    assert res.work == pytest.approx(FIXED_ANGLE_WORK, rel=0.5)
 
 
 def test_rendezvous_with_a_moving_target(em_pair):
@@ -164,10 +167,35 @@ def test_bad_input_raises_input_error(kwargs, match):
 
 
 def test_non_convergence_is_a_result_not_an_exception():
-    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", time_limit=0.0)
+    # a work budget of one integration: every stage stops at once, deterministically
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", max_work=1.0)
     assert not res.success and res.status == STATUS_NOT_CONVERGED
     assert "no start converged" in res.message and "best residual" in res.message
     assert math.isnan(res.tof) and res.history is None
+
+
+def test_the_wall_clock_guard_is_a_result_that_says_so():
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", time_limit=0.0)
+    assert not res.success and res.status == STATUS_TIME_LIMIT
+    assert res.message.startswith("time limit: the wall-clock guard fired") and math.isnan(res.tof)
+
+
+@pytest.mark.parametrize("kwargs,match", [(dict(max_work=0.0), "max_work = 0.0"),
+                                          (dict(max_work=math.inf), "max_work = inf"),
+                                          (dict(time_limit=-1.0), "time_limit = -1.0")])
+def test_bad_budgets_raise_input_error(kwargs, match):
+    with pytest.raises(InputError, match=match):
+        min_time_transfer(AU, MARS, 1.0 * MM_S2, **kwargs)
+
+
+def test_same_request_same_search():
+    # the search is counted in work, not seconds: the same request repeats its path exactly,
+    # however busy the machine (here the other searches of the suite run beside it, or not)
+    a = min_time_transfer(AU, MARS, 1.0 * MM_S2, "classical")
+    b = min_time_transfer(AU, MARS, 1.0 * MM_S2, "classical")
+    assert a.success and a.method == b.method and a.work == b.work
+    assert [x.start for x in a.attempts] == [x.start for x in b.attempts]
+    assert a.tof == pytest.approx(b.tof, rel=1e-12)
 
 
 def test_attempts_and_method_say_how_it_was_found(em_pair):

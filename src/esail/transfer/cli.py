@@ -66,8 +66,12 @@ def _data(scenario: Path | None, case: str | None, options: dict[str, Any]) -> t
               help="With --theta1-deg: the target moves on the final orbit (rendezvous); theta1 is its angle at t0.")
 @click.option("--effort", type=click.Choice(["quick", "normal", "thorough"]),
               help="Search effort: stop at the first verified extremal, the default, or try every start.")
+@click.option("--max-work", "max_work", type=FLOAT,
+              help="Budget of the search in work units (integration steps), (0, 1e12]; the same search "
+                   "on any machine; default 3e7.")
 @click.option("--time-limit-s", "time_limit_s", type=FLOAT,
-              help="Wall-clock budget of the search [s], (0, 3600]; default 120.")
+              help="Outer wall-clock guard of the search [s], (0, 3600]; a search cut short by it exits 1 "
+                   "with status 4; default 600.")
 @click.option("--direct/--no-direct", "direct", default=False, show_default=True,
               help="Also solve by direct collocation (CasADi/IPOPT) and compare the flight times.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-transfer"), show_default=True,
@@ -108,7 +112,8 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
         return
     res = min_time_transfer(t.r0_au * AU, t.r1_au * AU, t.a_c_mm_s2 * MM_S2, t.model, alpha_max=am,
                             theta1=None if t.theta1_deg is None else t.theta1_deg * DEG,
-                            moving_target=t.moving_target, effort=t.effort, time_limit=t.search_seconds)
+                            moving_target=t.moving_target, effort=t.effort, max_work=t.max_work,
+                            time_limit=t.search_seconds)
     if not res.success:
         tried = "; ".join(f"{a.start}: {a.note or ('converged' if a.converged else 'no')}"
                           for a in res.attempts[:6])

@@ -25,6 +25,7 @@ import numpy as np
 from ..core.propagate import Event, OdeSystem, Propagator
 from ._ad import Dual, DualOps, gradient, new_tag
 from .hamiltonian import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, ControlLaw, hamiltonian
+from . import work
 
 __all__ = ["canonical_rhs", "variational_rhs", "exit_event_fn", "ode_system", "Extremal",
            "ExtremalPropagator", "propagator_for"]
@@ -137,7 +138,14 @@ class ExtremalPropagator:
 
     def propagate(self, y0: np.ndarray, t1: float, w0: np.ndarray | None = None,
                   dense: bool = False, t0: float = 0.0) -> Extremal:
-        """Integrate from (t0, y0) to t1 with the law's switches; ``w0`` (8, k) initial tangents."""
+        """Integrate from (t0, y0) to t1 with the law's switches; ``w0`` (8, k) initial tangents.
+        The steps are charged to the search in progress (:mod:`esail.transfer.work`)."""
+        ex = self._propagate(y0, t1, w0, dense, t0)
+        work.charge(ex.n_steps * (1 + self.k))
+        return ex
+
+    def _propagate(self, y0: np.ndarray, t1: float, w0: np.ndarray | None, dense: bool,
+                   t0: float) -> Extremal:
         law = self.law
         y = np.asarray(y0, dtype=float)[:N_STATE].copy()
         delta = math.atan2(y[7], y[6])

@@ -41,9 +41,12 @@ class TransferSpec(ScenarioModel):
     theta1_deg: float | None = None
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
-    # wall-clock budget of the search, the API's solve.DEFAULT_TIME_LIMIT (a chain of final orbits
-    # or a fixed final angle's direct continuation takes 5-75 s)
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 120.0
+    # the search's budget in work units (integration steps), the API's solve.DEFAULT_MAX_WORK: the
+    # same search on every machine (docs/design.md, "Determinism")
+    max_work: ranged(0.0, 1e12, "work units", lo_open=True) = 3.0e7
+    # the outer wall-clock guard of the search, the API's solve.DEFAULT_TIME_LIMIT; a search cut
+    # short by it is reported as such (status 4)
+    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 600.0
 
     @property
     def search_seconds(self) -> float:

@@ -22,11 +22,11 @@ rejected step.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import work
 from .dynamics import Extremal, ExtremalPropagator
 from .hamiltonian import N_STATE, ControlLaw
 
@@ -159,7 +159,7 @@ class ShootResult:
 
 def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 60,
              max_step: tuple[float, ...] = (0.4, 2.0, 0.25, 2.0), stall: int = 15,
-             damping: str = "relative", deadline: float = math.inf) -> ShootResult:
+             damping: str = "relative", work_limit: float = math.inf) -> ShootResult:
     """Levenberg-Marquardt on F(z) = 0 with the exact Jacobian, bounded steps and a damping
     parameter adapted by the gain ratio (Nielsen's rule, Madsen, Nielsen & Tingleff 2004).
 
@@ -169,7 +169,11 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     ``damping``: the initial damping, "relative" (MU0 times diag(J^T J): Marquardt's scaling) or
     "strong" (1e-3 times the largest diagonal entry, on every direction: cautious steps along the
     weakly determined directions). The two reach different roots from the same start, so the
-    search uses both (see :mod:`esail.transfer.solve`)."""
+    search uses both (see :mod:`esail.transfer.solve`).
+
+    ``work_limit``: stop (not converged) once the search in progress has spent this much work
+    (:func:`esail.transfer.work.spent`, integration steps); a budget in work, not seconds, so the
+    same start gives the same outcome on any machine."""
     z = problem.clip(z0)
     F, J, _ = problem.evaluate(z)
     nfev0 = problem.nfev - 1
@@ -185,7 +189,7 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     for it in range(1, max_iter + 1):
         if hist[-1] < tol:
             return ShootResult(True, z, F, hist[-1], it - 1, problem.nfev - nfev0, "converged", hist)
-        if time.perf_counter() > deadline:
+        if work.spent() > work_limit:
             break
         A = J.T @ J
         g = J.T @ F

@@ -20,12 +20,12 @@ from __future__ import annotations
 
 import math
 import threading
-import time
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 import numpy as np
 
+from . import work
 from ._ad import Dual, DualOps, new_tag
 from .dynamics import MAX_STEPS_PER_ARC, canonical_rhs
 from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
@@ -89,6 +89,8 @@ def singular_system(exponent: float = 1.0):
 
 
 SINGULAR = -1          # the mode index of a singular arc in a structure
+PAST_CHANGE_STEPS = 3   # steps past a structure change whose repair failed, before halving the step
+CANDIDATE_WORK = 2e6    # work units (integration steps, about 8 s here) for the candidate structures of a continuation
 _LOCAL = threading.local()
 
 
@@ -186,6 +188,7 @@ class MultiArcProblem:
             if tb > ta:
                 res = (prop.propagate(y, ta, tb, pars, dense=True) if dense
                        else prop.advance(y, ta, tb, pars))
+                work.charge(res.n_steps)
                 if not res.success or not np.all(np.isfinite(res.y_final)):
                     return ArcExtremal(False, f"arc {i} failed at t = {res.t_final:.6g}: {res.message}", y,
                                        junction, arcs)
@@ -305,14 +308,14 @@ def _drop_arc(structure: list[int], times: list[float], i: int) -> tuple[list[in
 
 def solve_structure(law: Any, a_c_nd: float, r0: float, r1: float, theta_goal: float, target_rate: float,
                     structure: Sequence[int], on_mode: int, z0: np.ndarray, rtol: float = 1e-12,
-                    tol: float = 1e-10, deadline: float = math.inf, max_rounds: int = 4):
+                    tol: float = 1e-10, work_limit: float = math.inf, max_rounds: int = 4):
     """Multi-arc shooting from ``z0``; an arc that shrinks to nothing (shorter than 1e-4 t1:
     the direct solution's structure had a spurious arc, and the degenerate root converges only
     linearly) is dropped and the problem solved again; if that fails, the short bang arcs next
     to a singular arc are dropped one at a time. Returns (problem, ShootResult)."""
 
     mp, res = _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, structure, on_mode, z0, rtol,
-                              tol, deadline, max_rounds)
+                              tol, work_limit, max_rounds)
     if res is not None and res.success:
         return mp, res
     # a short bang arc next to a singular arc that the collocation made up: try without it
@@ -321,20 +324,20 @@ def solve_structure(law: Any, a_c_nd: float, r0: float, r1: float, theta_goal: f
                    if m != SINGULAR and edges[i + 1] - edges[i] < 0.02 * edges[-1]
                    and SINGULAR in structure[max(i - 1, 0):i + 2])
     for _, i in cands[:2]:
-        if time.perf_counter() > deadline:
+        if work.spent() > work_limit:
             break
         s2, t2 = _drop_arc(list(structure), list(z0[4:]), i)
         if SINGULAR not in s2 or s2[0] == SINGULAR or s2[-1] == SINGULAR:
             continue
         mp2, res2 = _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, s2, on_mode,
-                                    np.concatenate([z0[:4], t2]), rtol, tol, deadline, max_rounds)
+                                    np.concatenate([z0[:4], t2]), rtol, tol, work_limit, max_rounds)
         if res2 is not None and res2.success:
             return mp2, res2
     return mp, res
 
 
 def _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, structure, on_mode, z0, rtol, tol,
-                    deadline, max_rounds):
+                    work_limit, max_rounds):
     from .shooting import lm_solve
 
     s, z = list(structure), np.array(z0, dtype=float)
@@ -344,7 +347,7 @@ def _solve_dropping(law, a_c_nd, r0, r1, theta_goal, target_rate, structure, on_
             break
         mp = MultiArcProblem(law, a_c_nd, r0, r1, theta_goal, target_rate, s, on_mode, rtol)
         steps = (0.4, 2.0, 0.25, 2.0) + (0.1 * math.exp(z[2]),) * mp.m
-        res = lm_solve(mp, z, tol=tol, max_iter=120, max_step=steps, stall=40, deadline=deadline)
+        res = lm_solve(mp, z, tol=tol, max_iter=120, max_step=steps, stall=40, work_limit=work_limit)
         edges = mp.times(res.z)
         lengths = np.diff(edges)
         short = int(np.argmin(lengths))
@@ -610,13 +613,14 @@ class StructureContinuation:
 
 def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: float,
                    candidates: Sequence[tuple[Sequence[int], np.ndarray]], on_mode: int, off_mode: int,
-                   rtol: float = 1e-12, tol: float = 1e-10, deadline: float = math.inf,
+                   rtol: float = 1e-12, tol: float = 1e-10, work_limit: float = math.inf,
                    first_step: float = 0.005, max_step: float = 0.1, min_step: float = 1e-3,
-                   max_solves: int = 400, candidate_time: float = 8.0,
+                   max_solves: int = 400, candidate_work: float = CANDIDATE_WORK,
                    log: Any = None) -> StructureContinuation:
     """Continuation of the free-final-angle multi-arc extremal in ln r1 from ``r1_from`` to
     ``r1_to``, starting from the first of ``candidates`` ((structure, z)) that converges to a
-    verified extremal one small step on (within ``candidate_time`` [s] of wall clock). Each
+    verified extremal one small step on (within ``candidate_work`` work units, integration steps:
+    :mod:`esail.transfer.work`; ``work_limit`` bounds the whole continuation the same way). Each
     step is predicted by the secant through the last
     two solutions of the same structure and halved when it fails; where the check of a
     converged step fails because the structure changed (the singular throttle reaches 0 or 1,
@@ -632,7 +636,7 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
         solves += 1
         try:
             mp, res = solve_structure(law, a_c_nd, r0, math.exp(x), None, 0.0, structure, on_mode, z, rtol,
-                                      tol=tol, deadline=deadline)
+                                      tol=tol, work_limit=work_limit)
         except ValueError:
             return None, None, None
         if res is None or not res.success:
@@ -651,13 +655,13 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
     # the first step: the candidate structures
     step = sgn * min(first_step, abs(x_end - x0))
     start = None
-    t_cand = min(deadline, time.perf_counter() + candidate_time)
+    w_cand = min(work_limit, work.spent() + candidate_work)
     for _ in range(2):                   # the first step and a quarter of it
         if start is not None or abs(step) < min_step:
             break
         xn = x0 + step
         for structure, z in candidates:
-            if time.perf_counter() > t_cand:
+            if work.spent() > w_cand:
                 break
             # repaired too: next to a singular arc a short arc may collapse onto its spurious
             # zero-length root (a neighbour at 2.5 au, 1 mm/s^2, whose coast vanishes at 2.6 au)
@@ -678,8 +682,8 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
     step = sgn * min(abs(step) * 2.0, max_step)
     n_steps = 1
     while abs(x_end - x) > 1e-12:
-        if time.perf_counter() > deadline or solves > max_solves:
-            return StructureContinuation(False, "time limit" if solves <= max_solves else "too many steps",
+        if work.spent() > work_limit or solves > max_solves:
+            return StructureContinuation(False, "work budget spent" if solves <= max_solves else "too many steps",
                                          mp, z, chk, math.exp(x), n_steps, structures)
         xn = x_end if abs(x_end - x) <= abs(step) * 1.0001 else x + step
         if len(path) >= 2 and path[-2][1] == path[-1][1]:
@@ -688,6 +692,26 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
         else:
             zg = z
         mpn, res, chkn = solve_repaired(mp.structure, zg, xn)
+        if chkn is not None and not chkn["ok"] and mpn.structure == mp.structure:
+            # the structure changes between x and xn, and its repair failed at xn. Halving the
+            # step would only bring the trial closer to where the new arc is born, where it is
+            # shortest and its junction least determined (the shooting falls onto its spurious
+            # zero-length root, or converges too slowly: which one hangs on the last bits of the
+            # guess, so on the machine). So the old structure, which still converges past the
+            # change, is followed on and the repair tried where the new arc is longer
+            xo, zo = xn, res.z
+            for _ in range(PAST_CHANGE_STEPS):
+                if abs(x_end - xo) <= 1e-12:
+                    break
+                xp = x_end if abs(x_end - xo) <= abs(step) * 1.0001 else xo + step
+                zp = zo + (zo - z) * (xp - xo) / (xo - x) if mpn.structure == mp.structure else zo
+                mpo, reso, chko = solve_repaired(mp.structure, zp, xp)
+                if chko is not None and chko["ok"]:
+                    xn, mpn, res, chkn = xp, mpo, reso, chko
+                    break
+                if reso is None or not reso.success or mpo.structure != mp.structure:
+                    break
+                xo, zo = xp, reso.z
         if chkn is None or not chkn["ok"]:
             if abs(step) < min_step:
                 note = chkn["note"] if chkn is not None else (res.message if res is not None else "not converged")

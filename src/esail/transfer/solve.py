@@ -33,8 +33,8 @@ the final orbit: rendezvous), and the transversality condition becomes H(t1) - l
 from __future__ import annotations
 
 import math
-import threading
 import time
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -43,22 +43,36 @@ import numpy as np
 from ..constants import AU, DAY, DEG, MM_S2
 from ..errors import InputError, check_finite, check_range
 from ..scales import HELIO, Scales
+from . import work
 from .dynamics import Extremal, ExtremalPropagator
 from .hamiltonian import N_STATE, CircleLaw, ControlLaw, law_for, thrust_scale_nd
 from .shooting import ShootingProblem, ShootResult, lm_solve
 
 __all__ = ["TransferResult", "TransferHistory", "Attempt", "Seed", "min_time_transfer", "verify",
-           "eq49_flight_time", "STATUS_OK", "STATUS_NOT_CONVERGED", "STATUS_NOT_VERIFIED", "STATUS_DIRECT", "EFFORTS"]
+           "eq49_flight_time", "STATUS_OK", "STATUS_NOT_CONVERGED", "STATUS_NOT_VERIFIED", "STATUS_DIRECT",
+           "STATUS_TIME_LIMIT", "EFFORTS", "DEFAULT_MAX_WORK", "DEFAULT_TIME_LIMIT"]
 
 STATUS_OK = 0
 STATUS_NOT_CONVERGED = 1
 STATUS_NOT_VERIFIED = 2
 STATUS_DIRECT = 3          # converged by direct collocation only (fixed final angle, singular arcs)
+STATUS_TIME_LIMIT = 4      # the outer wall-clock guard fired: the search was cut short (machine-dependent)
 EFFORTS = ("quick", "normal", "thorough")
-# the wall-clock budget of a search [s]: the longest cold start of the surveys (classical, Earth to
-# 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) takes 63-76 s
-# alone here, so 60 s (the budget before) failed it; a failure now takes up to this long
-DEFAULT_TIME_LIMIT = 120.0
+# the budget of a search, in work units (integration steps, :mod:`esail.transfer.work`), so that
+# the search is the same on every machine: the longest cold start of the surveys (classical, Earth
+# to 0.3 au at 0.1 mm/s^2: a chain of 25 final orbits over a 22-revolution spiral) spends 2.27e7
+# (fails with 1.5e7); about 150 s here, 1-2e5 units a second (docs/design.md, "Determinism")
+DEFAULT_MAX_WORK = 3.0e7
+# the outer wall-clock guard [s]: only a safety net against a machine far slower than expected
+# (or a bug); a result cut short by it says so (STATUS_TIME_LIMIT)
+DEFAULT_TIME_LIMIT = 600.0
+# an IPOPT iteration of the direct collocation, charged in work units: 80 segments take 32-59 ms
+# an iteration here, about the time of this many integration steps (2e5 per second)
+DIRECT_ITER_WORK = 8000.0
+# IPOPT iterations of the chain's collocation from the last extremal (it had 10 s of wall clock,
+# about 250 iterations here) and of the cold start's collocation seed (30 s)
+CHAIN_DIRECT_ITER = 250
+SEED_DIRECT_ITER = 750
 
 # verification thresholds (canonical units; see docs/transfer.md, "Decisions")
 RESIDUAL_TOL = 1e-10        # shooting tolerance on |F|_inf (relative radius and velocities)
@@ -143,8 +157,11 @@ class TransferResult:
     ``solver = "direct"``: it has singular arcs (``singular_arcs``, throttle strictly between 0
     and 1) that the bang-off indirect method does not represent; it is checked by mesh
     refinement (``mesh_difference``) and H from the multipliers (``h_drift``), its costates
-    are multiplier estimates. ``method`` says how the returned extremal was found, ``attempts`` lists
-    every start. On failure the numbers are NaN except ``residual`` (the best one reached).
+    are multiplier estimates; 4 the outer wall-clock guard (``time_limit``) fired before the work
+    budget was spent, so the search was cut short (the one outcome that depends on the machine).
+    ``method`` says how the returned extremal was found, ``attempts`` lists every start, ``work``
+    the work units the search spent (integration steps: the same on every machine). On failure
+    the numbers are NaN except ``residual`` (the best one reached).
     """
 
     success: bool
@@ -176,6 +193,7 @@ class TransferResult:
     solver: str = "indirect"  # "indirect" (shooting, verified extremal) or "direct" (collocation)
     singular_arcs: tuple[tuple[float, float], ...] = ()   # s, arcs with tau strictly in (0, 1)
     mesh_difference: float = math.nan   # -, direct: relative flight-time change coarse -> fine mesh
+    work: float = math.nan    # work units the search spent (integration steps, esail.transfer.work)
 
     @property
     def tof_days(self) -> float:
@@ -203,7 +221,7 @@ class TransferResult:
                 "residual": self.residual, "h_drift": self.h_drift,
                 "structure_ok": self.structure_ok, "seconds": self.seconds, "solver": self.solver,
                 "singular_arcs_days": [[a / DAY, b / DAY] for a, b in self.singular_arcs],
-                "mesh_difference": self.mesh_difference,
+                "mesh_difference": self.mesh_difference, "work": self.work,
                 "attempts": [a.__dict__ for a in self.attempts]}
 
 
@@ -374,7 +392,7 @@ def _h_values(sp: ShootingProblem, Y: np.ndarray, modes: np.ndarray) -> np.ndarr
 
 def _continue_ac(p: _Problem, z_seed: np.ndarray, a_from: float, a_to: float, label: str = "",
                  r1_from: float | None = None, max_steps: int = 60,
-                 deadline: float = math.inf) -> np.ndarray | None:
+                 limit: float = math.inf) -> np.ndarray | None:
     """Follow a converged extremal from (a_from, r1_from) to (a_to, p.r1) (canonical) along a
     straight path in (ln a_c, r1), with adaptive steps and a secant predictor; None if it fails."""
     r1_from = p.r1 if r1_from is None else r1_from
@@ -394,7 +412,7 @@ def _continue_ac(p: _Problem, z_seed: np.ndarray, a_from: float, a_to: float, la
     for _ in range(max_steps):
         if s >= 1.0:
             return z
-        if time.perf_counter() > deadline:
+        if work.spent() > limit:
             return None
         s_next = min(1.0, s + ds)
         if prev is None:
@@ -407,7 +425,7 @@ def _continue_ac(p: _Problem, z_seed: np.ndarray, a_from: float, a_to: float, la
         # _lm_both: a failed step is halved anyway, and on the long spirals the second run
         # rescued 9 of 157 failed steps for 14 s (classical Earth to 0.3 au at 0.1 mm/s^2)
         res = lm_solve(p.shooting(a, r1=r1), zp, tol=RESIDUAL_TOL, max_iter=40,
-                       deadline=min(deadline, _deadline()))
+                       work_limit=min(limit, work.limit()))
         if res.success:
             prev, z, s = (s, z), res.z, s_next
             ds = min(ds * 1.5, 0.5)
@@ -418,31 +436,24 @@ def _continue_ac(p: _Problem, z_seed: np.ndarray, a_from: float, a_to: float, la
     return z if s >= 1.0 else None
 
 
-_SEARCH = threading.local()   # the wall-clock limit of the search in progress in this thread
-
-
-def _deadline() -> float:
-    return getattr(_SEARCH, "deadline", math.inf)
-
-
-def _lm_both(sp: ShootingProblem, z0: np.ndarray, max_iter: int, deadline: float | None = None) -> ShootResult:
+def _lm_both(sp: ShootingProblem, z0: np.ndarray, max_iter: int, limit: float | None = None) -> ShootResult:
     """Levenberg-Marquardt with relative damping, then with strong damping if that fails."""
-    deadline = _deadline() if deadline is None else min(deadline, _deadline())
-    res = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, deadline=deadline)
+    limit = work.limit() if limit is None else min(limit, work.limit())
+    res = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, work_limit=limit)
     if res.success:
         return res
-    res2 = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, damping="strong", deadline=deadline)
+    res2 = lm_solve(sp, z0, tol=RESIDUAL_TOL, max_iter=max_iter, damping="strong", work_limit=limit)
     return res2 if res2.success or res2.residual < res.residual else res
 
 
-def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool = True) -> None:
+def _cold_start(p: _Problem, effort: str, limit: float, spiral_direct: bool = True) -> None:
     sp = p.shooting()
     starts = _STARTS[p.law.name]
-    # the starts get a share of the time too: on a decade-long transfer (Earth to 10 au at
+    # the starts get a share of the work too: on a decade-long transfer (Earth to 10 au at
     # 1 mm/s^2) one iteration takes seconds and three starts used the whole budget
-    d_st = _share(deadline, STAGE_SHARES[0]) if p.chain else deadline
+    d_st = _share(limit, STAGE_SHARES[0]) if p.chain else limit
     for i, (dd, rate, tf) in enumerate(starts[:_N_STARTS[effort]]):
-        if time.perf_counter() > d_st:
+        if work.spent() > d_st:
             break
         z0 = _spiral_start(p, p.a_c_nd, dd, rate, tf)
         res = _lm_both(sp, z0, 50, d_st)
@@ -452,14 +463,14 @@ def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool =
             return
     if (p.found and effort != "thorough") or effort in ("neighbour", "starts"):
         return
-    # the continuations below get shares of the time left, so that the chain of final orbits
+    # the continuations below get shares of the work left, so that the chain of final orbits
     # (the stage that reaches the long spirals) keeps one (Earth to 5.2 au at 0.2 mm/s^2, refined:
     # the continuations took 40 s of the 60 without converging, the chain alone 24 s)
-    d_ac = _share(deadline, STAGE_SHARES[0]) if p.chain else deadline
+    d_ac = _share(limit, STAGE_SHARES[0]) if p.chain else limit
     # continuation in a_c: seeds at a_c x 2^-k and 2^k (the spiral start is best at small a_c
     # for outward transfers, other starts at larger a_c), followed back to a_c
     for k in (-1, 1, -2, 2, -3, 3):
-        if time.perf_counter() > d_ac:
+        if work.spent() > d_ac:
             break
         a_seed = p.a_c_nd * 2.0 ** k
         sps = p.shooting(a_seed)
@@ -467,9 +478,9 @@ def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool =
         label = f"continuation in a_c from a_c {f}"
         for i, (dd, rate, tf) in enumerate(starts[:4]):
             res = lm_solve(sps, _spiral_start(p, a_seed, dd, rate, tf), tol=RESIDUAL_TOL, max_iter=40,
-                           deadline=d_ac)
+                           work_limit=d_ac)
             if res.success:
-                z = _continue_ac(p, res.z, a_seed, p.a_c_nd, deadline=d_ac)
+                z = _continue_ac(p, res.z, a_seed, p.a_c_nd, limit=d_ac)
                 if z is None:
                     p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
                                               "the continuation stalled"))
@@ -482,9 +493,9 @@ def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool =
         else:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
     # continuation in r1 from a closer final orbit, r0 (r1/r0)^(1/2^k)
-    d_r1 = _share(deadline, STAGE_SHARES[1]) if p.chain else deadline
+    d_r1 = _share(limit, STAGE_SHARES[1]) if p.chain else limit
     for k in (1, 2, 3):
-        if p.found or time.perf_counter() > d_r1:
+        if p.found or work.spent() > d_r1:
             break
         r1_s = p.r0 * (p.r1 / p.r0) ** (0.5 ** k)
         sps = p.shooting(r1=r1_s)
@@ -493,7 +504,7 @@ def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool =
             q = _Problem(p.law, p.model, p.r0, r1_s, p.a_c_nd, p.scales, p.rtol)
             res = _lm_both(sps, _spiral_start(q, p.a_c_nd, dd, rate, tf), 40)
             if res.success:
-                z = _continue_ac(p, res.z, p.a_c_nd, p.a_c_nd, r1_from=r1_s, deadline=d_r1)
+                z = _continue_ac(p, res.z, p.a_c_nd, p.a_c_nd, r1_from=r1_s, limit=d_r1)
                 if z is None:
                     p.attempts.append(Attempt(f"{label} (start {i + 1} there)", False, False, math.nan, math.nan, 0,
                                               "the continuation stalled"))
@@ -503,27 +514,28 @@ def _cold_start(p: _Problem, effort: str, deadline: float, spiral_direct: bool =
                 break
         else:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "no start converged there"))
-    if p.found or time.perf_counter() > deadline - 1.0:
+    if p.found or work.spent() >= limit:
         return
-    if p.r1 < p.r0 and p.chain and time.perf_counter() < deadline:
-        if _time_reversed(p, deadline) and effort != "thorough":
+    if p.r1 < p.r0 and p.chain:
+        if _time_reversed(p, limit) and effort != "thorough":
             return
     if p.chain:
-        _chain_r1(p, deadline)
-    if p.found or p.found_multi or time.perf_counter() > deadline - 1.0 or not spiral_direct:
+        _chain_r1(p, limit)
+    if p.found or p.found_multi or work.spent() >= limit or not spiral_direct:
         return
-    _direct_seed(p, sp, deadline)
+    _direct_seed(p, sp, limit)
 
 
-STAGE_SHARES = (0.35, 0.3)    # of the time left: the starts and the continuation in a_c each, then in r1
+STAGE_SHARES = (0.35, 0.3)    # of the work left: the starts and the continuation in a_c each, then in r1
 
 
-def _share(deadline: float, frac: float) -> float:
-    now = time.perf_counter()
-    return deadline if not math.isfinite(deadline) else now + frac * max(deadline - now, 0.0)
+def _share(limit: float, frac: float) -> float:
+    """The work limit of a stage that may spend ``frac`` of the work left before ``limit``."""
+    now = work.spent()
+    return limit if not math.isfinite(limit) else now + frac * max(limit - now, 0.0)
 
 
-def _time_reversed(p: _Problem, deadline: float) -> bool:
+def _time_reversed(p: _Problem, limit: float) -> bool:
     """An inward transfer from the outward one r1 -> r0 (its own cold start): reversing time and
     mirroring the polar angle maps an extremal of one onto an extremal of the other with the
     same flight time (the thrust sets are symmetric in a_theta). The mirror image starts with
@@ -531,7 +543,7 @@ def _time_reversed(p: _Problem, deadline: float) -> bool:
     MT Eqs. (21)-(22) at t0 (see :func:`_spiral_start`); the shooting then converges in a few
     iterations (the mapping is exact: |F| ~ 1e-9 before the first)."""
     q = _Problem(p.law, p.model, p.r1, p.r0, p.a_c_nd, p.scales, p.rtol, chain=False)
-    _cold_start(q, "starts", deadline)      # its starts only (cheap; the chain comes next here)
+    _cold_start(q, "starts", limit)      # its starts only (cheap; the chain comes next here)
     label = "time-reversed solution of the outward problem r1 -> r0"
     if not q.found:
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "the outward problem did not converge"))
@@ -557,7 +569,7 @@ def _time_reversed(p: _Problem, deadline: float) -> bool:
 CHAIN_STEP = math.log(1.06)   # largest step of ln r1 in the chain of final orbits
 
 
-def _chain_r1(p: _Problem, deadline: float) -> None:
+def _chain_r1(p: _Problem, limit: float) -> None:
     """A chain of final orbits from next to r0 out (or in) to r1, as the studies run them: at
     each radius the previous solution is continued (flight time scaled by Eq. 49) beside two
     cold starts, and the fastest verified extremal goes on; where a step is lost (the
@@ -578,9 +590,9 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
     from . import direct
     direct_ok = direct.available()
     while True:
-        if time.perf_counter() > deadline:
+        if work.spent() > limit:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
-                                      f"time limit at r1 = {p.r0 * math.exp(x) * sc.length / AU:.4g} au"))
+                                      f"work budget spent at r1 = {p.r0 * math.exp(x) * sc.length / AU:.4g} au"))
             return
         x_new = ratio if abs(ratio - x) <= abs(step) * 1.0001 else x + step
         rk = p.r1 if x_new == ratio else p.r0 * math.exp(x_new)
@@ -588,7 +600,7 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
         if prev is not None:
             _from_seed(q, prev)
             if not q.found or x_new == ratio:          # competing extremals, as in the studies
-                _cold_start(q, "neighbour", deadline)
+                _cold_start(q, "neighbour", limit)
         grazing = _grazing(p, last) if not q.found and prev is not None and not tried_singular else math.inf
         if grazing < NEAR_GRAZING:
             # a switch of the followed family is nearly tangential, so a singular arc may be
@@ -601,7 +613,7 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
                 step /= 2.0
                 continue
             tried_singular = True
-            if grazing > GRAZING_RATE or not _singular_branch(p, *last, deadline):
+            if grazing > GRAZING_RATE or not _singular_branch(p, *last, limit):
                 step = step_at_loss
                 continue
             else:
@@ -616,13 +628,13 @@ def _chain_r1(p: _Problem, deadline: float) -> None:
             # full cold start on the classical inward spirals)
             rl, spl, zl, chkl = last
             hist = _history(spl, zl, chkl.extremal, 1.0 / chkl.scale, 401, sc)
-            _direct_seed(q, q.shooting(), deadline, initial=hist, max_wall=10.0,
+            _direct_seed(q, q.shooting(), limit, initial=hist, max_iter=CHAIN_DIRECT_ITER,
                          label=f", from the extremal at r1 = {rl * sc.length / AU:.4g} au")
         if not q.found:      # next to r0, or the followed family ended: the full cold start
             # without its last resort, the collocation from the tangential spiral, where the one
             # from the last extremal has just failed (on the long inward spirals it cost 2-9 s at
             # each lost step and never succeeded: classical Earth to 0.3 au at 0.1 mm/s^2)
-            _cold_start(q, "normal", deadline, spiral_direct=prev is None or not direct_ok)
+            _cold_start(q, "normal", limit, spiral_direct=prev is None or not direct_ok)
         if not q.found:
             if prev is None or abs(step) < CHAIN_STEP / 16:
                 p.attempts.append(Attempt(label, False, False, math.nan, math.nan, n_ok,
@@ -659,7 +671,7 @@ def _grazing(p: _Problem, last: tuple) -> float:
 
 
 def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndarray, chk: "_Check",
-                     deadline: float) -> bool:
+                     limit: float) -> bool:
     """Where the chain of final orbits loses the bang-off family (its switching function grazes
     zero, so a singular arc is born: outward beyond about 1.7 au at 1 mm/s^2), the structure
     continuation of :mod:`esail.transfer.singular` goes on from the last bang-off extremal with a
@@ -686,7 +698,7 @@ def _singular_branch(p: _Problem, r_last: float, sp: ShootingProblem, z: np.ndar
         if not cands:
             continue
         c = sg.continue_in_r1(p.law, p.a_c_nd, p.r0, r_last, p.r1, cands, on, off, p.rtol, tol=RESIDUAL_TOL,
-                              deadline=deadline)
+                              work_limit=limit)
         if c.success:
             break
     if c is None or not c.success:
@@ -713,8 +725,8 @@ def _keep_structure(p: _Problem, c: Any, label: str) -> None:
     p.found_multi.append((tof, c.problem, c.z.copy(), c.check, label))
 
 
-def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf, initial: Any = None,
-                 label: str = "", max_wall: float = 30.0) -> None:
+def _direct_seed(p: _Problem, sp: ShootingProblem, limit: float = math.inf, initial: Any = None,
+                 label: str = "", max_iter: int = SEED_DIRECT_ITER) -> None:
     """Last resort: a coarse direct collocation from the tangential spiral (or from ``initial``,
     a neighbouring extremal's TransferHistory); its multipliers give the initial costates
     (direction) and its flight time t1."""
@@ -727,8 +739,9 @@ def _direct_seed(p: _Problem, sp: ShootingProblem, deadline: float = math.inf, i
     sc = p.scales
     d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc),
                                p.law,
-                               segments=80, tol=1e-7, max_iter=1500, scales=sc, initial=initial,
-                               max_wall_time=max(1.0, min(max_wall, deadline - time.perf_counter())))
+                               segments=80, tol=1e-7, max_iter=_iters(max_iter, limit), scales=sc, initial=initial,
+                               max_wall_time=_guard_left())
+    _charge_direct(d)
     name = "direct collocation seed" + label
     if not d.success or d.lam0_nd is None or not np.all(np.isfinite(d.lam0_nd)):
         p.attempts.append(Attempt(name, False, False, math.nan, math.nan, d.iterations, d.message))
@@ -784,13 +797,13 @@ def _from_structure_seed(p: _Problem, old: _Problem, seed: Seed, label: str) -> 
     dx = abs(math.log(p.r1 / old.r1))
     if dx < 1e-12:
         mp, res = sg.solve_structure(p.law, p.a_c_nd, p.r0, p.r1, None, 0.0, seed.structure, seed.on_mode, z,
-                                     p.rtol, tol=RESIDUAL_TOL, deadline=_deadline())
+                                     p.rtol, tol=RESIDUAL_TOL, work_limit=work.limit())
         chk = sg.check_structure(mp, res.z) if res is not None and res.success else None
         c = sg.StructureContinuation(chk is not None and chk["ok"], "solved again" if chk else "not converged",
                                      mp, None if res is None else res.z, chk, p.r1, 1, [mp.structure])
     else:
         c = sg.continue_in_r1(p.law, p.a_c_nd, p.r0, old.r1, p.r1, [(seed.structure, z)], seed.on_mode, off,
-                              p.rtol, tol=RESIDUAL_TOL, deadline=_deadline(), first_step=min(0.005, dx))
+                              p.rtol, tol=RESIDUAL_TOL, work_limit=work.limit(), first_step=min(0.005, dx))
     if not c.success:
         note = c.message if c.check is None or c.check.get("ok") else c.check.get("note", c.message)
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, c.steps, note))
@@ -798,7 +811,7 @@ def _from_structure_seed(p: _Problem, old: _Problem, seed: Seed, label: str) -> 
     _keep_structure(p, c, label + f" ({c.steps} step(s))")
 
 
-def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: bool, deadline: float,
+def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: bool, limit: float,
                  free_history: Any = None) -> None:
     """Fixed final angle: two revolution counts are tried, theta1 + 2 pi m just below and just
     above the free solution's final angle. For each, the bang-off extremals are followed in
@@ -815,17 +828,17 @@ def _fixed_angle(p: _Problem, z_free: np.ndarray | None, theta1: float, moving: 
     for m in (m_lo, m_lo + 1):
         goal = theta1 + 2 * math.pi * m
         label = f"free solution followed to the final angle theta1 + {m} x 360 deg"
-        if time.perf_counter() > deadline:
-            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "time limit reached"))
+        if work.spent() > limit:
+            p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, "work budget spent"))
             continue
         if free_history is not None:
-            _fixed_goal_direct(p, None, base, goal, rate, deadline, label, free_history=free_history)
-        elif not _fixed_goal_indirect(p, z_free, base, goal, rate, deadline, label):
-            _fixed_goal_direct(p, z_free, base, goal, rate, deadline, label)
+            _fixed_goal_direct(p, None, base, goal, rate, limit, label, free_history=free_history)
+        elif not _fixed_goal_indirect(p, z_free, base, goal, rate, limit, label):
+            _fixed_goal_direct(p, z_free, base, goal, rate, limit, label)
 
 
 def _fixed_goal_indirect(p: _Problem, z_free: np.ndarray, base: float, goal: float, rate: float,
-                         deadline: float, label: str) -> bool:
+                         limit: float, label: str) -> bool:
     """lam_theta is followed from 0 (the free solution) with the three-unknown problem solved at
     each value, until the final angle minus the goal changes sign; Brent's method then finds
     lam_theta (a 1-D root, robust where the four-unknown Newton step is not: the fixed-angle
@@ -854,7 +867,7 @@ def _fixed_goal_indirect(p: _Problem, z_free: np.ndarray, base: float, goal: flo
     for _ in range(200):
         if receding >= 3:          # the final angle moves away from the goal: the family folds
             break
-        if time.perf_counter() > deadline:
+        if work.spent() > limit:
             break
         out = solve3(lt + step)
         if out is None:
@@ -900,7 +913,7 @@ SINGULAR_TAU = 0.01          # a node with tau in (this, 1 - this) lies on a sin
 
 
 def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal: float, rate: float,
-                       deadline: float, label: str, free_history: Any = None) -> None:
+                       limit: float, label: str, free_history: Any = None) -> None:
     """Direct collocation continued in the goal angle from the free solution (warm starts, steps
     of at most DIRECT_STEP), then solved again on a finer mesh. The fine mesh's multipliers seed
     the four-unknown shooting; if that gives a verified extremal it is kept, else the direct
@@ -925,14 +938,14 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
     n_steps = max(1, math.ceil(abs(goal - base) / DIRECT_STEP))
     coarse, fine = DIRECT_SEGMENTS
     for k in range(1, n_steps + 1):
-        left = deadline - time.perf_counter()
-        if left < 1.0:
+        if work.spent() >= limit:
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0,
-                                      f"time limit reached at step {k} of {n_steps}"))
+                                      f"work budget spent at step {k} of {n_steps}"))
             return
         g = base + (goal - base) * k / n_steps
         d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=coarse, tol=1e-8,
-                                   max_iter=800, initial=prev, theta1=g, max_wall_time=min(left, 60.0), **kw)
+                                   max_iter=_iters(800, limit), initial=prev, theta1=g, max_wall_time=_guard_left(), **kw)
+        _charge_direct(d)
         if not d.success:
             where = "the goal" if k == n_steps else f"{g - base:+.3g} rad from the free solution's angle"
             p.attempts.append(Attempt(label, False, False, math.nan, math.nan, d.iterations,
@@ -942,11 +955,11 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
         prev = d
     # the coarse solution's structure and multipliers are often enough for the multi-arc shooting
     if isinstance(p.law, CircleLaw) and _singular_extremal(p, prev, _direct_checks(p.law, prev, prev), goal,
-                                                           rate, deadline, label + f" ({coarse} segments)"):
+                                                           rate, limit, label + f" ({coarse} segments)"):
         return
-    left = deadline - time.perf_counter()
     df = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=fine, tol=1e-10,
-                                max_iter=1500, initial=prev, theta1=goal, max_wall_time=max(left, 1.0), **kw)
+                                max_iter=_iters(1500, limit), initial=prev, theta1=goal, max_wall_time=_guard_left(), **kw)
+    _charge_direct(df)
     if not df.success or df.lam_nd is None:
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, df.iterations,
                                   f"{fine}-segment mesh: {df.message}"))
@@ -959,7 +972,7 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
     if _consider(p, sp, res, label.replace(" by direct", ", shooting seeded by direct")):
         return
     dc = _direct_checks(p.law, df, prev)
-    if isinstance(p.law, CircleLaw) and _singular_extremal(p, df, dc, goal, rate, deadline,
+    if isinstance(p.law, CircleLaw) and _singular_extremal(p, df, dc, goal, rate, limit,
                                                            label + f" ({fine} segments)"):
         return
     # the multipliers' switching function is reported, not required: its O(h) estimate is
@@ -975,7 +988,7 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
 
 
 def _singular_extremal(p: _Problem, df: Any, dc: dict[str, Any], goal: float, rate: float,
-                       deadline: float, label: str) -> bool:
+                       limit: float, label: str) -> bool:
     """Multi-arc shooting with singular arcs (:mod:`esail.transfer.singular`) on the direct
     solution's structure, seeded by its multipliers; a verified extremal is kept."""
     from . import singular as sg
@@ -1000,7 +1013,7 @@ def _singular_extremal(p: _Problem, df: Any, dc: dict[str, Any], goal: float, ra
     z0 = np.array([math.atan2(lam[3], lam[2]), lam[0] / nrm, math.log(df.tof / T), lam[1] / nrm, *tj])
     try:
         mp, res = sg.solve_structure(p.law, p.a_c_nd, p.r0, p.r1, goal, rate, modes, on, z0, p.rtol,
-                                     tol=RESIDUAL_TOL, deadline=deadline)
+                                     tol=RESIDUAL_TOL, work_limit=limit)
     except ValueError as exc:      # an unbalanced structure
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, 0, str(exc)))
         return False
@@ -1144,7 +1157,8 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
                       alpha_max: float | None = None, theta1: float | None = None,
                       moving_target: bool = False, guess: "TransferResult | Seed | None" = None,
                       effort: str = "normal", rtol: float = 1e-12, n_output: int = 1001,
-                      time_limit: float = DEFAULT_TIME_LIMIT, scales: Scales = HELIO) -> TransferResult:
+                      max_work: float = DEFAULT_MAX_WORK, time_limit: float = DEFAULT_TIME_LIMIT,
+                      scales: Scales = HELIO) -> TransferResult:
     """Minimum-time coplanar transfer between circular orbits of radii ``r0`` and ``r1`` [m].
 
     ``a_c`` [m/s^2]: characteristic acceleration; ``model``: "refined" (= "circle": the
@@ -1158,7 +1172,12 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
     ``effort``: "quick" (stop at the first verified extremal), "normal" (4 starts, or the guesses
     and 2 starts; more starts, a_c continuation and a direct-collocation seed only if none
     converges) or "thorough" (every start and the continuation; keep the fastest). ``rtol``: integration tolerance; ``n_output``: samples of the history.
-    ``time_limit`` [s]: wall-clock budget of the search (:data:`DEFAULT_TIME_LIMIT`).
+    ``max_work``: the budget of the search in work units (integration steps,
+    :mod:`esail.transfer.work`; :data:`DEFAULT_MAX_WORK`), shared out among its stages: what
+    the search does and returns depends on the inputs only, on any machine.
+    ``time_limit`` [s]: the outer wall-clock guard (:data:`DEFAULT_TIME_LIMIT`); if it fires,
+    the search stops and the result has ``status`` :data:`STATUS_TIME_LIMIT` (the only outcome
+    that depends on the machine's speed).
     """
     t_start = time.perf_counter()
     r0, r1, a_c, theta1 = _check_inputs(r0, r1, a_c, theta1)
@@ -1169,19 +1188,32 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
                                 unit="rad")
     rtol = check_range("rtol", rtol, 1e-15, 1e-6)
     n_output = int(check_range("n_output", n_output, 2, 1_000_000))
+    max_work = check_range("max_work", max_work, 0.0, 1e12, lo_open=True, unit="work units (integration steps)")
+    time_limit = check_range("time_limit", time_limit, 0.0, 1e6, unit="s")
     law, a_model = law_for(model, alpha_max=alpha_max, a_c=None)
     if a_model is not None and a_model != a_c:
         raise InputError(f"a_c = {a_c!r}: differs from the model's a_c = {a_model!r} m/s^2")
     p = _Problem(law, law.name, r0 / scales.length, r1 / scales.length,
                  thrust_scale_nd(a_c, law.exponent, scales), scales, rtol)
-    deadline = t_start + float(time_limit)
-    _SEARCH.deadline = deadline
-    for seed in _seeds(guess):
+    seeds = _seeds(guess)
+    with work.metering(max_work, time_limit) as meter:
+        try:
+            rate = _search(p, seeds, effort, theta1, moving_target, max_work)
+        except work.SearchTimeout as exc:
+            return _timeout_result(p, r0, r1, a_c, theta1, moving_target, t_start, exc)
+        res = _result(p, r0, r1, a_c, theta1, moving_target, rate, n_output, t_start)
+    return dataclasses.replace(res, work=meter.spent)
+
+
+def _search(p: _Problem, seeds: list[Seed], effort: str, theta1: float | None, moving_target: bool,
+            limit: float) -> float:
+    """The search (see the module docstring), filling ``p``; returns the target rate."""
+    for seed in seeds:
         _from_seed(p, seed)
     if not (p.found or p.found_multi) or effort == "thorough":
-        _cold_start(p, effort, deadline)
+        _cold_start(p, effort, limit)
     elif effort == "normal":   # competing extremals: two cheap cold starts beside the neighbour
-        _cold_start(p, "neighbour", deadline)
+        _cold_start(p, "neighbour", limit)
     rate = 0.0
     if theta1 is not None and not p.found and p.found_multi:
         # the free-angle optimum has singular arcs: direct collocation continued in the goal
@@ -1189,15 +1221,49 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
         t_min = min(f[0] for f in p.found_multi)
         free = next(f for f in p.found_multi if f[0] == t_min)
         p.found_multi.clear()
-        _fixed_angle(p, None, theta1, moving_target, deadline, free_history=_multiarc_history(p, free[3]))
+        _fixed_angle(p, None, theta1, moving_target, limit, free_history=_multiarc_history(p, free[3]))
         rate = p.r1 ** -1.5 if moving_target else 0.0
     if theta1 is not None and p.found:
         t_min = min(f[0] for f in p.found)
         z_free = next(f for f in p.found if f[0] <= t_min * (1 + 1e-7))[1]
         p.found.clear()
-        _fixed_angle(p, z_free, theta1, moving_target, deadline)
+        _fixed_angle(p, z_free, theta1, moving_target, limit)
         rate = p.r1 ** -1.5 if moving_target else 0.0
-    return _result(p, r0, r1, a_c, theta1, moving_target, rate, n_output, t_start)
+    return rate
+
+
+def _guard_left() -> float:
+    """Seconds left before the outer wall-clock guard of the search in progress (for IPOPT's own
+    ``max_wall_time``: never a stage budget)."""
+    m = work._meter()
+    return 1e6 if m is None else max(m.deadline - time.perf_counter(), 1e-3)
+
+
+def _iters(max_iter: int, limit: float) -> int:
+    """IPOPT's iteration limit: ``max_iter``, or fewer where the work left before ``limit`` is less."""
+    left = min(limit, work.limit()) - work.spent()
+    return int(max(1, min(max_iter, left / DIRECT_ITER_WORK))) if math.isfinite(left) else max_iter
+
+
+def _charge_direct(d: Any) -> None:
+    """Charge a direct collocation's IPOPT iterations to the search (and fire the guard if IPOPT
+    stopped on it)."""
+    work.charge(max(int(d.iterations), 0) * DIRECT_ITER_WORK)
+
+
+def _timeout_result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None, moving: bool,
+                    t_start: float, exc: work.SearchTimeout) -> TransferResult:
+    """The result of a search cut short by the outer wall-clock guard."""
+    nan = math.nan
+    n_ver = len(p.found) + len(p.found_multi) + len(p.found_direct)
+    msg = (f"time limit: {exc}, before the search's work budget was spent (a machine slower than the "
+           f"budget assumes, or a larger budget than the guard allows: raise time_limit); "
+           f"{n_ver} verified candidate(s) so far, {len(p.attempts)} attempt(s); best residual {p.best_residual:.3g}")
+    return TransferResult(False, STATUS_TIME_LIMIT, msg, "none", r0=r0, r1=r1, a_c=a_c, law=p.law.describe(),
+                          model=p.model, theta1=theta1, moving_target=moving, tof=nan, revolutions=nan,
+                          theta_final=nan, switch_times=(), coast_arcs=(), arc_modes=(), delta0=nan,
+                          lam0=(nan,) * 4, residual=p.best_residual, h_drift=nan, structure_ok=False,
+                          attempts=tuple(p.attempts), seconds=time.perf_counter() - t_start, work=exc.spent)
 
 
 def _result(p: _Problem, r0: float, r1: float, a_c: float, theta1: float | None, moving: bool,
