@@ -204,3 +204,34 @@ def test_ten_au_cold_start():
     assert res.arc_modes == ("on", "singular", "off", "on")
     # 160 segments (60 days each) end 0.6% slower; 240 agree to 1e-6
     _assert_collocation_agrees(res, 240)
+
+
+def test_a_slower_machine_takes_the_same_path(far, monkeypatch):
+    # the search is counted in work, not seconds: with a clock running 40 times faster (as on a
+    # machine 40 times slower; the 12-s cold start reads as 8 minutes, which the wall-clock stage
+    # shares of before cut short) every stage runs as before and returns the same extremal
+    import time
+
+    from esail.transfer import work
+
+    real = time.perf_counter
+    t0 = real()
+    monkeypatch.setattr(work.time, "perf_counter", lambda: t0 + 40.0 * (real() - t0))
+    slow = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", time_limit=1e5)
+    assert slow.success and slow.method == far.method and slow.arc_modes == far.arc_modes
+    assert [a.start for a in slow.attempts] == [a.start for a in far.attempts]
+    assert slow.work == far.work and slow.tof == pytest.approx(far.tof, rel=1e-12)
+
+
+def test_the_guard_cuts_a_search_short_and_says_so(monkeypatch):
+    import time
+
+    from esail.transfer import work
+    from esail.transfer.solve import STATUS_TIME_LIMIT
+
+    real = time.perf_counter
+    t0 = real()
+    monkeypatch.setattr(work.time, "perf_counter", lambda: t0 + 1e4 * (real() - t0))
+    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", time_limit=60.0)
+    assert not res.success and res.status == STATUS_TIME_LIMIT
+    assert "wall-clock guard fired" in res.message and "raise time_limit" in res.message
