@@ -415,10 +415,15 @@ def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     except (RuntimeError, OSError, TimeoutError) as exc:  # e.g. a worker process killed while it started
         raise EsailError(f"workers = {n}: the local Dask cluster could not start ({exc}); "
                          f"run again, or use --serial") from None
+    except KeyboardInterrupt:  # Ctrl-C while the cluster starts: no handle to close it by
+        from distributed.deploy.spec import SpecCluster
+
+        _abandon([c for c in list(SpecCluster._instances) if c.status.name != "closed"])
+        raise
     try:
         return Client(cluster), cluster
     except BaseException:
-        cluster.close()
+        _abandon([cluster])
         raise
 
 
@@ -428,18 +433,27 @@ _CLOSE_TIMEOUT_S = 10.0
 def _close_own(client: Any, own: Any) -> None:
     """Close the embedded cluster; if it does not close in time (a nanny stuck restarting a
     killed worker), end its worker processes so none outlives the sweep."""
-    import multiprocessing
-
     try:
         client.close(timeout=_CLOSE_TIMEOUT_S / 2)
         own.close(timeout=_CLOSE_TIMEOUT_S)
     except Exception:  # it did not close in time: its worker processes are ended instead
-        for proc in multiprocessing.active_children():
-            proc.kill()
+        _abandon([own])
     except BaseException:  # a second Ctrl-C while closing
-        for proc in multiprocessing.active_children():
-            proc.kill()
+        _abandon([own])
         raise
+
+
+def _abandon(clusters: Iterable[Any]) -> None:
+    """End the worker processes of this process and forget ``clusters`` (so that Dask's own
+    close at exit does not try them again and print a traceback)."""
+    import multiprocessing
+
+    from distributed.deploy.spec import SpecCluster
+
+    for proc in multiprocessing.active_children():
+        proc.kill()
+    for c in list(clusters):
+        SpecCluster._instances.discard(c)
 
 
 def dask_setup(worker: Any) -> None:
