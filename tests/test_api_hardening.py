@@ -121,3 +121,32 @@ def test_displaced_families(a_c, T):
 def test_sail_design_refuses(kwargs):
     with pytest.raises(InputError):
         SailDesign(**kwargs)
+
+
+# --- inputs found by the fuzzing at scale (tests/test_fuzz_scale.py), kept in the default run ---
+def test_voltage_when_the_denominator_underflows():
+    """``test_design_level(N=1.0, L=1e-300, V=1.0, mass=1.0, p=1.806157391159852e-299)`` at scale 2.5:
+    N L sqrt(eps0 p_dyn) underflowed to 0 and the inverse of AEP Eq. (8) divided by zero (a
+    RuntimeWarning, then inf). The voltage it needs (1e446.6 V) is now refused, naming a_c and the range."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputError, match=r"^a_c = 1e-09 m/s\^2: needs a tether voltage of 1e446\.6 V .*"
+                                             r"outside the valid range \[0, 1e\+06\] V"):
+            voltage_for_characteristic_acceleration(1e-9, 1.0, 1e-300, 1.0, 1.806157391159852e-299)
+        _finite(characteristic_acceleration(1.0, 1e-300, 1.0, 1.0, p_dyn=1.806157391159852e-299))
+        _finite(sigma(1.0, n=1.806157391159852e-299))
+        # the same quotient taken in logarithms where the plain one under- or overflows: still exact in range
+        v = voltage_for_characteristic_acceleration(1e-160, 1.0, 1.0, 1e-160, 1.0)
+        assert v == 1e3  # V_w (1 kV) + 1.8e-314 V
+
+
+def test_acceleration_overflow_is_refused():
+    """A vanishing mass makes a_c overflow: an InputError naming mass, not a RuntimeWarning and inf."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputError, match=r"^mass = 1e-300 kg: too small"):
+            characteristic_acceleration(1.0, 1e6, 1e6, 1e-300, p_dyn=1e300)

@@ -23,11 +23,15 @@ SKIP = {"reproduce"}
 COMMANDS = sorted(name for name in cli.commands if name not in SKIP)
 # options that would make a run long on purpose, replaced by a fixed cheap value
 CHEAP = {"--workers": "1", "--runs": "2", "--samples": "2", "--num": "5"}
-# ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py); at scale
-# the transfer search gets a 1 s budget so the many runs stay off its long searches
+# ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py).
+# The transfer search gets a small work budget (integration steps: the same search on any machine)
+# and a wall-clock limit that is only the outer guard, under the 20 s deadline; at scale both are
+# fixed so that the many runs stay off its long searches
 SCALE = float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))
-TIME_LIMIT_S = "5" if SCALE <= 1 else "1"
+MAX_WORK = "200000"
+TIME_LIMIT_S = "10"
 if SCALE > 1:
+    CHEAP["--max-work"] = MAX_WORK
     CHEAP["--time-limit-s"] = TIME_LIMIT_S
 
 number_words = st.one_of(
@@ -76,8 +80,9 @@ def _argv(command: click.Command, data: st.DataObject, tmp_path: Path) -> list[s
         if any(flag in p.opts for p in command.params if isinstance(p, click.Option)) and flag not in argv:
             argv.append(flag)
     # a search budget that fits the deadline (a fixed-angle transfer may otherwise use 60 s)
-    if any("--time-limit-s" in p.opts for p in command.params) and "--time-limit-s" not in argv:
-        argv += ["--time-limit-s", TIME_LIMIT_S]
+    for flag, value in (("--max-work", MAX_WORK), ("--time-limit-s", TIME_LIMIT_S)):
+        if any(flag in p.opts for p in command.params) and flag not in argv:
+            argv += [flag, value]
     return argv
 
 
@@ -112,3 +117,32 @@ def test_fuzz_command(name, data, tmp_path, capsys):
     leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith(".out.")]
     assert not leftovers, leftovers
     shutil.rmtree(out, ignore_errors=True)
+
+
+# --- inputs found by the fuzzing at scale (tests/test_fuzz_scale.py), kept in the default run ---
+def _analysis(path: Path) -> str:
+    import tomllib
+
+    return tomllib.loads(path.read_text())["analysis"]
+
+
+SCENARIO_COMMANDS = sorted(name for name in COMMANDS
+                           if any(isinstance(p, click.Argument) and p.name == "scenario" for p in cli.commands[name].params))
+
+
+@pytest.mark.parametrize("name", SCENARIO_COMMANDS)
+def test_scenario_of_another_analysis_is_refused(name, tmp_path, capsys):
+    """``esail thrust examples/dnko.toml`` (no options) was an AssertionError traceback at scale 2.5
+    (example 151 of ``test_fuzz_command[thrust]``): thrust did not check the file's analysis. Every
+    command given an example of another analysis now refuses it in one line naming both."""
+    others = [p for p in EXAMPLES if _analysis(p) != name]
+    assert others
+    for path in others:
+        out = tmp_path / "out"
+        code = main([name, str(path), "--out", str(out)])
+        err = capsys.readouterr().err
+        lines = [line for line in err.splitlines() if line.strip()]
+        assert code != 0 and len(lines) == 1, (name, path.name, err)
+        assert lines[0].startswith("esail: error:") and f"analysis = {_analysis(path)!r}" in lines[0], lines[0]
+        assert f"esail {name} needs analysis" in lines[0], lines[0]
+        assert not out.exists()

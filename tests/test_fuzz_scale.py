@@ -12,6 +12,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -35,19 +36,19 @@ def test_count_examples_reads_the_statistics():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="open: at scale 2.5 the run of 2026-12-17 found a thrust option set that fails "
-                          "test_fuzz_command[thrust] and a RuntimeWarning (divide) in test_design_level that does not "
-                          "show when that file runs alone; see the README's Hardening section", strict=False)
 def test_fuzzing_at_scale():
     env = {**os.environ, "ESAIL_FUZZ_SCALE": SCALE}
+    t0 = time.monotonic()
     proc = subprocess.run([sys.executable, "-m", "pytest", *FILES, "-q", "-p", "no:cacheprovider", "-m", "not slow",
                            "--hypothesis-show-statistics"], cwd=ROOT, env=env, capture_output=True, text=True,
                           timeout=HANG_S)
     n = count_examples(proc.stdout)
-    tail = proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else proc.stderr[-2000:]
-    print(f"\nfuzzing at scale {SCALE}: {n} generated inputs over {len(FILES)} files; pytest: {tail}")
+    failed = re.findall(r"^(?:FAILED|ERROR) \S+", proc.stdout, flags=re.M)
+    print(f"\nfuzzing at scale {SCALE}: {n} generated inputs over {len(FILES)} files in {time.monotonic() - t0:.0f} s; "
+          f"pytest exit status {proc.returncode}" + (f", {len(failed)} failed: {', '.join(failed)}" if failed else ""))
     if proc.returncode != 0:
         print(proc.stdout)  # the falsifying examples, for the one who fixes them
     assert proc.returncode == 0, proc.stdout[-5000:]
     assert "Traceback" not in proc.stderr
+    assert "RuntimeWarning" not in proc.stdout + proc.stderr  # also those pytest's filter does not make errors
     assert n >= 10_000

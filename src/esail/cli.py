@@ -46,6 +46,8 @@ def _thrust_scenario_data(scenario: Path | None, case: str | None, options: dict
     source = "command line"
     if scenario is not None:
         loaded = load_scenario(scenario)  # validates the file on its own first
+        if loaded.analysis != "thrust":  # e.g. a dnko file: refused, as the other commands refuse theirs
+            raise InputError(f"{scenario}: analysis = {loaded.analysis!r}: esail thrust needs analysis = \"thrust\"")
         data = loaded.model_dump(exclude_none=True)
         source = str(scenario)
     if case is not None:

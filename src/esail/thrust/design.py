@@ -40,6 +40,14 @@ def _positive(name: str, value: Any, unit: str, hi: float = math.inf) -> Any:
     return check_range(name, value, 0.0, hi, lo_open=True, unit=unit)
 
 
+_TINY = np.finfo(float).tiny  # the smallest normal float
+
+
+def _first(value: Any, bad: np.ndarray) -> Any:
+    """The first element of ``value`` (broadcast to the shape of ``bad``) where ``bad`` holds, as a float."""
+    return np.broadcast_to(np.asarray(value, dtype=float), np.shape(bad))[bad].ravel()[0].item()
+
+
 def sigma(V: Any, n: Any = SOLAR_WIND_DENSITY_1AU, V_w: float = SOLAR_WIND_POTENTIAL) -> Any:
     """Design parameter sigma [kg m^-1 s^-1] = 0.18 max(0, V - V_w) sqrt(eps0 m_p n) (ATT Eq. 5).
 
@@ -65,10 +73,17 @@ def characteristic_acceleration(
     mass = _positive("mass", mass, "kg")
     p_dyn = _positive("p_dyn", p_dyn, "Pa")
     V_w = check_range("V_w", V_w, 0.0, V_MAX, unit="V")
-    return (
-        SIGMA_COEFFICIENT * np.asarray(N) * np.asarray(L) * np.maximum(0.0, np.asarray(V) - V_w)
-        * np.sqrt(EPS0 * np.asarray(p_dyn)) / np.asarray(mass)
-    )
+    with np.errstate(all="ignore"):  # an overflow is refused below; an underflow is a true 0
+        a_c = (
+            SIGMA_COEFFICIENT * np.asarray(N) * np.asarray(L) * np.maximum(0.0, np.asarray(V) - V_w)
+            * np.sqrt(EPS0 * np.asarray(p_dyn)) / np.asarray(mass)
+        )
+    bad = ~np.isfinite(a_c)
+    if np.any(bad):  # only a vanishing mass overflows: N L (V - V_w) sqrt(eps0 p_dyn) is bounded
+        m = _first(mass, bad)
+        raise InputError(f"mass = {m!r} kg: too small, the characteristic acceleration N L (V - V_w) "
+                         f"sqrt(eps0 p_dyn) / mass overflows (> {np.finfo(float).max:.3g} m/s^2)")
+    return a_c
 
 
 def voltage_for_characteristic_acceleration(
@@ -81,9 +96,30 @@ def voltage_for_characteristic_acceleration(
     mass = _positive("mass", mass, "kg")
     p_dyn = _positive("p_dyn", p_dyn, "Pa")
     V_w = check_range("V_w", V_w, 0.0, V_MAX, unit="V")
-    return V_w + np.asarray(a_c) * np.asarray(mass) / (
-        SIGMA_COEFFICIENT * np.asarray(N) * np.asarray(L) * np.sqrt(EPS0 * np.asarray(p_dyn))
-    )
+    with np.errstate(all="ignore"):  # under- and overflow handled below
+        num = np.asarray(a_c) * np.asarray(mass)
+        den = SIGMA_COEFFICIENT * np.asarray(N) * np.asarray(L) * np.sqrt(EPS0 * np.asarray(p_dyn))
+        dV = num / den
+        # a numerator or denominator that under- or overflowed (e.g. L = 1e-300 m with p_dyn = 1e-299 Pa
+        # makes the denominator 0): the same quotient in logarithms, which cannot underflow to 0
+        lost = ~np.isfinite(dV) | (num < _TINY) | (den < _TINY) | ~np.isfinite(den)
+        log_dV = None
+        if np.any(lost):
+            log_dV = (np.log(np.asarray(a_c, dtype=float)) + np.log(np.asarray(mass, dtype=float))
+                      - np.log(SIGMA_COEFFICIENT * np.asarray(N, dtype=float)) - np.log(np.asarray(L, dtype=float))
+                      - 0.5 * (np.log(EPS0) + np.log(np.asarray(p_dyn, dtype=float))))
+            dV = np.where(lost, np.exp(log_dV), dV)
+        V = V_w + dV
+    bad = ~(np.asarray(V) <= V_MAX)
+    if np.any(bad):
+        a = _first(a_c, bad)
+        if log_dV is not None and _first(lost, bad):
+            need = f"1e{_first(log_dV, bad) / math.log(10.0):.1f}"
+        else:
+            need = f"{_first(V, bad):.4g}"
+        raise InputError(f"a_c = {a!r} m/s^2: needs a tether voltage of {need} V with these N, L, mass and "
+                         f"p_dyn, outside the valid range [0, {V_MAX:g}] V")
+    return V[()] if isinstance(V, np.ndarray) and V.ndim == 0 else V  # a scalar stays a scalar
 
 
 def torque_shape_coefficient(
