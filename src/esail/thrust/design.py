@@ -66,6 +66,11 @@ def characteristic_acceleration(
 
     ``N`` tethers of length ``L`` [m] at voltage ``V`` [V], spacecraft ``mass`` [kg], solar-wind
     dynamic pressure ``p_dyn`` [Pa] at 1 au. Pass ``V_w=0`` for the paper's approximate form.
+
+    Raises
+    ------
+    InputError
+        An input outside its range, or a ``mass`` so small that a_c overflows.
     """
     N = check_range("N", N, 1.0, 1e5)
     L = _positive("L", L, "m", 1e6)
@@ -89,7 +94,14 @@ def characteristic_acceleration(
 def voltage_for_characteristic_acceleration(
     a_c: Any, N: Any, L: Any, mass: Any, p_dyn: Any = SOLAR_WIND_PRESSURE_1AU, V_w: float = SOLAR_WIND_POTENTIAL
 ) -> Any:
-    """Tether voltage [V] that gives characteristic acceleration ``a_c`` [m/s^2]: the inverse of AEP Eq. (8)."""
+    """Tether voltage [V] that gives characteristic acceleration ``a_c`` [m/s^2]: the inverse of AEP Eq. (8).
+
+    Raises
+    ------
+    InputError
+        An input outside its range, or an ``a_c`` that needs more than 1 MV with this ``N``, ``L``,
+        ``mass`` and ``p_dyn`` (the message gives the voltage, taken in logarithms where it overflows).
+    """
     a_c = _positive("a_c", a_c, "m/s^2", 1.0)
     N = check_range("N", N, 1.0, 1e5)
     L = _positive("L", L, "m", 1e6)
