@@ -271,19 +271,20 @@ def test_ctrl_c_during_reproduce(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="open: on 2026-12-17 a Ctrl-C in MT's transfer study first left a traceback from Dask's "
-                          "exit hook, then (after the fix for that) did not end the process within 60 s", strict=False)
 def test_ctrl_c_during_reproduce_while_its_cluster_runs(tmp_path):
-    """The transfer study of MT runs on a LocalCluster: interrupt it there; no worker stays."""
+    """The transfer study of MT runs on a LocalCluster: interrupt it there; no worker stays, and
+    the exit is prompt (the workers, busy in a point function, are killed, not waited for)."""
     out = tmp_path / "report"
     proc = subprocess.Popen(fault_sweep.esail_command() + ["reproduce", "--paper", "MT", "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     _wait_for(proc, lambda: len(fault_sweep.worker_pids(proc.pid)) >= 2)
     time.sleep(2.0)
     fig = fault_sweep.interrupt(proc)
+    print(fig)
     assert fig["exit_status"] == 130
     assert fig["lines"] == ["esail: interrupted"]
     assert fig["processes_before"] >= 2 and fig["processes_left"] == 0
+    assert fig["exit_after_s"] < 10.0  # 0.6-1.1 s measured; before, 3.6-4.8 s of graceful close
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
