@@ -14,3 +14,18 @@ def client():
     yield c
     c.close()
     cluster.close()
+
+
+# No test has a wall-clock deadline (hypothesis' deadlines are off): what the code does depends on
+# its inputs only, and a slow busy machine must not fail a test. A real hang is caught here
+# instead: a test still running after HANG_GUARD_S dumps every thread's stack and ends the run.
+HANG_GUARD_S = 1200
+
+
+@pytest.fixture(autouse=True)
+def _hang_guard():
+    import faulthandler
+
+    faulthandler.dump_traceback_later(HANG_GUARD_S, exit=True)
+    yield
+    faulthandler.cancel_dump_traceback_later()

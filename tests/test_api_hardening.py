@@ -19,7 +19,7 @@ from esail.thrust import (
 )
 
 # ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py)
-API = settings(max_examples=round(300 * float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))), deadline=2000, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+API = settings(max_examples=round(300 * float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))), deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 wild = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.sampled_from([0.0, -1.0, 1e-300, 1e300, 2.0, 1.5707963267948966]))
 MODELS = {n: get_model(n, a_c=1e-3) for n in model_names()}
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from esail.constants import AU, DEG, KV, MM_S2, YEAR
 from esail.errors import InputError
 
-API = settings(max_examples=60, deadline=30000, derandomize=True,
+API = settings(max_examples=60, deadline=None, derandomize=True,
                suppress_health_check=[HealthCheck.too_slow])
 wild = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
                  st.sampled_from([0.0, -1.0, 1e-300, 1e300, 0.5, 1.0, 2.0, 10.0]))

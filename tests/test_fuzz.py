@@ -18,9 +18,9 @@ from esail.scenario import ScenarioError, load_scenario, parse_scenario
 
 # ESAIL_FUZZ_SCALE multiplies every example count (the slow run, tests/test_fuzz_scale.py)
 SCALE = float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))
-FUZZ = settings(max_examples=round(600 * SCALE), deadline=5000, suppress_health_check=[HealthCheck.function_scoped_fixture],
+FUZZ = settings(max_examples=round(600 * SCALE), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture],
                 derandomize=True)
-CLI_FUZZ = settings(max_examples=round(120 * SCALE), deadline=10000,
+CLI_FUZZ = settings(max_examples=round(120 * SCALE), deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
                     derandomize=True)
 

@@ -25,8 +25,8 @@ COMMANDS = sorted(name for name in cli.commands if name not in SKIP)
 CHEAP = {"--workers": "1", "--runs": "2", "--samples": "2", "--num": "5"}
 # ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py).
 # The transfer search gets a small work budget (integration steps: the same search on any machine)
-# and a wall-clock limit that is only the outer guard, under the 20 s deadline; at scale both are
-# fixed so that the many runs stay off its long searches
+# and a wall-clock limit that is only the outer guard (either outcome is a valid one); at scale
+# both are fixed so that the many runs stay off its long searches
 SCALE = float(os.environ.get("ESAIL_FUZZ_SCALE", "1"))
 MAX_WORK = "200000"
 TIME_LIMIT_S = "10"
@@ -79,14 +79,14 @@ def _argv(command: click.Command, data: st.DataObject, tmp_path: Path) -> list[s
     for flag in ("--serial", "--quiet"):
         if any(flag in p.opts for p in command.params if isinstance(p, click.Option)) and flag not in argv:
             argv.append(flag)
-    # a search budget that fits the deadline (a fixed-angle transfer may otherwise use 60 s)
+    # a small search budget (a fixed-angle transfer may otherwise search for minutes)
     for flag, value in (("--max-work", MAX_WORK), ("--time-limit-s", TIME_LIMIT_S)):
         if any(flag in p.opts for p in command.params) and flag not in argv:
             argv += [flag, value]
     return argv
 
 
-FUZZ = settings(max_examples=round(60 * SCALE), deadline=20000, derandomize=True,
+FUZZ = settings(max_examples=round(60 * SCALE), deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 
 

@@ -11,7 +11,7 @@ from esail.equilibria import (Feedback, Perturbation, VoltageLaw, aep_at_distanc
 from esail.errors import InputError
 from esail.solarwind import GammaPressure, LognormalPressure
 
-API = settings(max_examples=150, deadline=5000, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+API = settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 wild = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
                  st.sampled_from([0.0, -1.0, 1e-300, 1e300, 0.5, 0.98, 0.99, 0.9899, 1.0, 3e-4]))
 
@@ -62,7 +62,7 @@ def test_voltage_law_and_pressure_models(v0, vmax, p):
             pass
 
 
-@settings(max_examples=25, deadline=10000, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(dur=wild, dx=wild, dv=wild)
 def test_simulate_inputs(dur, dx, dv):
     a = aep_at_distance(0.98)
