@@ -71,7 +71,7 @@ def _data(scenario: Path | None, case: str | None, options: dict[str, Any]) -> t
                    "on any machine; default 3e7.")
 @click.option("--time-limit-s", "time_limit_s", type=FLOAT,
               help="Outer wall-clock guard of the search [s], (0, 3600]; a search cut short by it exits 1 "
-                   "with status 4; default 600.")
+                   "with status 4; default 1800.")
 @click.option("--direct/--no-direct", "direct", default=False, show_default=True,
               help="Also solve by direct collocation (CasADi/IPOPT) and compare the flight times.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-transfer"), show_default=True,

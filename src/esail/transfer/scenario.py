@@ -46,7 +46,7 @@ class TransferSpec(ScenarioModel):
     max_work: ranged(0.0, 1e12, "work units", lo_open=True) = 3.0e7
     # the outer wall-clock guard of the search, the API's solve.DEFAULT_TIME_LIMIT; a search cut
     # short by it is reported as such (status 4)
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 600.0
+    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 1800.0
 
     @property
     def search_seconds(self) -> float:

@@ -64,8 +64,9 @@ EFFORTS = ("quick", "normal", "thorough")
 # (fails with 1.5e7); about 150 s here, 1-2e5 units a second (docs/design.md, "Determinism")
 DEFAULT_MAX_WORK = 3.0e7
 # the outer wall-clock guard [s]: only a safety net against a machine far slower than expected
-# (or a bug); a result cut short by it says so (STATUS_TIME_LIMIT)
-DEFAULT_TIME_LIMIT = 600.0
+# (or a bug); a result cut short by it says so (STATUS_TIME_LIMIT). 600 s was too tight: loaded to
+# an average of 7, this machine spends the whole budget in about 600 s (5e4 units a second)
+DEFAULT_TIME_LIMIT = 1800.0
 # an IPOPT iteration of the direct collocation, charged in work units: 80 segments take 32-59 ms
 # an iteration here, about the time of this many integration steps (2e5 per second)
 DIRECT_ITER_WORK = 8000.0
