@@ -50,8 +50,13 @@ seed = 1
 
 
 def esail_command() -> list[str]:
-    """The ``esail`` entry point of the interpreter running this script."""
-    return [sys.executable, "-c", "import sys; from esail.cli import main; sys.exit(main())"]
+    """The ``esail`` entry point of the interpreter running this script, with SIGINT handled as in a
+    terminal session. A shell that starts a job in the background (``cmd &``, as a CI runner or
+    ``nohup ... &`` may) sets SIGINT to be ignored for it, every process below inherits that, and
+    Python then installs no KeyboardInterrupt handler: the Ctrl-C these checks send would be
+    ignored (the tests failed that way when the suite ran in the background)."""
+    return [sys.executable, "-c", "import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+                                  "from esail.cli import main; sys.exit(main())"]
 
 
 def worker_pids(parent: int) -> list[int]:
