@@ -162,7 +162,11 @@ def run_interrupted(points: int, parts: int, workers: int, directory: Path) -> d
 
 
 def run(points: int, kill_every: float, workers: int, directory: Path, seed: int = 0) -> dict[str, object]:
-    """Run the faulty sweep and the serial reference in ``directory``; return the figures."""
+    """Run the faulty sweep and the serial reference in ``directory``; return the figures.
+
+    A worker is killed as soon as the first part is saved, then every ``kill_every`` seconds: so at
+    least one is killed however fast the machine finishes the rest (with the first kill 10 s after
+    the first part, a fast run could end before any)."""
     import pandas as pd
 
     from esail.sweep import read_table
@@ -181,7 +185,7 @@ def run(points: int, kill_every: float, workers: int, directory: Path, seed: int
         time.sleep(0.05)
         if next_kill is None:
             if (out / "parts").is_dir() and any((out / "parts").glob("part-*.parquet")):
-                next_kill = time.monotonic() + kill_every
+                next_kill = time.monotonic()
         elif time.monotonic() >= next_kill:
             pids = worker_pids(proc.pid)
             if pids:
