@@ -704,7 +704,7 @@ def continue_in_r1(law: Any, a_c_nd: float, r0: float, r1_from: float, r1_to: fl
                 if abs(x_end - xo) <= 1e-12:
                     break
                 xp = x_end if abs(x_end - xo) <= abs(step) * 1.0001 else xo + step
-                zp = zo + (zo - z) * (xp - xo) / (xo - x) if mpn.structure == mp.structure else zo
+                zp = zo + (zo - z) * (xp - xo) / (xo - x)      # secant through the last solution
                 mpo, reso, chko = solve_repaired(mp.structure, zp, xp)
                 if chko is not None and chko["ok"]:
                     xn, mpn, res, chkn = xp, mpo, reso, chko

@@ -741,7 +741,7 @@ def _direct_seed(p: _Problem, sp: ShootingProblem, limit: float = math.inf, init
     d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, p.a_c_nd / thrust_scale_nd(1.0, p.law.exponent, sc),
                                p.law,
                                segments=80, tol=1e-7, max_iter=_iters(max_iter, limit), scales=sc, initial=initial,
-                               max_wall_time=_guard_left())
+                               max_wall_time=work.seconds_left())
     _charge_direct(d)
     name = "direct collocation seed" + label
     if not d.success or d.lam0_nd is None or not np.all(np.isfinite(d.lam0_nd)):
@@ -945,7 +945,7 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
             return
         g = base + (goal - base) * k / n_steps
         d = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=coarse, tol=1e-8,
-                                   max_iter=_iters(800, limit), initial=prev, theta1=g, max_wall_time=_guard_left(), **kw)
+                                   max_iter=_iters(800, limit), initial=prev, theta1=g, max_wall_time=work.seconds_left(), **kw)
         _charge_direct(d)
         if not d.success:
             where = "the goal" if k == n_steps else f"{g - base:+.3g} rad from the free solution's angle"
@@ -959,7 +959,7 @@ def _fixed_goal_direct(p: _Problem, z_free: np.ndarray | None, base: float, goal
                                                            rate, limit, label + f" ({coarse} segments)"):
         return
     df = direct.direct_transfer(p.r0 * sc.length, p.r1 * sc.length, a_c, p.law, segments=fine, tol=1e-10,
-                                max_iter=_iters(1500, limit), initial=prev, theta1=goal, max_wall_time=_guard_left(), **kw)
+                                max_iter=_iters(1500, limit), initial=prev, theta1=goal, max_wall_time=work.seconds_left(), **kw)
     _charge_direct(df)
     if not df.success or df.lam_nd is None:
         p.attempts.append(Attempt(label, False, False, math.nan, math.nan, df.iterations,
@@ -1231,13 +1231,6 @@ def _search(p: _Problem, seeds: list[Seed], effort: str, theta1: float | None, m
         _fixed_angle(p, z_free, theta1, moving_target, limit)
         rate = p.r1 ** -1.5 if moving_target else 0.0
     return rate
-
-
-def _guard_left() -> float:
-    """Seconds left before the outer wall-clock guard of the search in progress (for IPOPT's own
-    ``max_wall_time``: never a stage budget)."""
-    m = work._meter()
-    return 1e6 if m is None else max(m.deadline - time.perf_counter(), 1e-3)
 
 
 def _iters(max_iter: int, limit: float) -> int:

@@ -20,7 +20,7 @@ import time
 from contextlib import contextmanager
 from typing import Iterator
 
-__all__ = ["SearchTimeout", "WorkMeter", "metering", "charge", "spent", "limit", "guard"]
+__all__ = ["SearchTimeout", "WorkMeter", "metering", "charge", "spent", "limit", "guard", "seconds_left"]
 
 
 class SearchTimeout(Exception):
@@ -95,3 +95,10 @@ def limit() -> float:
     """The work budget of the search in progress (infinite outside one)."""
     m = _meter()
     return math.inf if m is None else m.max_work
+
+
+def seconds_left() -> float:
+    """Seconds before the wall-clock guard of the search in progress fires (for a solver's own
+    wall-clock option, IPOPT's ``max_wall_time``; never a stage budget); 1e6 outside a search."""
+    m = _meter()
+    return 1e6 if m is None else max(m.deadline - time.perf_counter(), 1e-3)
