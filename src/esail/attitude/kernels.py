@@ -254,7 +254,7 @@ def tether_loads_appendix(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.nd
                           sigma_k: np.ndarray, alpha_n: float, delta_n: float, u: float,
                           rho_omega2: float) -> np.ndarray:
     """Torque components (E_k, F_k, G_k) of every tether, (N, 3), from ATT Eqs. (45)-(47) as printed
-    (with the "+ -" line-break artifacts read as "-", REFERENCE), integrated over x (Eqs. 48-49)."""
+    (the "+ -" line-break artifacts read as "-": docs/papers-notes.md#att-eqs-45-47), integrated over x (Eqs. 48-49)."""
     z = np.asarray(zeta, dtype=float)[:, None]
     sz, cz = np.sin(z), np.cos(z)
     sa, ca = math.sin(alpha_n), math.cos(alpha_n)

@@ -333,7 +333,7 @@ class CircleModel(ThrustModel):
 
     Quarta & Mengali (2016), Eqs. (29)-(35): gamma cos(alpha) = d + R cos(nu),
     gamma sin(alpha) = R sin(nu), with d and R from the polynomial gamma at 0 and 90 deg computed
-    at full precision (REFERENCE: the printed 4-digit values shift minimum times by ~0.1%). Exact
+    at full precision (the printed 4-digit values shift minimum times by ~0.1%, see docs/papers-notes.md#mt-d-r). Exact
     on all of [-90, 90] deg: the cone angle is 0 at 90 deg.
     """
 
@@ -375,7 +375,7 @@ class CircleModel(ThrustModel):
         """Minimum-time controls for primer cone angle(s) ``delta`` [rad] in [-pi, pi] (QM2016 Eqs. 37-44).
 
         Returns nu, alpha_n, alpha, gamma, tau, and a_r, a_theta normalised by a_c (r_E/r).
-        Eq. (41) is used with |delta| (REFERENCE: the printed Eq. 41 lacks the absolute value).
+        Eq. (41) is used with |delta| (the printed Eq. 41 lacks the absolute value, see docs/papers-notes.md#mt-eq-41).
         """
         delta = check_range("delta", delta, -math.pi, math.pi, unit="rad")
         out = k.optimal_circle_control(np.asarray(delta), self.d, self.R)

@@ -223,7 +223,7 @@ class CircleLaw(ControlLaw):
 class ClassicalLaw(ControlLaw):
     """Classical model (Quarta & Mengali 2016, Eq. 3), |alpha| <= alpha_max, constant magnitude:
     the cone angle follows the primer cone angle clipped to the cone, alpha* = clip(delta,
-    -alpha_max, alpha_max), and the thrust is on when |delta| < 90 deg + alpha_max (REFERENCE;
+    -alpha_max, alpha_max), and the thrust is on when |delta| < 90 deg + alpha_max (docs/papers-notes.md#mt-classical;
     not printed in MT). The pitch angle reported is the classical 2 alpha."""
 
     name = "classical"
