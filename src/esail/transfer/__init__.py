@@ -17,8 +17,6 @@ Map of the package
                  :class:`ClassicalLaw` (Eq. 3, alpha_max a parameter), :class:`PolynomialLaw`
                  (Eq. 25 maximised numerically: the check of the analytical law); control-law
                  tables for Figs. 7-9
-``_ad``          forward-mode dual numbers over the propagation layer's ``ops``: the canonical
-                 equations and their variational equations are derived from H, not hand-written
 ``dynamics``     the state-costate system (Eqs. 11-14, 19-22) and its variational form compiled by
                  heyoka (:mod:`esail.core.propagate`); extremals with the bang-off switches located
                  as events and the saltation of the tangents at each switch

@@ -3,7 +3,7 @@
 * :func:`canonical_rhs` gives dy/dt = J grad H* for the eight states of
   :data:`~esail.transfer.hamiltonian.STATE_NAMES`: the motion (Quarta & Mengali 2016, Eqs. 11-14)
   and the Euler-Lagrange equations (Eqs. 19-22), both obtained by differentiating
-  :func:`~esail.transfer.hamiltonian.hamiltonian` (forward-mode duals, :mod:`esail.transfer._ad`).
+  :func:`~esail.transfer.hamiltonian.hamiltonian` (forward-mode duals, :mod:`esail.core.propagate.dual`).
 * :func:`variational_rhs` appends ``k`` tangent vectors w_j with dw_j/dt = (df/dy) w_j, also by
   differentiation of the same function, for the shooting Jacobian.
 * :class:`ExtremalPropagator` integrates an extremal through :mod:`esail.core.propagate`
@@ -23,7 +23,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..core.propagate import Event, OdeSystem, Propagator
-from ._ad import Dual, DualOps, gradient, new_tag
+from ..core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .hamiltonian import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, ControlLaw, hamiltonian
 from . import work
 

@@ -11,7 +11,7 @@ f = f0 + tau f1 the canonical equations split into their coast part and their th
     tau_s(y) = -(grad F1 . f0) / (grad F1 . f1).
 
 Both directional derivatives come from forward-mode duals over the one Hamiltonian
-(:mod:`esail.transfer._ad`), so they run on heyoka expressions (compiled into the Taylor
+(:mod:`esail.core.propagate.dual`), so they run on heyoka expressions (compiled into the Taylor
 integrator) and on floats. On the arc the canonical equations are those of the mode with the
 thrust scale a_c tau_s(y) held fixed while H is differentiated (dH/dtau = phi = 0 there).
 """
@@ -26,7 +26,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import work
-from ._ad import Dual, DualOps, new_tag
+from ..core.propagate.dual import Dual, DualOps, new_tag
 from .dynamics import MAX_STEPS_PER_ARC, canonical_rhs
 from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
 

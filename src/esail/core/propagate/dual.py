@@ -171,7 +171,7 @@ class DualOps:
 
         def plain_only(*args: Any) -> Any:
             if any(isinstance(a, Dual) for a in args):
-                raise TypeError(f"ops.{name} is not differentiable in esail.transfer._ad")
+                raise TypeError(f"ops.{name} is not differentiable in esail.core.propagate.dual")
             return fn(*args)
 
         return plain_only

@@ -72,7 +72,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from ..errors import InputError, check_choice, check_finite, check_range
+from ...errors import InputError, check_choice, check_finite, check_range
 
 __all__ = [
     "Ops",
@@ -512,7 +512,7 @@ def _cpu_signature() -> str:
 
 def _cache_key(system: OdeSystem, sym: list, ev_exprs: list, rtol: float,
                options: dict) -> str:
-    from .. import __version__ as esail_version
+    from ... import __version__ as esail_version
 
     hy = _hy()
     text = repr((
