@@ -51,4 +51,5 @@ nav:
       - Scenario files: generated/scenarios.md
       - Python API: api.md
       - Reproduction report: report.md
+      - Notes on the papers: papers-notes.md
   - Design decisions: design.md
