@@ -18,7 +18,22 @@ __all__ = ["Case", "CASES", "get_case", "case_names"]
 
 @dataclass(frozen=True)
 class Case:
-    """A named scenario: ``kind`` says which analysis it feeds; ``params`` are SI."""
+    """A named scenario: ``kind`` says which analysis it feeds; ``params`` are SI.
+
+    Parameters
+    ----------
+    name : str
+        The preset's name, as given to ``--case`` (for example ``"earth-mars"``).
+    kind : str
+        The analysis it feeds: ``"thrust"``, ``"transfer"``, ``"aep"`` or ``"attitude"``.
+    title : str
+        A one-line description.
+    source : str
+        Where in the paper the numbers come from (author, year, section, figure or table).
+    params : mapping of str to object, optional
+        The scenario's parameters in SI units (m, s, m/s^2, rad, V, ...), keyed by their SI
+        names; stored as a read-only mapping.
+    """
 
     name: str
     kind: str
@@ -85,11 +100,40 @@ CASES: Mapping[str, Case] = MappingProxyType({c.name: c for c in _CASES})
 
 
 def case_names(kind: str | None = None) -> tuple[str, ...]:
-    """Names of the presets, optionally only those of one ``kind``."""
+    """Names of the presets, optionally only those of one ``kind``.
+
+    Parameters
+    ----------
+    kind : str or None, optional
+        Only the presets that feed this analysis (see :class:`Case`); None (default) for all.
+
+    Returns
+    -------
+    tuple of str
+        The names, in the order of definition.
+    """
     return tuple(name for name, c in CASES.items() if kind is None or c.kind == kind)
 
 
 def get_case(name: str, kind: str | None = None) -> Case:
-    """The preset ``name`` (of ``kind``, when given); the error lists the valid names."""
+    """The preset ``name`` (of ``kind``, when given); the error lists the valid names.
+
+    Parameters
+    ----------
+    name : str
+        The preset's name (see :func:`case_names`).
+    kind : str or None, optional
+        When given, only presets of this analysis are accepted.
+
+    Returns
+    -------
+    Case
+        The preset.
+
+    Raises
+    ------
+    InputError
+        If there is no preset ``name`` (of ``kind``); the message lists the valid names.
+    """
     check_choice("case", name, case_names(kind))
     return CASES[name]

@@ -16,11 +16,19 @@ __all__ = ["EsailError", "InputError", "check_finite", "check_range", "check_cho
 
 
 class EsailError(Exception):
-    """Base class of every error raised by esail."""
+    """Base class of every error raised by esail.
+
+    Catch it to handle any esail failure at once; a solver that does not converge raises
+    nothing (its result has ``success=False``).
+    """
 
 
 class InputError(EsailError, ValueError):
-    """Bad input: the message names the parameter, the value and the valid range."""
+    """Bad input: the message names the parameter, the value and the valid range.
+
+    A ``ValueError`` too, so code that catches ``ValueError`` keeps working. The CLI prints
+    the message on one line of stderr and exits with status 2.
+    """
 
 
 def _fmt(value: Any) -> str:
@@ -32,7 +40,26 @@ def _fmt(value: Any) -> str:
 
 
 def check_finite(name: str, value: Any) -> np.ndarray | float:
-    """Return ``value`` as float (scalar) or float array; reject NaN, infinity and non-numbers."""
+    """Return ``value`` as float (scalar) or float array; reject NaN, infinity and non-numbers.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : float or array_like
+        The value to check, in whatever unit the caller uses.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``value`` as a Python float (a scalar) or a float64 array (anything else).
+
+    Raises
+    ------
+    InputError
+        If ``value`` is not a real number (or array of them), or any element is NaN or
+        infinite.
+    """
     if type(value) is float:  # the common case, without numpy (solvers call this per step)
         if value - value == 0.0:  # False for NaN and for +-infinity
             return value
@@ -62,7 +89,33 @@ def check_range(
     hi_open: bool = False,
     unit: str = "",
 ) -> np.ndarray | float:
-    """Check ``lo <= value <= hi`` (open ends as asked) elementwise; return the float value."""
+    """Check ``lo <= value <= hi`` (open ends as asked) elementwise; return the float value.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : float or array_like
+        The value to check, in the unit of ``lo`` and ``hi``.
+    lo, hi : float, optional
+        The bounds of the valid range, in the unit of ``value`` (default: unbounded).
+    lo_open, hi_open : bool, optional
+        Whether the bound itself is excluded (default: both ends included).
+    unit : str, optional
+        The unit shown after the value and the range in the message (for example ``"m"``).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``value`` as returned by :func:`check_finite`.
+
+    Raises
+    ------
+    InputError
+        If ``value`` is not finite (see :func:`check_finite`) or an element lies outside the
+        range; the message names the first offending value and the range, for example
+        ``x = 5.0 m: outside the valid range (0, 1] m``.
+    """
     v = check_finite(name, value)
     arr = np.asarray(v)
     low_bad = arr <= lo if lo_open else arr < lo
@@ -80,7 +133,27 @@ def check_range(
 
 
 def check_choice(name: str, value: Any, choices: list[str] | tuple[str, ...]) -> str:
-    """Check that ``value`` is one of ``choices``; the message lists them."""
+    """Check that ``value`` is one of ``choices``; the message lists them.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, used in the error message.
+    value : str
+        The name given.
+    choices : sequence of str
+        The valid names.
+
+    Returns
+    -------
+    str
+        ``value`` unchanged.
+
+    Raises
+    ------
+    InputError
+        If ``value`` is not in ``choices``; the message lists the valid names.
+    """
     if value not in choices:
         raise InputError(f"{name} = {value!r}: unknown; valid names are {', '.join(choices)}")
     return value

@@ -28,7 +28,11 @@ __all__ = ["OutputError", "check_output_dir", "atomic_output_dir", "atomic_write
 
 
 class OutputError(EsailError):
-    """An output could not be written (the disk full, no permission); the message names the path."""
+    """An output could not be written (the disk full, no permission); the message names the path.
+
+    The CLI reports it on one line of stderr and exits with the failure status; the output
+    that was being written is removed, and an existing output is left as it was.
+    """
 
 
 def _reason(exc: OSError) -> str:
@@ -168,7 +172,29 @@ def write_csv(
     columns: Mapping[str, Sequence[float] | np.ndarray],
     comments: Sequence[str] = (),
 ) -> None:
-    """Write equal-length ``columns`` to ``path`` as CSV, after ``# comment`` lines."""
+    """Write equal-length ``columns`` to ``path`` as CSV, after ``# comment`` lines.
+
+    Floats are written with 12 significant digits; other values as ``str`` gives them.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file to create or replace (written directly; wrap the call in
+        :func:`atomic_write` or :func:`atomic_output_dir` for an all-or-nothing file).
+    columns : mapping of str to array_like
+        Column name -> values, all of the same length; the header row lists the names in the
+        mapping's order. Values are written in the unit they are given in (SI by convention,
+        the unit named in the column name otherwise, as in ``tof_days``).
+    comments : sequence of str, optional
+        Lines written first, each as ``# line``.
+
+    Raises
+    ------
+    ValueError
+        If the columns do not all have the same length.
+    OSError
+        If the file cannot be written.
+    """
     names = list(columns)
     data = [np.asarray(columns[n]) for n in names]
     lengths = {len(d) for d in data}

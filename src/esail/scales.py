@@ -22,6 +22,18 @@ class Scales:
 
     With these, GM = 1 and length = 1; one time unit is the inverse mean motion of a
     circular orbit of radius ``length`` (1/(2 pi) of its period).
+
+    Parameters
+    ----------
+    length : float
+        The length unit [m], > 0.
+    gm : float
+        The gravitational parameter of the central body [m^3/s^2], > 0.
+
+    Raises
+    ------
+    InputError
+        If ``length`` or ``gm`` is not a finite positive number.
     """
 
     length: float

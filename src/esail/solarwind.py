@@ -41,8 +41,8 @@ from .errors import InputError, check_choice, check_finite, check_range
 
 __all__ = [
     "PressureModel", "EmpiricalPressure", "SequencePressure", "LognormalPressure", "GammaPressure",
-    "TabulatedPressure", "ScaledPressure", "omni_pressures", "omni_dates", "omni_model", "fit_lognormal", "fit_gamma", "pressure_model",
-    "MODEL_NAMES", "PROTON_FACTOR", "OMNI_FILE",
+    "TabulatedPressure", "ScaledPressure", "omni_pressures", "omni_dates", "omni_model", "fit_lognormal",
+    "fit_gamma", "pressure_model", "MODEL_NAMES", "PROTON_FACTOR", "OMNI_FILE",
 ]
 
 OMNI_FILE = "omni_daily_pressure.csv"
@@ -56,19 +56,69 @@ class PressureModel:
 
     Subclasses implement ``draw(rng, n)`` (n values [Pa], independent unless the model says
     otherwise), ``cdf(p)`` and ``mean`` [Pa], and set ``name``.
+
+    Attributes
+    ----------
+    name : str
+        The model's name in :data:`MODEL_NAMES` (``"scaled"`` for :class:`ScaledPressure`).
+    mean : float
+        The mean pressure [Pa].
     """
 
     name = "?"
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """Draw ``n`` daily pressures.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The random generator (seed it for a reproducible run).
+        n : int
+            The number of values, >= 0.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``n`` pressures [Pa], independent unless the model says otherwise.
+
+        Raises
+        ------
+        InputError
+            If ``n`` is not a whole number >= 0.
+        """
         raise NotImplementedError
 
     def cdf(self, p: Any) -> Any:
+        """The probability of a daily pressure below ``p``.
+
+        Parameters
+        ----------
+        p : float or array_like
+            Pressure [Pa].
+
+        Returns
+        -------
+        float or numpy.ndarray
+            P(pressure < p), in [0, 1], of the shape of ``p``.
+
+        Raises
+        ------
+        InputError
+            If ``p`` is not finite.
+        """
         raise NotImplementedError
 
     mean: float   # [Pa], a field or a property of each model
 
     def describe(self) -> str:
+        """A one-line description with the model's parameters in nPa (for reports and logs).
+
+        Returns
+        -------
+        str
+            For example ``"lognormal (median 1.234 nPa, sigma 0.567)"``.
+        """
         return self.name
 
     @staticmethod
@@ -92,7 +142,21 @@ def _positive_samples(name: str, values: Any) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class EmpiricalPressure(PressureModel):
-    """The empirical distribution of measured pressures ``values`` [Pa], drawn with replacement."""
+    """The empirical distribution of measured pressures ``values`` [Pa], drawn with replacement.
+
+    Parameters
+    ----------
+    values : array_like
+        The measured pressures [Pa]: at least 2, each > 0 and at most 1e-6 Pa (1000 nPa).
+    label : str, optional
+        The name shown by :meth:`describe`.
+
+    Raises
+    ------
+    InputError
+        If ``values`` has fewer than 2 values, a value that is not finite, <= 0, or above
+        1e-6 Pa (a unit slip).
+    """
 
     values: np.ndarray = field(repr=False)
     label: str = "empirical"
@@ -104,17 +168,21 @@ class EmpiricalPressure(PressureModel):
         object.__setattr__(self, "_sorted", np.sort(v))
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` of the measured values drawn with replacement [Pa] (see :meth:`PressureModel.draw`)."""
         return self.values[rng.integers(0, self.values.size, self._n(n))]
 
     def cdf(self, p: Any) -> Any:
+        """The fraction of measured values below ``p`` [Pa] (see :meth:`PressureModel.cdf`)."""
         p = check_finite("p", p)
         return np.searchsorted(self._sorted, p, side="left") / self._sorted.size
 
     @property
     def mean(self) -> float:
+        """The mean of the measured values [Pa]."""
         return float(self.values.mean())
 
     def describe(self) -> str:
+        """The label, the number of values and their mean [nPa]."""
         return f"{self.label} ({self.values.size} values, mean {self.mean / NPA:.3f} nPa)"
 
     def __repr__(self) -> str:
@@ -123,13 +191,30 @@ class EmpiricalPressure(PressureModel):
 
 @dataclass(frozen=True, eq=False)
 class SequencePressure(EmpiricalPressure):
-    """The measured series in its own order, from a uniformly random start day (wrapping round the
-    end): consecutive legs see consecutive measured days, so slow episodes of low pressure are kept."""
+    """The measured series in its own order, from a uniformly random start day.
+
+    The draw wraps round the end of the series: consecutive legs see consecutive measured
+    days, so slow episodes of low pressure are kept. ``cdf`` and ``mean`` are those of the
+    values, as for :class:`EmpiricalPressure`.
+
+    Parameters
+    ----------
+    values : array_like
+        The measured pressures [Pa] in date order: at least 2, each > 0 and at most 1e-6 Pa.
+    label : str, optional
+        The name shown by :meth:`describe`.
+
+    Raises
+    ------
+    InputError
+        As :class:`EmpiricalPressure`.
+    """
 
     label: str = "measured sequence"
     name = "sequence"
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` consecutive measured values from a random start day [Pa] (see :meth:`PressureModel.draw`)."""
         n = self._n(n)
         start = int(rng.integers(0, self.values.size))
         return self.values[(start + np.arange(n)) % self.values.size]
@@ -140,7 +225,20 @@ class SequencePressure(EmpiricalPressure):
 
 @dataclass(frozen=True)
 class LognormalPressure(PressureModel):
-    """ln p normal: ``median`` [Pa] = exp(mean of ln p), ``sigma`` = standard deviation of ln p."""
+    """ln p normal: ``median`` [Pa] = exp(mean of ln p), ``sigma`` = standard deviation of ln p.
+
+    Parameters
+    ----------
+    median : float
+        The median pressure [Pa], in (0, 1e-6].
+    sigma : float
+        The standard deviation of ln p [-], in (0, 5].
+
+    Raises
+    ------
+    InputError
+        If ``median`` or ``sigma`` is outside its range.
+    """
 
     median: float
     sigma: float
@@ -151,9 +249,11 @@ class LognormalPressure(PressureModel):
         object.__setattr__(self, "sigma", float(check_range("sigma", self.sigma, 0.0, 5.0, lo_open=True)))
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` independent lognormal pressures [Pa] (see :meth:`PressureModel.draw`)."""
         return rng.lognormal(math.log(self.median), self.sigma, self._n(n))
 
     def cdf(self, p: Any) -> Any:
+        """The lognormal CDF at ``p`` [Pa] (see :meth:`PressureModel.cdf`)."""
         from scipy.special import ndtr
 
         p = np.asarray(check_finite("p", p), dtype=float)
@@ -163,16 +263,33 @@ class LognormalPressure(PressureModel):
 
     @property
     def mean(self) -> float:
+        """The mean, median exp(sigma^2 / 2) [Pa]."""
         return self.median * math.exp(0.5 * self.sigma**2)
 
     def describe(self) -> str:
+        """The median [nPa] and sigma."""
         return f"lognormal (median {self.median / NPA:.3f} nPa, sigma {self.sigma:.3f})"
 
 
 @dataclass(frozen=True)
 class GammaPressure(PressureModel):
-    """Gamma distribution with ``mean`` [Pa] and standard deviation ``std`` [Pa]
-    (shape (mean/std)^2, scale std^2/mean)."""
+    """Gamma distribution with ``mean`` [Pa] and standard deviation ``std`` [Pa].
+
+    The shape is (mean/std)^2 and the scale std^2/mean [Pa].
+
+    Parameters
+    ----------
+    mean : float
+        The mean pressure [Pa], in (0, 1e-6].
+    std : float
+        The standard deviation [Pa], in (0, 1e-6].
+
+    Raises
+    ------
+    InputError
+        If ``mean`` or ``std`` is outside its range, or the shape (mean/std)^2 is outside
+        [1e-3, 1e6].
+    """
 
     mean: float
     std: float
@@ -188,29 +305,50 @@ class GammaPressure(PressureModel):
 
     @property
     def shape(self) -> float:
+        """The shape parameter (mean/std)^2 [-]."""
         return (self.mean / self.std) ** 2
 
     @property
     def scale(self) -> float:
+        """The scale parameter std^2/mean [Pa]."""
         return self.std**2 / self.mean
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` independent gamma-distributed pressures [Pa] (see :meth:`PressureModel.draw`)."""
         return rng.gamma(self.shape, self.scale, self._n(n))
 
     def cdf(self, p: Any) -> Any:
+        """The gamma CDF at ``p`` [Pa] (see :meth:`PressureModel.cdf`)."""
         from scipy.special import gammainc
 
         p = np.asarray(check_finite("p", p), dtype=float)
         return gammainc(self.shape, np.maximum(p, 0.0) / self.scale)
 
     def describe(self) -> str:
+        """The mean and std [nPa] and the shape."""
         return f"gamma (mean {self.mean / NPA:.3f} nPa, std {self.std / NPA:.3f} nPa, shape {self.shape:.3f})"
 
 
 @dataclass(frozen=True, eq=False)
 class TabulatedPressure(PressureModel):
-    """A user-given distribution: CDF values ``cdf_values`` at pressures ``p`` [Pa], linear between
-    them. ``p`` strictly increasing and > 0; the CDF non-decreasing from 0 (at ``p[0]``) to 1."""
+    """A user-given distribution: CDF values ``cdf_values`` at pressures ``p`` [Pa], linear between.
+
+    Draws invert the piecewise-linear CDF (a piecewise-uniform density).
+
+    Parameters
+    ----------
+    p : array_like
+        The pressures [Pa]: at least 2, strictly increasing, ``p[0] > 0``, ``p[-1] <= 1e-6``.
+    cdf_values : array_like
+        The CDF at ``p`` [-], as many values, non-decreasing from exactly 0 to exactly 1.
+    label : str, optional
+        The name shown by :meth:`describe`.
+
+    Raises
+    ------
+    InputError
+        If the table breaks one of these rules or holds a value that is not finite.
+    """
 
     p: np.ndarray = field(repr=False)
     cdf_values: np.ndarray = field(repr=False)
@@ -234,18 +372,22 @@ class TabulatedPressure(PressureModel):
         object.__setattr__(self, "cdf_values", c)
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` pressures by inverting the piecewise-linear CDF [Pa] (see :meth:`PressureModel.draw`)."""
         return np.interp(rng.random(self._n(n)), self.cdf_values, self.p)
 
     def cdf(self, p: Any) -> Any:
+        """The piecewise-linear CDF at ``p`` [Pa]: 0 below ``p[0]``, 1 above ``p[-1]``."""
         return np.interp(check_finite("p", p), self.p, self.cdf_values, left=0.0, right=1.0)
 
     @property
     def mean(self) -> float:
+        """The mean of the piecewise-uniform density [Pa]."""
         # piecewise-linear CDF = piecewise-uniform density: mean of each piece is its midpoint
         w = np.diff(self.cdf_values)
         return float(np.sum(w * 0.5 * (self.p[1:] + self.p[:-1])))
 
     def describe(self) -> str:
+        """The label, the number of points and the mean [nPa]."""
         return f"{self.label} ({self.p.size} points, mean {self.mean / NPA:.3f} nPa)"
 
     def __repr__(self) -> str:
@@ -264,8 +406,21 @@ def _omni_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def omni_pressures(convention: str = "omni") -> np.ndarray:
     """The shipped daily pressures [Pa], in date order (4381 days, 2014-01-10 to 2026-01-10).
 
-    ``convention``: "omni" (p = 2.0e-6 n V^2 nPa, the data set's own, about 4% helium included)
-    or "protons" (m_p n V^2: x 0.8363).
+    Parameters
+    ----------
+    convention : {"omni", "protons"}, optional
+        ``"omni"`` (default): p = 2.0e-6 n V^2 nPa, the data set's own convention, about 4%
+        helium included; ``"protons"``: m_p n V^2, that is x :data:`PROTON_FACTOR` (0.8363).
+
+    Returns
+    -------
+    numpy.ndarray
+        The daily pressures [Pa].
+
+    Raises
+    ------
+    InputError
+        If ``convention`` is not one of the two names.
     """
     check_choice("convention", convention, ("omni", "protons"))
     p = _omni_table()[2]
@@ -273,13 +428,40 @@ def omni_pressures(convention: str = "omni") -> np.ndarray:
 
 
 def omni_dates() -> tuple[np.ndarray, np.ndarray]:
-    """(year, day of year) of each value of :func:`omni_pressures`."""
+    """(year, day of year) of each value of :func:`omni_pressures`.
+
+    Returns
+    -------
+    year : numpy.ndarray
+        The calendar year of each value (int).
+    day : numpy.ndarray
+        The day of the year of each value, 1 = 1 January (int).
+    """
     y, d, _ = _omni_table()
     return y.copy(), d.copy()
 
 
 def omni_model(convention: str = "omni", sequence: bool = False) -> EmpiricalPressure:
-    """The OMNI empirical model (resampled days), or the measured sequence when ``sequence``."""
+    """The OMNI empirical model (resampled days), or the measured sequence when ``sequence``.
+
+    Parameters
+    ----------
+    convention : {"omni", "protons"}, optional
+        The pressure convention, as in :func:`omni_pressures`.
+    sequence : bool, optional
+        False (default): days drawn with replacement (:class:`EmpiricalPressure`); True: the
+        series in its own order from a random start day (:class:`SequencePressure`).
+
+    Returns
+    -------
+    EmpiricalPressure
+        The model (a :class:`SequencePressure` when ``sequence``).
+
+    Raises
+    ------
+    InputError
+        If ``convention`` is not one of the two names.
+    """
     cls = SequencePressure if sequence else EmpiricalPressure
     label = ("OMNI 2014-2026 daily" + (", protons only" if convention == "protons" else "")
              + (" (sequence)" if sequence else ""))
@@ -287,14 +469,48 @@ def omni_model(convention: str = "omni", sequence: bool = False) -> EmpiricalPre
 
 
 def fit_lognormal(values: Any) -> LognormalPressure:
-    """Maximum-likelihood lognormal fit: median = exp(mean ln p), sigma = std of ln p (ddof 0)."""
+    """Maximum-likelihood lognormal fit: median = exp(mean ln p), sigma = std of ln p (ddof 0).
+
+    Parameters
+    ----------
+    values : array_like
+        Measured pressures [Pa]: at least 2, each > 0 and at most 1e-6 Pa.
+
+    Returns
+    -------
+    LognormalPressure
+        The fitted model.
+
+    Raises
+    ------
+    InputError
+        If ``values`` breaks the rules of :class:`EmpiricalPressure`, or the fit lies outside
+        the ranges of :class:`LognormalPressure`.
+    """
     v = _positive_samples("values", values)
     lv = np.log(v)
     return LognormalPressure(float(np.exp(lv.mean())), float(lv.std()))
 
 
 def fit_gamma(values: Any) -> GammaPressure:
-    """Maximum-likelihood gamma fit (location fixed at 0), returned as (mean, std)."""
+    """Maximum-likelihood gamma fit (location fixed at 0), returned as (mean, std).
+
+    Parameters
+    ----------
+    values : array_like
+        Measured pressures [Pa]: at least 2, each > 0 and at most 1e-6 Pa.
+
+    Returns
+    -------
+    GammaPressure
+        The fitted model.
+
+    Raises
+    ------
+    InputError
+        If ``values`` breaks the rules of :class:`EmpiricalPressure`, or the fit lies outside
+        the ranges of :class:`GammaPressure`.
+    """
     from scipy import stats
 
     v = _positive_samples("values", values)
@@ -338,8 +554,38 @@ def pressure_model(name: str, *, convention: str = "omni", median: float | None 
     * ``"samples"``: the values [nPa] in the text file ``path`` (one per line, or the last column);
     * ``"tabulated"``: a file ``path`` of two columns, pressure [nPa] and CDF.
 
-    ``convention`` ("omni" or "protons") applies to the OMNI data and to the fits' defaults;
-    ``scale`` multiplies every pressure of the model (a shift of the whole distribution in log).
+    Parameters
+    ----------
+    name : str
+        One of :data:`MODEL_NAMES`.
+    convention : {"omni", "protons"}, optional
+        The pressure convention of the OMNI data and of the fits' defaults (see
+        :func:`omni_pressures`).
+    median : float or None, optional
+        ``"lognormal"``: the median [Pa]; None for the fit to the OMNI data.
+    sigma : float or None, optional
+        ``"lognormal"``: the standard deviation of ln p [-]; None for the fit.
+    mean : float or None, optional
+        ``"gamma"``: the mean [Pa]; None for the fit to the OMNI data.
+    std : float or None, optional
+        ``"gamma"``: the standard deviation [Pa]; None for the fit.
+    path : str or path-like or None, optional
+        ``"samples"`` and ``"tabulated"``: the text file to read (values in nPa; ``#``
+        comments, a header line, commas or spaces between columns).
+    scale : float, optional
+        A factor on every pressure of the model [-], in (0, 100]; 1 (default) leaves the model
+        as it is, any other value wraps it in a :class:`ScaledPressure`.
+
+    Returns
+    -------
+    PressureModel
+        The model.
+
+    Raises
+    ------
+    InputError
+        If ``name`` or ``convention`` is unknown, ``scale`` or a model parameter is out of its
+        range, or the file is missing, unreadable or malformed.
     """
     check_choice("pressure model", name, MODEL_NAMES)
     scale = float(check_range("scale", scale, 0.0, 100.0, lo_open=True))
@@ -367,21 +613,33 @@ def pressure_model(name: str, *, convention: str = "omni", median: float | None 
 
 @dataclass(frozen=True)
 class ScaledPressure(PressureModel):
-    """``base`` with every pressure multiplied by ``factor``."""
+    """``base`` with every pressure multiplied by ``factor``.
+
+    Parameters
+    ----------
+    base : PressureModel
+        The model scaled.
+    factor : float
+        The factor on every pressure [-] (:func:`pressure_model` accepts (0, 100]).
+    """
 
     base: PressureModel
     factor: float
     name = "scaled"
 
     def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` pressures of ``base`` times ``factor`` [Pa] (see :meth:`PressureModel.draw`)."""
         return self.base.draw(rng, n) * self.factor
 
     def cdf(self, p: Any) -> Any:
+        """The CDF of ``base`` at ``p / factor`` (``p`` [Pa])."""
         return self.base.cdf(np.asarray(check_finite("p", p), dtype=float) / self.factor)
 
     @property
     def mean(self) -> float:
+        """The mean of ``base`` times ``factor`` [Pa]."""
         return self.base.mean * self.factor
 
     def describe(self) -> str:
+        """The description of ``base`` and the factor."""
         return f"{self.base.describe()} x {self.factor:g}"
