@@ -22,7 +22,24 @@ _STYLES = ("-", "--", "-.", ":")
 
 
 def plot_pitch(history, ax: Axes | None = None, label: str | None = None, style: str = "-") -> Axes:
-    """Pitch angle alpha_n [deg] against time [s] (ATT Figs. 4 and 6, top)."""
+    """Pitch angle alpha_n [deg] against time [s] (ATT Figs. 4 and 6, top).
+
+    Parameters
+    ----------
+    history : esail.attitude.AttitudeHistory
+        The attitude propagation to draw.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    label : str or None, optional
+        The legend label; None (default) uses ``history.label`` (no legend when both are empty).
+    style : str, optional
+        The matplotlib line style.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     ax.plot(history.t, history.alpha_n / DEG, style, label=label or history.label or None)
     ax.set_xlabel("time [s]")
@@ -34,7 +51,20 @@ def plot_pitch(history, ax: Axes | None = None, label: str | None = None, style:
 
 
 def plot_axis(history, ax: Axes | None = None) -> Axes:
-    """Components k_x, k_y of the spin axis in the inertial frame against time [s] (Figs. 4 and 6)."""
+    """Components k_x, k_y of the spin axis in the inertial frame against time [s] (Figs. 4 and 6).
+
+    Parameters
+    ----------
+    history : esail.attitude.AttitudeHistory
+        The attitude propagation to draw.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     ax.plot(history.t, history.k_inertial[:, 0], "-", label=r"$k_x$")
     ax.plot(history.t, history.k_inertial[:, 1], "--", label=r"$k_y$")
@@ -46,7 +76,22 @@ def plot_axis(history, ax: Axes | None = None) -> Axes:
 
 
 def plot_thrust(history, ax: Axes | None = None, component: str = "xyz") -> Axes:
-    """Thrust components F_x, F_y, F_z [mN] in the inertial frame against time [s] (Figs. 5 and 7)."""
+    """Thrust components F_x, F_y, F_z [mN] in the inertial frame against time [s] (Figs. 5 and 7).
+
+    Parameters
+    ----------
+    history : esail.attitude.AttitudeHistory
+        The attitude propagation to draw (its thrust in N, drawn in mN).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    component : str, optional
+        The components to draw, any of ``"x"``, ``"y"``, ``"z"`` (default all three).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, (c, st) in enumerate(zip("xyz", _STYLES)):
         if c in component:
@@ -59,8 +104,25 @@ def plot_thrust(history, ax: Axes | None = None, component: str = "xyz") -> Axes
 
 
 def plot_removal(curves, ax: Axes | None = None, toivanen: bool = True) -> Axes:
-    """sigma1/sigma against alpha_n [deg]: Eq. (40) (solid), Eq. (42) scaled (dotted), numerical roots of
-    the tether-by-tether balance (markers) (Fig. 9)."""
+    """sigma1/sigma against alpha_n [deg]: Eq. (40), Eq. (42) and the tether-by-tether roots (Fig. 9).
+
+    Eq. (40) is solid, Eq. (42) (scaled) dotted, the numerical roots of the tether-by-tether
+    torque balance are markers; one colour per sail.
+
+    Parameters
+    ----------
+    curves : esail.attitude.RemovalCurves
+        The torque-removal curves of one or more sails.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    toivanen : bool, optional
+        Whether to draw the Eq. (42) curves.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     a = curves.alpha_n / DEG
     for i, lab in enumerate(curves.labels):
@@ -81,8 +143,23 @@ def plot_closed_loop_pitch(runs: Sequence, ax: Axes | None = None, free=None, of
                            t_max: float | None = None) -> Axes:
     """Pitch angle under voltage modulation against time [s] (and, dashed, without control: ``free``).
 
-    ``offset``: plot alpha_n - alpha_n* in millidegrees instead of alpha_n in degrees; ``t_max`` [s]: the
-    right end of the time axis (a view limit).
+    Parameters
+    ----------
+    runs : sequence of esail.attitude.ClosedLoopHistory
+        The closed-loop runs, one line each.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    free : esail.attitude.AttitudeHistory or None, optional
+        The same sail without control, drawn dashed (not drawn when ``offset``).
+    offset : bool, optional
+        Plot alpha_n - alpha_n* [mdeg] instead of alpha_n [deg].
+    t_max : float or None, optional
+        The right end of the time axis [s] (a view limit); None: matplotlib's choice.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = _ax(ax)
     if free is not None and not offset:
@@ -100,7 +177,20 @@ def plot_closed_loop_pitch(runs: Sequence, ax: Axes | None = None, free=None, of
 
 
 def plot_closed_loop_azimuth(runs: Sequence, ax: Axes | None = None) -> Axes:
-    """Azimuth of the spin axis about the Sun line [deg] against time [h] (the turn of the transverse thrust)."""
+    """Azimuth of the spin axis about the Sun line [deg] against time [h] (the turn of the transverse thrust).
+
+    Parameters
+    ----------
+    runs : sequence of esail.attitude.ClosedLoopHistory
+        The closed-loop runs, one line each; the azimuth is drawn from its start value.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, r in enumerate(runs):
         ax.plot(r.t / HOUR, (r.azimuth - r.azimuth[0]) / DEG, _STYLES[i % 4], lw=1.0, label=r.label or r.law)
@@ -114,7 +204,20 @@ def plot_closed_loop_azimuth(runs: Sequence, ax: Axes | None = None) -> Axes:
 def plot_drift_vs_tethers(runs: Sequence, ax: Axes | None = None, labels: Sequence[str] = ()) -> Axes:
     """|azimuth drift| [deg/h] against the number of tethers: measured (markers) and predicted (lines).
 
-    ``runs``: groups (sequences) of ClosedLoopHistory, one group per start condition.
+    Parameters
+    ----------
+    runs : sequence of sequences of esail.attitude.ClosedLoopHistory
+        Groups of closed-loop runs, one group per start condition, one run per number of
+        tethers N.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : sequence of str, optional
+        One legend label per group; missing ones are ``"group i"``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
     """
     ax = _ax(ax)
     for i, group in enumerate(runs):

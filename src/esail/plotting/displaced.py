@@ -18,7 +18,26 @@ __all__ = ["plot_type2", "plot_ecliptic", "plot_heliostationary", "plot_stabilit
 
 def plot_type2(curves: Type2Curves, branch: int = 1, ax: Axes | None = None, style: str = "-",
                label_prefix: str = "") -> Axes:
-    """Required a_c [mm/s^2] of Type II orbits against psi [deg], one line per r (Figs. 3-4)."""
+    """Required a_c [mm/s^2] of Type II orbits against psi [deg], one line per r (Figs. 3-4).
+
+    Parameters
+    ----------
+    curves : esail.displaced.Type2Curves
+        The Type II requirement over (r, psi).
+    branch : int, optional
+        The solution branch to draw, 1 or 2 (the model's branches, 1-based).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    style : str, optional
+        The matplotlib line style.
+    label_prefix : str, optional
+        Text put before each legend label ``r = ... au``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, r in enumerate(curves.r):
         ax.plot(curves.psi / DEG, curves.a_c[branch - 1, i] / MM_S2, style, color=f"C{i}",
@@ -32,7 +51,24 @@ def plot_type2(curves: Type2Curves, branch: int = 1, ax: Axes | None = None, sty
 
 def plot_ecliptic(curves: Sequence[EclipticCurves], ax: Axes | None = None,
                   styles: Sequence[str] = ("-", "--"), labels: Sequence[str] = ("", "")) -> Axes:
-    """Ecliptic-orbit radius [au] against a_c [mm/s^2], one line per period (Fig. 5)."""
+    """Ecliptic-orbit radius [au] against a_c [mm/s^2], one line per period (Fig. 5).
+
+    Parameters
+    ----------
+    curves : sequence of esail.displaced.EclipticCurves
+        One set of curves per thrust model, each with one line per orbital period.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    styles : sequence of str, optional
+        One matplotlib line style per entry of ``curves``.
+    labels : sequence of str, optional
+        One legend prefix per entry of ``curves`` (for example the thrust model).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for c, st, lab in zip(curves, styles, labels):
         for i, T in enumerate(c.period):
@@ -46,7 +82,24 @@ def plot_ecliptic(curves: Sequence[EclipticCurves], ax: Axes | None = None,
 
 def plot_heliostationary(curves: Sequence[HeliostationaryCurve], ax: Axes | None = None,
                          styles: Sequence[str] = ("-", "--"), labels: Sequence[str] = ("", "")) -> Axes:
-    """Heliostationary distance [au] against a_c [mm/s^2] (Fig. 6)."""
+    """Heliostationary distance [au] against a_c [mm/s^2] (Fig. 6).
+
+    Parameters
+    ----------
+    curves : sequence of esail.displaced.HeliostationaryCurve
+        One curve per thrust model.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    styles : sequence of str, optional
+        One matplotlib line style per entry of ``curves``.
+    labels : sequence of str, optional
+        One legend label per entry of ``curves`` (for example the thrust model).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for c, st, lab in zip(curves, styles, labels):
         ax.plot(c.a_c / MM_S2, c.r / AU, st, label=lab)
@@ -61,7 +114,22 @@ _CMAP = ListedColormap(["#4c9a2a", "#d9d9d9", "#9e9e9e", "#5f5f5f"])
 
 
 def plot_stability_map(m: StabilityMap, variant: str = "corrected", ax: Axes | None = None) -> Axes:
-    """Stable (green), unstable, cone angle above the maximum, thrust towards the Sun (Fig. 7)."""
+    """Stable (green), unstable, cone angle above the maximum, thrust towards the Sun (Fig. 7).
+
+    Parameters
+    ----------
+    m : esail.displaced.StabilityMap
+        The stability and feasibility map over (psi, w).
+    variant : str, optional
+        The coefficients whose stability is drawn: ``"corrected"`` (default) or ``"paper"``.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     cat = np.where(m.status == 1, 3, np.where(m.status == 2, 2, np.where(m.stable[variant], 0, 1)))
     ax.pcolormesh(m.psi / DEG, m.w, cat, cmap=_CMAP, vmin=-0.5, vmax=3.5, shading="nearest", rasterized=True)
@@ -77,7 +145,22 @@ def plot_stability_map(m: StabilityMap, variant: str = "corrected", ax: Axes | N
 
 
 def plot_admissible(m: StabilityMap, ax: Axes | None = None, variants: Sequence[str] = ("paper", "corrected")) -> Axes:
-    """Admissible (feasible and stable) band of w against psi (Fig. 8)."""
+    """Admissible (feasible and stable) band of w against psi [deg] (Fig. 8).
+
+    Parameters
+    ----------
+    m : esail.displaced.StabilityMap
+        The stability and feasibility map over (psi, w).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    variants : sequence of str, optional
+        The coefficients whose bands are drawn, one colour each.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, v in enumerate(variants):
         lo, hi = m.admissible_w_range(v)
@@ -90,7 +173,20 @@ def plot_admissible(m: StabilityMap, ax: Axes | None = None, variants: Sequence[
 
 
 def plot_growth_comparison(c: GrowthComparison, ax: Axes | None = None) -> Axes:
-    """Nonlinear growth rate against the two linear predictions."""
+    """Nonlinear growth rate against the two linear predictions [units of omega_tilde].
+
+    Parameters
+    ----------
+    c : esail.displaced.GrowthComparison
+        Measured and predicted growth rates at sample points (only the successful ones drawn).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     ok = c.success
     top = float(np.nanmax(np.r_[c.measured[ok], c.paper[ok], c.corrected[ok], 0.1]))

@@ -21,7 +21,20 @@ __all__ = ["plot_eigenvalues", "plot_trajectory", "plot_distance", "plot_beta_va
 
 
 def plot_eigenvalues(curves: EigenvalueCurves, ax: Axes | None = None) -> Axes:
-    """Real parts of the closed-loop eigenvalues against the gain, one colour per AEP, k* dotted (Figs. 3, 5)."""
+    """Real parts of the closed-loop eigenvalues against the gain, one colour per AEP, k* dotted (Figs. 3, 5).
+
+    Parameters
+    ----------
+    curves : esail.equilibria.EigenvalueCurves
+        The eigenvalues [1/canonical time] against the gain, for each AEP.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, a_c0 in enumerate(curves.a_c0):
         re = curves.eigenvalues[i].real
@@ -39,7 +52,22 @@ def plot_eigenvalues(curves: EigenvalueCurves, ax: Axes | None = None) -> Axes:
 
 
 def plot_trajectory(result: ClosedLoopResult, ax: Axes | None = None, label: str | None = None) -> Axes:
-    """The path relative to the AEP in the ecliptic (synodic axes) [km]; AEP green, start red (Figs. 4, 6)."""
+    """The path relative to the AEP in the ecliptic (synodic axes) [km]; AEP green, start red (Figs. 4, 6).
+
+    Parameters
+    ----------
+    result : esail.equilibria.ClosedLoopResult
+        The closed-loop simulation.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    label : str or None, optional
+        The legend label of the path.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     ax.plot(result.offset[:, 0] / KM, result.offset[:, 1] / KM, "-", lw=0.5, color="C0", label=label)
     ax.plot([0.0], [0.0], "o", color="green", ms=6, label="AEP")
@@ -56,7 +84,22 @@ def plot_trajectory(result: ClosedLoopResult, ax: Axes | None = None, label: str
 
 def plot_distance(results: Sequence[ClosedLoopResult], labels: Sequence[str] | None = None,
                   ax: Axes | None = None) -> Axes:
-    """Distance from the AEP [km] against time [years]."""
+    """Distance from the AEP [km] against time [years]; each run's largest distance marked.
+
+    Parameters
+    ----------
+    results : sequence of esail.equilibria.ClosedLoopResult
+        The closed-loop simulations, one line each.
+    labels : sequence of str or None, optional
+        One legend label per result; None (default): ``"<feedback kind>, <model>"``.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     labels = list(labels) if labels is not None else [f"{r.feedback.kind}, {r.model}" for r in results]
     for i, (r, lab) in enumerate(zip(results, labels)):
@@ -71,7 +114,22 @@ def plot_distance(results: Sequence[ClosedLoopResult], labels: Sequence[str] | N
 
 def plot_beta_variation(results: Sequence[ClosedLoopResult], labels: Sequence[str] | None = None,
                         ax: Axes | None = None) -> Axes:
-    """(beta - beta0) / beta0 [%] against time [years]: the relative voltage change of the feedback."""
+    """(beta - beta0) / beta0 [%] against time [years]: the relative voltage change of the feedback.
+
+    Parameters
+    ----------
+    results : sequence of esail.equilibria.ClosedLoopResult
+        The closed-loop simulations, one line each.
+    labels : sequence of str or None, optional
+        One legend label per result; None (default): ``"<feedback kind>, <model>"``.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     labels = list(labels) if labels is not None else [f"{r.feedback.kind}, {r.model}" for r in results]
     for i, (r, lab) in enumerate(zip(results, labels)):
@@ -85,7 +143,24 @@ def plot_beta_variation(results: Sequence[ClosedLoopResult], labels: Sequence[st
 
 def plot_radial_history(random: RandomWindResult, constant: ClosedLoopResult | None = None,
                         ax: Axes | None = None) -> Axes:
-    """Synodic x [au] against time [years]: constant pressure (black), random (blue), AEP (green) (Fig. 7)."""
+    """Synodic x [au] against time [years]: constant pressure (black), random (blue), AEP (green) (Fig. 7).
+
+    Legs on which the voltage saturated are marked in red.
+
+    Parameters
+    ----------
+    random : esail.equilibria.RandomWindResult
+        The simulation under a random solar-wind pressure.
+    constant : esail.equilibria.ClosedLoopResult or None, optional
+        The same AEP under constant pressure, drawn in black when given.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     x0 = random.aep.x0
     if constant is not None:
@@ -103,7 +178,20 @@ def plot_radial_history(random: RandomWindResult, constant: ClosedLoopResult | N
 
 
 def plot_voltage(result: RandomWindResult, ax: Axes | None = None) -> Axes:
-    """Grid voltage [kV] against time [years]: per-leg feedforward (steps) and V_max."""
+    """Grid voltage [kV] against time [years]: per-leg feedforward (steps), V_max and V_0.
+
+    Parameters
+    ----------
+    result : esail.equilibria.RandomWindResult
+        The simulation under a random solar-wind pressure.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     n = len(result.leg_voltage)
     t = np.arange(n + 1) * result.leg / YEAR
@@ -118,7 +206,20 @@ def plot_voltage(result: RandomWindResult, ax: Axes | None = None) -> Axes:
 
 
 def plot_monte_carlo(mc: MonteCarloResult, ax: Axes | None = None) -> Axes:
-    """Histograms over runs of the largest and of the time-mean distance [km]."""
+    """Histograms over runs of the largest and of the time-mean distance [km].
+
+    Parameters
+    ----------
+    mc : esail.equilibria.MonteCarloResult
+        The Monte Carlo runs (those with status 0 or 1 are counted).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     tab = mc.table
     ok = tab[tab["status"].isin([0, 1])]
@@ -138,7 +239,22 @@ def plot_monte_carlo(mc: MonteCarloResult, ax: Axes | None = None) -> Axes:
 
 
 def plot_sensitivity(study: SensitivityStudy, ax: Axes | None = None, published: Sequence[float] = ()) -> Axes:
-    """Distance statistics [km] against the probability of a saturating pressure (log scale)."""
+    """Distance statistics [km] against the probability of a saturating pressure (log scale).
+
+    Parameters
+    ----------
+    study : esail.equilibria.SensitivityStudy
+        The Monte Carlo statistics of each pressure model.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    published : sequence of float, optional
+        Published distances [m], drawn as grey horizontal lines.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     rows = [r for r in study.rows if r.p_below_saturation > 0]
     zero = [r for r in study.rows if r.p_below_saturation <= 0]
@@ -163,7 +279,20 @@ def plot_sensitivity(study: SensitivityStudy, ax: Axes | None = None, published:
 
 
 def plot_pressure_tail(tail: PressureTail, ax: Axes | None = None) -> Axes:
-    """CDFs of the pressure models in the lower tail [nPa], p_sat dashed; measured data as steps."""
+    """CDFs of the pressure models in the lower tail [nPa], p_sat dashed; measured data as steps.
+
+    Parameters
+    ----------
+    tail : esail.equilibria.PressureTail
+        The models' CDFs over a pressure grid, and the measured pressures when present.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     if tail.data is not None:
         d = tail.data
@@ -183,8 +312,22 @@ def plot_pressure_tail(tail: PressureTail, ax: Axes | None = None) -> Axes:
 
 
 def plot_scan(scan: AnomalyScan, ax: Axes | None = None, published: Sequence[float] = ()) -> Axes:
-    """Largest distance [au] against the initial true anomaly [deg] (the elliptic problem's unknown
-    input); ``published`` values [m] as dashed lines in the same colours."""
+    """Largest distance [au] against the initial true anomaly [deg] (the elliptic problem's unknown input).
+
+    Parameters
+    ----------
+    scan : esail.equilibria.AnomalyScan
+        The largest distance of each run over the initial true anomaly f0.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    published : sequence of float, optional
+        Published distances [m], one per line of ``scan``, drawn dashed in the same colours.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for i, lab in enumerate(scan.labels):
         ax.plot(scan.f0 / DEG, scan.max_distance[i] / AU, "o-", ms=3, color=f"C{i}", label=lab)

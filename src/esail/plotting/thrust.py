@@ -20,7 +20,22 @@ _STYLES = ("-", "--", "-.", ":")
 
 
 def new_axes(ncols: int = 1, size: tuple[float, float] = (5.0, 3.8)) -> tuple[Figure, list[Axes]]:
-    """A figure with ``ncols`` axes side by side (no pyplot, no GUI backend)."""
+    """A figure with ``ncols`` axes side by side (no pyplot, no GUI backend).
+
+    Parameters
+    ----------
+    ncols : int, optional
+        The number of axes, side by side.
+    size : tuple of float, optional
+        (width, height) of each axes' share of the figure [inch].
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        The figure (save it with ``fig.savefig``).
+    axes : list of matplotlib.axes.Axes
+        Its ``ncols`` axes, left to right.
+    """
     fig = Figure(figsize=(size[0] * ncols, size[1]), layout="constrained")
     axes = [fig.add_subplot(1, ncols, i + 1) for i in range(ncols)]
     return fig, axes
@@ -45,20 +60,67 @@ def _plot_against_pitch(tables: Sequence[ThrustTable], values, ylabel: str, ax: 
 
 def plot_cone_angle(tables: Sequence[ThrustTable], ax: Axes | None = None,
                     labels: Iterable[str] | None = None) -> Axes:
-    """Cone angle [deg] against pitch angle [deg] for each table (QM2016 Figs. 3a, 5a, 11a)."""
+    """Cone angle [deg] against pitch angle [deg] for each table (QM2016 Figs. 3a, 5a, 11a).
+
+    Parameters
+    ----------
+    tables : sequence of esail.thrust.tables.ThrustTable
+        The tables to draw, one line each.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : iterable of str or None, optional
+        One legend label per table; None (default) uses each table's ``label``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     return _plot_against_pitch(tables, lambda t: t.alpha / DEG, r"cone angle $\alpha$ [deg]", ax, labels)
 
 
 def plot_gamma(tables: Sequence[ThrustTable], ax: Axes | None = None,
                labels: Iterable[str] | None = None) -> Axes:
-    """Dimensionless thrust gamma against pitch angle [deg] (QM2016 Figs. 3b, 5b, 11b)."""
+    """Dimensionless thrust gamma against pitch angle [deg] (QM2016 Figs. 3b, 5b, 11b).
+
+    Parameters
+    ----------
+    tables : sequence of esail.thrust.tables.ThrustTable
+        The tables to draw, one line each.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : iterable of str or None, optional
+        One legend label per table; None (default) uses each table's ``label``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     return _plot_against_pitch(tables, lambda t: t.gamma, r"dimensionless thrust $\gamma$", ax, labels)
 
 
 def plot_locus(tables: Sequence[ThrustTable], ax: Axes | None = None,
                iso_cone_deg: Sequence[float] = (-20, -15, -10, -5, 5, 10, 15, 20),
                labels: Iterable[str] | None = None) -> Axes:
-    """Normalised (a_theta, a_r) locus with dotted lines of constant cone angle (QM2016 Fig. 10)."""
+    """Normalised (a_theta, a_r) locus with dotted lines of constant cone angle (QM2016 Fig. 10).
+
+    Parameters
+    ----------
+    tables : sequence of esail.thrust.tables.ThrustTable
+        The tables to draw, one line each.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    iso_cone_deg : sequence of float, optional
+        The cone angles of the dotted lines [deg].
+    labels : iterable of str or None, optional
+        One legend label per table; None (default) uses each table's ``label``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     labels = list(labels) if labels is not None else [t.label for t in tables]
     for i, (t, lab) in enumerate(zip(tables, labels)):
@@ -76,7 +138,20 @@ def plot_locus(tables: Sequence[ThrustTable], ax: Axes | None = None,
 
 
 def plot_cone_and_gamma(table: ThrustTable, ax: Axes | None = None) -> Axes:
-    """Cone angle (solid, left axis) and gamma (dashed, right axis) on one plot (DNKO Fig. 1)."""
+    """Cone angle (solid, left axis) and gamma (dashed, right axis) on one plot (DNKO Fig. 1).
+
+    Parameters
+    ----------
+    table : esail.thrust.tables.ThrustTable
+        The thrust model's table against the pitch angle.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     ax.plot(table.alpha_n / DEG, table.alpha / DEG, "-", color="C0", label=r"$\alpha$")
     ax.set_xlabel(r"pitch angle $\alpha_n$ [deg]")
@@ -89,7 +164,21 @@ def plot_cone_and_gamma(table: ThrustTable, ax: Axes | None = None) -> Axes:
 
 
 def plot_optimal_pitch(table: OptimalPitchTable, axes: Sequence[Axes] | None = None) -> list[Axes]:
-    """Optimal pitch angle and max H'_alpha_n against delta, with alpha_n = delta/2 (QM2016 Fig. 6)."""
+    """Optimal pitch angle and max H'_alpha_n against delta, with alpha_n = delta/2 (QM2016 Fig. 6).
+
+    Parameters
+    ----------
+    table : esail.thrust.tables.OptimalPitchTable
+        The optimal pitch angle against the primer cone angle delta.
+    axes : sequence of two matplotlib.axes.Axes, or None, optional
+        The two axes to draw on (pitch angle, then max H'); None (default) draws on a new
+        figure.
+
+    Returns
+    -------
+    list of matplotlib.axes.Axes
+        The two axes drawn on.
+    """
     if axes is None:
         axes = new_axes(2)[1]
     a, b = axes

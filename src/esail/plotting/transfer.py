@@ -30,7 +30,24 @@ def _ax(ax: Axes | None) -> Axes:
 
 def plot_trajectory(results: Sequence, ax: Axes | None = None, labels: Iterable[str] | None = None,
                     circles: bool = True) -> Axes:
-    """Trajectories in the orbit plane [au]: thrust arcs solid, coast arcs dashed (Figs. 14, 16)."""
+    """Trajectories in the orbit plane [au]: thrust arcs solid, coast arcs dashed (Figs. 14, 16).
+
+    Parameters
+    ----------
+    results : sequence of esail.transfer.TransferResult
+        The transfers, one colour each.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : iterable of str or None, optional
+        One legend label per transfer; None (default): the flight time in days.
+    circles : bool, optional
+        Whether to draw the initial and final circular orbits (dotted).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     labels = list(labels) if labels is not None else [f"{r.tof_days:.0f} days" for r in results]
     drawn = set()
@@ -65,7 +82,21 @@ def plot_trajectory(results: Sequence, ax: Axes | None = None, labels: Iterable[
 
 
 def plot_diagnostics(result, axes: Sequence[Axes] | None = None) -> list[Axes]:
-    """The switching function (thrust on where positive) and H - 1 along the extremal."""
+    """The switching function (thrust on where positive) and H - 1 along the extremal.
+
+    Parameters
+    ----------
+    result : esail.transfer.TransferResult
+        A converged transfer (its ``history`` is drawn).
+    axes : sequence of two matplotlib.axes.Axes, or None, optional
+        The axes to draw on (switching function, then H - 1); None (default) draws on a new
+        figure.
+
+    Returns
+    -------
+    list of matplotlib.axes.Axes
+        The axes drawn on.
+    """
     if axes is None:
         axes = new_axes(2)[1]
     a, b = axes
@@ -89,8 +120,22 @@ def plot_diagnostics(result, axes: Sequence[Axes] | None = None) -> list[Axes]:
 
 
 def plot_throttle(result, ax: Axes | None = None) -> Axes:
-    """The throttle tau (1 thrust on, 0 off, in between on a singular arc) against t / dt*, with
-    the singular arcs shaded."""
+    """The throttle tau against t / dt*, with the singular arcs shaded.
+
+    tau is 1 with the thrust on, 0 with it off, and in between on a singular arc.
+
+    Parameters
+    ----------
+    result : esail.transfer.TransferResult
+        A converged transfer (its ``history`` is drawn).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     if ax is None:
         ax = new_axes(1)[1][0]
     h = result.history
@@ -105,8 +150,23 @@ def plot_throttle(result, ax: Axes | None = None) -> Axes:
 
 
 def plot_histories(result, axes: Sequence[Axes] | None = None) -> list[Axes]:
-    """Fig. 17: r [au]; u and v over the local circular speed; cone angle [deg]; h over the
-    initial and over the local circular angular momentum; against t / dt*."""
+    """Fig. 17: r, u and v, the cone angle and h against t / dt*.
+
+    The four panels: r [au]; u and v over the local circular speed; the cone angle [deg] (on
+    the thrust arcs); h over the initial and over the local circular angular momentum.
+
+    Parameters
+    ----------
+    result : esail.transfer.TransferResult
+        A converged transfer (its ``history`` is drawn).
+    axes : sequence of four matplotlib.axes.Axes, or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    list of matplotlib.axes.Axes
+        The axes drawn on.
+    """
     if axes is None:
         axes = new_axes(4, size=(4.0, 3.4))[1]
     a, b, c, d = axes
@@ -130,8 +190,24 @@ def plot_histories(result, axes: Sequence[Axes] | None = None) -> list[Axes]:
 
 
 def plot_study(study, ax: Axes | None = None, labels: dict[str, str] | None = None) -> Axes:
-    """Minimum flight time [days] against r1 [au] or a_c [mm/s^2] (Figs. 13, 15): refined solid,
-    classical dashed."""
+    """Minimum flight time [days] against r1 [au] or a_c [mm/s^2] (Figs. 13, 15).
+
+    The refined model is solid, the classical model dashed.
+
+    Parameters
+    ----------
+    study : esail.transfer.TransferStudy
+        The parametric study in r1 or in a_c.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : dict of str to str, or None, optional
+        Legend label by model name, replacing the default ones.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     x = study.values / (AU if study.param == "r1" else MM_S2)
     names = {"refined": "refined", "circle": "refined", "classical": "classical (Eq. 3)"}
@@ -146,7 +222,25 @@ def plot_study(study, ax: Axes | None = None, labels: dict[str, str] | None = No
 
 
 def plot_eq49(study, eq49: np.ndarray, ax: Axes | None = None, model: str = "refined") -> Axes:
-    """Fig. 18: the actual minimum time (solid) and Eq. (49) (dashed) against a_c [mm/s^2]."""
+    """Fig. 18: the actual minimum time (solid) and Eq. (49) (dashed) against a_c [mm/s^2].
+
+    Parameters
+    ----------
+    study : esail.transfer.TransferStudy
+        The parametric study in a_c.
+    eq49 : numpy.ndarray
+        The flight times of Eq. (49) [s], one per value of ``study``
+        (:func:`esail.transfer.eq49_flight_time`).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    model : str, optional
+        The model of ``study`` whose actual times are drawn.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     x = study.values / MM_S2
     ax.plot(x, study.tof(model) / DAY, "-", label="indirect (actual)")
@@ -161,9 +255,31 @@ def plot_eq49(study, eq49: np.ndarray, ax: Axes | None = None, model: str = "ref
 
 def plot_control_law(tables: Sequence, which: str, ax: Axes | None = None,
                      labels: Iterable[str] | None = None) -> Axes:
-    """Figs. 7-9 against the primer cone angle delta [deg]: ``which`` is "pitch" (alpha_n* and
-    tau*, Fig. 7), "cone" (alpha*, Fig. 8a), "gamma" (gamma*, Fig. 8b), "switching" (the
-    maximum of H' per unit, whose sign is tau*), "components" (a_r*, a_theta*, Fig. 9)."""
+    """Figs. 7-9: the optimal control law against the primer cone angle delta [deg].
+
+    Parameters
+    ----------
+    tables : sequence of esail.transfer.ControlLawTable
+        The control laws, one line style each.
+    which : {"pitch", "cone", "gamma", "switching", "components"}
+        What to draw: ``"pitch"`` alpha_n* [deg] and 90 tau* (Fig. 7); ``"cone"`` alpha* [deg]
+        (Fig. 8a); ``"gamma"`` gamma* (Fig. 8b); ``"switching"`` the maximum of H' per unit,
+        whose sign is tau*; ``"components"`` a_r* and a_theta* (Fig. 9).
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+    labels : iterable of str or None, optional
+        One legend label per table; None (default) uses each table's ``law``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        If ``which`` is not one of the five names.
+    """
     ax = _ax(ax)
     labels = list(labels) if labels is not None else [t.law for t in tables]
     for i, (t, lab) in enumerate(zip(tables, labels)):
@@ -200,9 +316,24 @@ def plot_control_law(tables: Sequence, which: str, ax: Axes | None = None,
 
 
 def plot_thrust_off(table, ax: Axes | None = None) -> Axes:
-    """Fig. 12: the refined model's thrust circle in the (a_theta, a_r) plane [normalised by
-    a_c r_E/r], the arc used by the optimal law (solid), the arc it never uses (thrust off,
-    dashed) and the two half-lines from the origin tangent to the circle that bound it."""
+    """Fig. 12: the refined model's thrust circle in the (a_theta, a_r) plane, with the thrust-off arc.
+
+    The plane is normalised by a_c r_E/r. The arc used by the optimal law is solid, the arc it
+    never uses (thrust off) dashed, and the two half-lines from the origin tangent to the
+    circle that bound it dotted.
+
+    Parameters
+    ----------
+    table : esail.transfer.ControlLawTable
+        The refined (circle) control law's table.
+    ax : matplotlib.axes.Axes or None, optional
+        The axes to draw on; None (default) draws on a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     at = table.gamma * np.sin(table.alpha)
     ar = table.gamma * np.cos(table.alpha)
