@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from esail.constants import AU, DEG, GM_SUN, MM_S2, YEAR
-from esail.core import displaced as k
+from esail.displaced import kernels as k
 from esail.displaced import (
     critical_elevation,
     design_orbit,

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from esail.constants import DEG
-from esail.core import displaced as k
+from esail.displaced import kernels as k
 from esail.core.propagate import OdeSystem, Propagator
-from esail.displaced import _meridian_rhs, growth_comparison, hz_drift, nonlinear_growth
+from esail.displaced import growth_comparison, hz_drift, nonlinear_growth
+from esail.displaced.nonlinear import _meridian_rhs
 
 TOL_UNITS = 1000.0   # drift tolerance in units of rtol
 

@@ -1,4 +1,4 @@
-"""Float kernels of circular displaced non-Keplerian orbits (no validation).
+"""Float kernels of circular displaced non-Keplerian orbits (no validation; callers validate).
 
 Niccolai, Quarta & Mengali (2018) (DNKO): Eqs. (7)-(12) in a form without the singularities of
 Eqs. (9) and (11) at psi = 90 deg and omega = 0, and the linear stability of Eqs. (24)-(34),
@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["required_thrust", "stability_coefficients", "characteristic", "growth_rate", "stable", "map_kernel"]
+
 
 def required_thrust(psi: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Cone angle alpha [rad], f = |a| / (mu/r^2), and the radial part (a . r_hat)/(mu/r^2).
@@ -20,6 +22,22 @@ def required_thrust(psi: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndar
     (mu/r^2) w sin psi cos psi, so alpha = atan2(w s c, 1 - w c^2) (Eq. 9) and
     f = sqrt((1 - w c^2)^2 + (w s c)^2) (Eq. 11, whose printed form changes sign where
     1 - w c^2 < 0: the paper's "a_c < 0", a thrust that would have to point towards the Sun).
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Elevation [rad].
+    w : numpy.ndarray
+        (omega / omega_tilde)^2 [-].
+
+    Returns
+    -------
+    alpha : numpy.ndarray
+        Cone angle [rad].
+    f : numpy.ndarray
+        |a| / (mu/r^2) [-].
+    radial : numpy.ndarray
+        (a . r_hat) / (mu/r^2) [-]; negative where the thrust would point towards the Sun.
     """
     c, s = np.cos(psi), np.sin(psi)
     radial = 1.0 - w * c * c
@@ -38,6 +56,20 @@ def stability_coefficients(psi: np.ndarray, w: np.ndarray, variant: str = "corre
     axial component; the centrifugal term is h_z^2 / rho^3, whose derivatives change a_11 and a_12
     to a_11 = 3 cos^2 psi - 1 - 3 w - cos(alpha + 2 psi) f and a_12 = 3 cos psi sin psi - sin(alpha + 2 psi) f
     (a_21 and a_22 are unchanged). Both variants reduce to Eqs. (18) and (22) at psi = 90 and 0 deg.
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Elevation [rad].
+    w : numpy.ndarray
+        (omega / omega_tilde)^2 [-].
+    variant : str
+        ``"paper"`` or ``"corrected"``.
+
+    Returns
+    -------
+    a11, a12, a21, a22 : numpy.ndarray
+        The coefficients [units of omega_tilde^2].
     """
     alpha, f, _ = required_thrust(psi, w)
     c, s = np.cos(psi), np.sin(psi)
@@ -54,7 +86,18 @@ def stability_coefficients(psi: np.ndarray, w: np.ndarray, variant: str = "corre
 
 
 def characteristic(a11: np.ndarray, a12: np.ndarray, a21: np.ndarray, a22: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """b and c of s^4 + b s^2 + c = 0 (DNKO Eqs. 32-34)."""
+    """b and c of s^4 + b s^2 + c = 0 (DNKO Eqs. 32-34).
+
+    Parameters
+    ----------
+    a11, a12, a21, a22 : numpy.ndarray
+        The a_ij of :func:`stability_coefficients` [units of omega_tilde^2].
+
+    Returns
+    -------
+    b, c : numpy.ndarray
+        The coefficients [units of omega_tilde^2 and omega_tilde^4].
+    """
     return -(a11 + a22), a11 * a22 - a12 * a21
 
 
@@ -64,6 +107,16 @@ def growth_rate(b: np.ndarray, c: np.ndarray) -> np.ndarray:
     Real arithmetic only: with D = b^2 - 4c >= 0 the roots s^2 = (-b +- sqrt(D))/2 are real and the
     rate is sqrt(max(s^2, 0)); with D < 0 they are complex conjugates of modulus sqrt(c), and
     Re(sqrt(s^2)) = sqrt((sqrt(c) - b/2)/2).
+
+    Parameters
+    ----------
+    b, c : numpy.ndarray
+        Coefficients of the characteristic equation.
+
+    Returns
+    -------
+    numpy.ndarray
+        The growth rate [units of omega_tilde], >= 0.
     """
     b = np.asarray(b, dtype=float)
     c = np.asarray(c, dtype=float)
@@ -81,15 +134,44 @@ def stable(b: np.ndarray, c: np.ndarray) -> np.ndarray:
     The paper writes b^2 - 4c > 0; the equality (a double pair s = +-i sqrt(b/2)) is kept as stable,
     with a rounding allowance, because it is where the ecliptic Type II orbit (psi = 0, w = 1) lies:
     there a_12 = a_21 = 0, the two modes decouple and both oscillate at the same frequency.
+
+    Parameters
+    ----------
+    b, c : numpy.ndarray
+        Coefficients of the characteristic equation.
+
+    Returns
+    -------
+    numpy.ndarray
+        Boolean, True where linearly stable.
     """
     return (b > 0.0) & (c > 0.0) & (b * b - 4.0 * c >= -1e-12 * b * b)
 
 
 def _map_kernel_py(psi, w, alpha_max, out_alpha, out_status, out_b, out_c, out_stable, out_growth):  # pragma: no cover
-    """One pass over the (w, psi) grid: everything of :func:`stability_map` without temporaries.
+    """One pass over the (w, psi) grid: everything of :func:`esail.displaced.stability_map` without temporaries.
 
     Compiled by numba (``map_kernel``); the same formulas as the numpy functions above, which the
-    tests use as the reference. ``out_b`` etc. have a leading axis of 2: 0 paper, 1 corrected.
+    tests use as the reference. The status codes are those of :class:`esail.displaced.OrbitStatus`.
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Elevations [rad], shape (n_psi,).
+    w : numpy.ndarray
+        (omega / omega_tilde)^2 [-], shape (n_w,).
+    alpha_max : float
+        Largest cone angle of the model [rad].
+    out_alpha : numpy.ndarray
+        Output, cone angle [rad], shape (n_w, n_psi).
+    out_status : numpy.ndarray
+        Output, int8 status 0 feasible, 1 thrust towards the Sun, 2 cone angle too large.
+    out_b, out_c : numpy.ndarray
+        Output, characteristic coefficients, shape (2, n_w, n_psi): 0 paper, 1 corrected.
+    out_stable : numpy.ndarray
+        Output, linear stability, shape (2, n_w, n_psi).
+    out_growth : numpy.ndarray
+        Output, growth rate [units of omega_tilde], shape (2, n_w, n_psi).
     """
     nw, npsi = w.shape[0], psi.shape[0]
     for j in range(npsi):
