@@ -49,7 +49,8 @@ nav:
       - Attitude dynamics and torque removal: attitude.md
   - Reference:
       - Scenario files: generated/scenarios.md
-      - Python API: api.md
+      - Python API: generated/api.md
       - Reproduction report: report.md
       - Notes on the papers: papers-notes.md
+  - Extending esail: extending.md
   - Design decisions: design.md

@@ -4,6 +4,8 @@
 * ``generated/tutorials/*.md``: the tutorial scripts (``docs/tutorials/*.py``, jupytext "percent"
   format: ``# %% [markdown]`` cells are text, ``# %%`` cells code), which the test suite executes.
 * ``generated/figures/*.png``: the angle-definition figures of the concepts page.
+* ``generated/api.md``: the Python API pages, one section per registered analysis
+  (:mod:`esail.registry`) after the shared modules.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ def on_pre_build(config, **kwargs) -> None:  # noqa: ARG001 (mkdocs hook signatu
     (OUT / "tutorials").mkdir(exist_ok=True)
     (OUT / "figures").mkdir(exist_ok=True)
     _scenarios(OUT / "scenarios.md")
+    _api(OUT / "api.md")
     for script in sorted((DOCS / "tutorials").glob("*.py")):
         (OUT / "tutorials" / f"{script.stem}.md").write_text(tutorial_markdown(script.read_text()))
     _concept_figures(OUT / "figures")
@@ -61,9 +64,10 @@ def _type_name(schema: dict, defs: dict) -> str:
 
 def _scenarios(path: Path) -> None:
     import esail.scenario as sc
-    from esail._plugins import import_optional
+    from esail.registry import analyses, analysis_module
 
-    import_optional("scenario")
+    for name in analyses():
+        analysis_module(name, "scenario")
     lines = ["# Scenario files", "",
              "Generated from the pydantic models that validate the files (`esail.scenario` and the analysis "
              "packages), so it is always the set of keys the code accepts. Every key carries its unit; "
@@ -77,13 +81,15 @@ def _scenarios(path: Path) -> None:
         for name, s in tables:
             seen.add(name)
             lines += [f"### {'top level' if name == model.__name__ else 'table `' + name + '`'}", "",
-                      (s.get("description") or "").strip(), "", "| key | type | default | required |",
-                      "|---|---|---|---|"]
+                      (s.get("description") or "").strip(), "",
+                      "| key | type | default | required | meaning and valid range |", "|---|---|---|---|---|"]
             req = set(s.get("required", []))
             for key, prop in s.get("properties", {}).items():
                 default = prop.get("default", "")
                 default = "" if default is None else f"`{default}`" if not isinstance(default, dict) else "(table)"
-                lines.append(f"| `{key}` | {_type_name(prop, defs)} | {default} | {'yes' if key in req else ''} |")
+                meaning = (prop.get("description") or "").replace("|", "\\|")
+                lines.append(f"| `{key}` | {_type_name(prop, defs)} | {default} | {'yes' if key in req else ''} "
+                             f"| {meaning} |")
             lines.append("")
     lines += ["The valid range of each number is given by the error message when a value is out of it, e.g. "
               "`model.a_c_mm_s2 = -1: outside the valid range (0, 1000] mm/s^2`; the docstrings of the "
@@ -177,3 +183,24 @@ def _concept_figures(folder: Path) -> None:
     ax.set_aspect("equal")
     ax.axis("off")
     fig.savefig(folder / "body.png", dpi=100)
+
+
+# shared modules documented before the analyses, then each analysis's public package and its
+# result and scenario modules, then the layers above
+_API_SHARED = ("esail.constants", "esail.scales", "esail.errors", "esail.params", "esail.results",
+               "esail.registry", "esail.core.propagate", "esail.solarwind", "esail.scenario", "esail.cases",
+               "esail.cli_common")
+_API_AFTER = ("esail.sweep", "esail.sweep.targets", "esail.papers", "esail.plotting")
+
+
+def _api(path: Path) -> None:
+    """The API reference: shared modules, each registered analysis, then sweeps, report, plots."""
+    from esail.registry import analyses
+
+    lines = ["# Python API", "", "Generated from the docstrings; the list of analyses comes from the registry "
+             "(`esail.registry`), so a new analysis appears here without editing this page.", ""]
+    lines += ["## Shared modules", ""] + [f"::: {m}\n" for m in _API_SHARED]
+    for a in analyses().values():
+        lines += [f"## {a.name}: {a.title}", "", f"::: {a.package}", "", f"::: {a.package}.analysis", ""]
+    lines += ["## Sweeps, report and figures", ""] + [f"::: {m}\n" for m in _API_AFTER]
+    path.write_text("\n".join(lines))

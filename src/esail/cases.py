@@ -25,7 +25,7 @@ class Case:
     name : str
         The preset's name, as given to ``--case`` (for example ``"earth-mars"``).
     kind : str
-        The analysis it feeds: ``"thrust"``, ``"transfer"``, ``"aep"`` or ``"attitude"``.
+        The analysis it feeds: ``"thrust"``, ``"transfer"``, ``"equilibria"`` or ``"attitude"`` (see :mod:`esail.registry`).
     title : str
         A one-line description.
     source : str
@@ -71,7 +71,7 @@ _CASES: list[Case] = [
          {"r0": 1.0 * AU, "r1": 1.524 * AU, "a_c": 1.0 * MM_S2, "model": "classical", "alpha_max": 30.0 * DEG}),
     # --- artificial equilibrium points ---------------------------------------------------
     *[
-        Case(f"aep-{label}", "aep", f"L1-type AEP with a_c0 = {label} mm/s^2",
+        Case(f"aep-{label}", "equilibria", f"L1-type AEP with a_c0 = {label} mm/s^2",
              "Niccolai et al. (AEP), Eq. (12) and Sec. III",
              {"a_c0": value * MM_S2, "rho_sun0_published": rho, "k_star_published": kstar,
               "mass_ratio": MASS_RATIO_SUN_EARTH_MOON})
@@ -79,7 +79,7 @@ _CASES: list[Case] = [
             ("0.1", 0.1, 0.987730, 6.272), ("0.3", 0.3, 0.980521, 3.816), ("1", 1.0, 0.943555, 3.043)
         )
     ],
-    Case("aep-random-wind", "aep", "AEP a_c0 = 0.3 mm/s^2 under a random solar-wind pressure, 10 years, 1-day legs",
+    Case("aep-random-wind", "equilibria", "AEP a_c0 = 0.3 mm/s^2 under a random solar-wind pressure, 10 years, 1-day legs",
          "Niccolai et al. (AEP), Sec. III-B and Eqs. (24)-(27)",
          {"a_c0": 0.3 * MM_S2, "V0": 25.0 * KV, "V_max": 80.0 * KV, "duration": 10.0 * YEAR,
           "leg": 86_400.0, "runs": 100, "perturbation_position": 1000.0 * KM, "perturbation_velocity": 1.0,
@@ -112,6 +112,14 @@ def case_names(kind: str | None = None) -> tuple[str, ...]:
     tuple of str
         The names, in the order of definition.
     """
+    if kind is not None:
+        from .errors import InputError
+        from .registry import canonical_name
+
+        try:  # an analysis's older name (``aep``) selects its cases too
+            kind = canonical_name(kind)
+        except InputError:
+            pass
     return tuple(name for name, c in CASES.items() if kind is None or c.kind == kind)
 
 

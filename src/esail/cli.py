@@ -287,54 +287,29 @@ def dnko(scenario: Path | None, r_au: float | None, psi_deg: float | None, perio
         click.echo(f"wrote {out}/result.json" + (", map.npz, map.png, admissible.png" if m is not None else ""))
 
 
-# --- esail sweep -------------------------------------------------------------------------
-@cli.command()
-@click.argument("scenario", type=click.Path(path_type=Path))
-@click.option("--scheduler", envvar="ESAIL_SCHEDULER", metavar="ADDRESS",
-              help="Address of a running Dask scheduler (e.g. tcp://host:8786); default $ESAIL_SCHEDULER, "
-                   "else an embedded local cluster.")
-@click.option("--workers", type=click.IntRange(1, 4096), help="Worker processes of the local cluster [-]; default one per core.")
-@click.option("--serial", is_flag=True, help="Run in this process (for debugging; same numbers).")
-@click.option("--seed", type=click.IntRange(0, 2**63 - 1), help="Seed of the random numbers [-] (overrides run.seed).")
-@click.option("--batch-size", type=click.IntRange(1, 10_000_000), help="Points per task [-]; default automatic.")
-@click.option("--out", type=click.Path(path_type=Path), default=Path("esail-sweep"), show_default=True,
-              help="Output directory: table.parquet, table.csv, parts/ (re-running resumes).")
-@click.option("--quiet", is_flag=True, help="No progress bar.")
-def sweep(scenario: Path, scheduler: str | None, workers: int | None, serial: bool, seed: int | None,
-          batch_size: int | None, out: Path, quiet: bool) -> None:
-    """Run a parameter sweep or Monte Carlo described by SCENARIO.toml (analysis = "sweep")."""
-    from .scenario import SweepScenario, ScenarioError, load_scenario
-    from .sweep import run_sweep
+# --- esail sweep: the sweep layer's command (esail.sweep.cli) -----------------------------
+from .sweep.cli import command as _sweep_command  # noqa: E402
 
-    check_output_dir(out)
-    spec = load_scenario(scenario)
-    if not isinstance(spec, SweepScenario):
-        raise ScenarioError(f"{scenario}: analysis = {spec.analysis!r}: esail sweep needs analysis = \"sweep\"")
-    if seed is not None:
-        spec = spec.model_copy(update={"run": spec.run.model_copy(update={"seed": seed})})
-    target, design, fixed = spec.build()
-    result = run_sweep(target.fn, design, fixed=fixed, out=out, workers=1 if serial else workers,
-                       scheduler=None if serial else scheduler,
-                       batch_size=batch_size or spec.run.batch_size, progress=not quiet,
-                       metadata={"scenario": spec.model_dump(mode="json"), "target": target.name,
-                                 "outputs": dict(target.outputs)})
-    try:
-        atomic_write(out / "table.csv", result.table.to_csv)
-    except OutputError:
-        (out / "table.parquet").unlink(missing_ok=True)  # both tables or neither; the parts stay for a re-run
-        raise
-    click.echo(f"{result.message}; wrote {out}/table.parquet and {out}/table.csv")
+cli.add_command(_sweep_command, "sweep")
 
 
 # --- esail cases / info ------------------------------------------------------------------
+def _case_kinds() -> list[str]:
+    from .registry import analyses
+
+    return [name for a in analyses().values() for name in (a.name, *a.aliases)]
+
+
 @cli.command()
-@click.option("--kind", type=click.Choice(["thrust", "transfer", "aep", "attitude"]), help="Only this kind.")
+@click.option("--kind", type=click.Choice(_case_kinds()), help="Only this analysis (its name or an older alias).")
 def cases(kind: str | None) -> None:
     """List the named presets taken from the papers (for --case)."""
     from .cases import CASES
+    from .registry import canonical_name
 
+    want = None if kind is None else canonical_name(kind)
     for c in CASES.values():
-        if kind is None or c.kind == kind:
+        if want is None or canonical_name(c.kind) == want:
             click.echo(f"{c.name:22s} {c.kind:9s} {c.title}  [{c.source}]")
 
 
@@ -366,11 +341,23 @@ def info() -> None:
 
 # --- the analyses' own commands ----------------------------------------------------------
 def _add_analysis_commands() -> None:
-    """Each analysis package may have a module ``cli`` with a click command named ``command``."""
-    from ._plugins import import_optional
+    """Add ``esail <name>`` for every registered analysis (its module ``cli``, command ``command``).
 
-    for mod in import_optional("cli"):
-        cli.add_command(mod.command)
+    An analysis's older names (its registry aliases, e.g. ``aep``) stay as hidden commands.
+    """
+    import copy
+
+    from .registry import analyses, analysis_module
+
+    for a in analyses().values():
+        mod = analysis_module(a.name, "cli")
+        if mod is None:
+            continue
+        cli.add_command(mod.command, a.name)
+        for alias in a.aliases:
+            old = copy.copy(mod.command)
+            old.hidden = True
+            cli.add_command(old, alias)
 
 
 _add_analysis_commands()

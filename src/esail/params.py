@@ -178,16 +178,18 @@ class Quantity:
         -------
         typing.Annotated
             ``float`` (``int`` for an integer quantity) with a validator whose error states the
-            range, as ``outside the valid range (0, 1000] mm/s^2``.
+            range, as ``outside the valid range (0, 1000] mm/s^2``, and the description and range
+            as the field's description (shown in the generated scenario reference).
         """
-        from pydantic import AfterValidator
+        from pydantic import AfterValidator, Field
 
         def _validate(v: float) -> float:
             if not self.contains(float(v)):
                 raise ValueError(f"outside the valid range {self.range_text()}")
             return int(v) if self.integer else float(v)
 
-        return Annotated[int if self.integer else float, AfterValidator(_validate)]
+        described = Field(description=f"{self.doc}; {self.range_text()}" if self.doc else self.range_text())
+        return Annotated[int if self.integer else float, AfterValidator(_validate), described]
 
     def help_text(self, default_text: str | None = None) -> str:
         """The ``--help`` text: description, unit, range and default.
@@ -202,9 +204,12 @@ class Quantity:
         str
             ``"<doc> [<unit>], <range>; default <default_text>."``
         """
-        unit = f" [{self.unit}]" if self.unit else " [-]"
-        rng = self.range_text().removesuffix(f" {self.unit}") if self.unit else self.range_text()
-        text = f"{self.doc}{unit}, {rng}"
+        if self.choices:  # click lists the choices itself
+            text = self.doc
+        else:
+            unit = f" [{self.unit}]" if self.unit else " [-]"
+            rng = self.range_text().removesuffix(f" {self.unit}") if self.unit else self.range_text()
+            text = f"{self.doc}{unit}, {rng}"
         if default_text is not None:
             text += f"; default {default_text}"
         return text + "."

@@ -199,15 +199,24 @@ def _fields_at(cls: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
 
 def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
     """Validate parsed TOML ``data``; raise :class:`ScenarioError` with one line naming the problem."""
-    from ._plugins import import_optional
+    from .registry import analyses, analysis_module, canonical_name
 
-    import_optional("scenario")  # each analysis package registers its scenario models there
+    for name in analyses():  # each analysis package registers its scenario model in its module ``scenario``
+        analysis_module(name, "scenario")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: expected a TOML table at the top level")
     kinds = ", ".join(repr(k) for k in SCENARIO_TYPES)
     if "analysis" not in data:
         raise ScenarioError(f"{source}: analysis: missing (required); valid values are {kinds}")
     kind = data["analysis"]
+    if isinstance(kind, str) and kind not in SCENARIO_TYPES:
+        try:  # an older name of an analysis (``aep``, ``dnko``) still reads
+            canonical = canonical_name(kind)
+        except InputError:
+            canonical = kind
+        if canonical in SCENARIO_TYPES:
+            kind = canonical
+            data = {**data, "analysis": kind}
     if not isinstance(kind, str) or kind not in SCENARIO_TYPES:
         raise ScenarioError(f"{source}: analysis = {kind!r}: unknown; valid values are {kinds}")
     cls = SCENARIO_TYPES[kind]
@@ -326,7 +335,7 @@ class SweepScenario(ScenarioModel):
     @field_validator("target")
     @classmethod
     def _known_target(cls, v: str) -> str:
-        from .sweep_targets import all_targets
+        from .sweep.targets import all_targets
 
         TARGETS = all_targets()
         if v not in TARGETS:
@@ -335,7 +344,7 @@ class SweepScenario(ScenarioModel):
 
     @model_validator(mode="after")
     def _consistent(self) -> "SweepScenario":
-        from .sweep_targets import get_target
+        from .sweep.targets import get_target
 
         t = get_target(self.target)
         valid = ", ".join(t.params)
@@ -378,7 +387,7 @@ class SweepScenario(ScenarioModel):
         from .sweep import grid as make_grid
         from .sweep import monte_carlo as make_mc
         from .sweep import point_list
-        from .sweep_targets import Distribution, Sampler, get_target
+        from .sweep.targets import Distribution, Sampler, get_target
 
         t = get_target(self.target)
 

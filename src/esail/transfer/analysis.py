@@ -1,10 +1,227 @@
-"""The transfer analysis as the registry sees it (:data:`ANALYSIS`)."""
+"""The transfer analysis as the command and the registry run it: ``run(spec)`` and ``write_outputs``.
+
+:func:`run` takes a validated :class:`~esail.transfer.scenario.TransferScenario` and returns a
+:class:`TransferRun` (one transfer, its optional direct cross-check, or a study);
+:func:`write_outputs` writes its files. The solver is imported when :func:`run` is called, so
+importing this module (as the registry does) stays cheap.
+"""
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
 from ..registry import Analysis
 
-__all__ = ["ANALYSIS"]
+__all__ = ["ANALYSIS", "TransferRun", "run", "write_outputs"]
 
-ANALYSIS = Analysis(name="transfer", package="esail.transfer", title="Minimum-time circle-to-circle transfers by the indirect method",
-                    aliases=(), papers=("MT",))
+ANALYSIS = Analysis(name="transfer", package="esail.transfer",
+                    title="Minimum-time circle-to-circle transfers by the indirect method",
+                    papers=("MT",))
+
+
+@dataclass(frozen=True, kw_only=True)
+class TransferRun:
+    """What :func:`run` computed for a transfer scenario.
+
+    Parameters
+    ----------
+    spec : TransferScenario
+        The validated scenario.
+    result : TransferResult or None
+        The minimum-time transfer (None for a study).
+    direct : object or None
+        The direct-collocation cross-check (a ``DirectResult``), when asked for.
+    study : TransferStudy or None
+        The study over ``[study].param``, when the scenario has one.
+    """
+
+    spec: Any
+    result: Any = None
+    direct: Any = None
+    study: Any = None
+
+    @property
+    def outcome(self) -> Any:
+        """The result whose success, status and message this run reports (the study or the transfer)."""
+        return self.study if self.study is not None else self.result
+
+    @property
+    def success(self) -> bool:
+        """Whether the transfer (or every point of the study) converged."""
+        return bool(self.outcome.success)
+
+    @property
+    def status(self) -> Any:
+        """The status of the transfer or the study."""
+        return self.outcome.status
+
+    @property
+    def message(self) -> str:
+        """One line on how it ended."""
+        return self.outcome.message
+
+
+def _alpha_max(t: Any) -> float | None:
+    from ..constants import DEG
+
+    return None if t.alpha_max_deg is None else t.alpha_max_deg * DEG
+
+
+def _study(spec: Any) -> Any:
+    from ..constants import AU, MM_S2
+    from .study import transfer_study
+
+    t, s = spec.transfer, spec.study
+    param = "r1" if s.param == "r1_au" else "a_c"
+    factor = AU if param == "r1" else MM_S2
+    return transfer_study(param, [v * factor for v in s.value_list()], models=s.models, r0=t.r0_au * AU,
+                          r1=t.r1_au * AU, a_c=t.a_c_mm_s2 * MM_S2, alpha_max=_alpha_max(t), workers=1,
+                          effort=t.effort)
+
+
+def _direct(res: Any, t: Any) -> Any:
+    from ..constants import GM_SUN
+    from ..errors import EsailError
+    from .direct import available, direct_transfer
+
+    if not available():
+        raise EsailError("--direct needs CasADi: pip install casadi")
+    n1 = math.sqrt(GM_SUN / res.r1 ** 3) if res.moving_target else 0.0
+    # a fixed final angle: the same goal, the total angle the solution meets
+    fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1,
+                                           "interpolate_controls": True}
+    return direct_transfer(res.r0, res.r1, res.a_c, t.model, alpha_max=_alpha_max(t), initial=res,
+                           max_wall_time=t.search_seconds, segments=200, **fixed)
+
+
+def run(spec: Any, *, direct: bool = False) -> TransferRun:
+    """Solve the transfer (or the study) a scenario describes.
+
+    Parameters
+    ----------
+    spec : TransferScenario
+        The validated scenario (``[transfer]`` and optionally ``[study]``).
+    direct : bool
+        Also solve the transfer by direct collocation (CasADi/IPOPT), once the indirect
+        method has converged.
+
+    Returns
+    -------
+    TransferRun
+        The transfer or the study; a transfer that does not converge is returned with its
+        status and message (and no direct solution).
+
+    Raises
+    ------
+    EsailError
+        When ``direct`` is asked for and CasADi is not installed.
+    """
+    import heyoka
+
+    from ..constants import AU, DEG, MM_S2
+    from .solve import min_time_transfer
+
+    # trial shots that dive into the Sun make heyoka log warnings on stderr; the search handles
+    # them (a failed trial is a rejected step), so the command keeps stderr for its own message
+    heyoka.set_logger_level_error()
+    if spec.study is not None:
+        return TransferRun(spec=spec, study=_study(spec))
+    t = spec.transfer
+    res = min_time_transfer(t.r0_au * AU, t.r1_au * AU, t.a_c_mm_s2 * MM_S2, t.model, alpha_max=_alpha_max(t),
+                            theta1=None if t.theta1_deg is None else t.theta1_deg * DEG,
+                            moving_target=t.moving_target, effort=t.effort, max_work=t.max_work,
+                            time_limit=t.search_seconds)
+    d = _direct(res, t) if direct and res.success else None
+    return TransferRun(spec=spec, result=res, direct=d)
+
+
+def summary(run_: TransferRun) -> dict[str, Any]:
+    """The ``summary.json`` content of a one-transfer run.
+
+    Parameters
+    ----------
+    run_ : TransferRun
+        A run with a converged transfer.
+
+    Returns
+    -------
+    dict
+        The result's summary, with ``direct`` (success, tof_days, message, relative difference)
+        when the cross-check was asked for.
+    """
+    res, d = run_.result, run_.direct
+    out = res.summary()
+    if d is not None:
+        out["direct"] = {"success": d.success, "tof_days": d.tof_days, "message": d.message,
+                         "relative_difference": (d.tof - res.tof) / res.tof if d.success else math.nan}
+    return out
+
+
+def write_outputs(run_: TransferRun, directory: Path) -> list[Path]:
+    """Write the files of a run into ``directory``.
+
+    One transfer: summary.json, history.csv (state, costates, cone and pitch angles, gamma,
+    h = r v, H, switching function), trajectory.png and diagnostics.png. A study: study.csv,
+    study.png and summary.json.
+
+    Parameters
+    ----------
+    run_ : TransferRun
+        What :func:`run` returned (a converged transfer, or a study).
+    directory : pathlib.Path
+        An existing directory (the command writes into a temporary one and renames it).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    if run_.study is not None:
+        return _write_study(run_, directory)
+    import json
+
+    from ..io import write_csv
+    from ..plotting import new_axes
+    from ..plotting.transfer import plot_diagnostics, plot_throttle, plot_trajectory
+
+    res = run_.result
+    files = [directory / n for n in ("summary.json", "history.csv", "trajectory.png", "diagnostics.png")]
+    files[0].write_text(json.dumps(summary(run_), indent=2, default=float))
+    write_csv(files[1], res.history.columns(),
+              [f"esail transfer: {res.message}", f"law: {res.law}", f"method: {res.method}"])
+    fig, (a,) = new_axes(1, size=(5.5, 5.5))
+    plot_trajectory([res], ax=a)
+    fig.savefig(files[2], dpi=110)
+    fig, axes = new_axes(3)
+    plot_diagnostics(res, axes=axes[:2])
+    plot_throttle(res, ax=axes[2])
+    fig.savefig(files[3], dpi=110)
+    return files
+
+
+def _write_study(run_: TransferRun, directory: Path) -> list[Path]:
+    import json
+
+    from ..constants import AU, MM_S2
+    from ..plotting import new_axes
+    from ..plotting.transfer import plot_study
+
+    st, s = run_.study, run_.spec.study
+    cols = ["model", "r1", "a_c", "tof_days", "revolutions", "n_switches", "n_coast_arcs",
+            "residual", "method", "success", "status", "message"]
+    tb = st.table[cols].copy()
+    tb.insert(1, "r1_au", tb.pop("r1") / AU)
+    tb.insert(2, "a_c_mm_s2", tb.pop("a_c") / MM_S2)
+    files = [directory / n for n in ("study.csv", "summary.json", "study.png")]
+    tb.to_csv(files[0], index=False)
+    files[1].write_text(json.dumps({"param": s.param, "seconds": st.seconds, "message": st.message}, indent=2))
+    fig, (a,) = new_axes(1)
+    plot_study(st, ax=a)
+    fig.savefig(files[2], dpi=110)
+    return files

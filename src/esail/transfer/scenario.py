@@ -23,33 +23,57 @@ from typing import Literal
 
 from pydantic import model_validator
 
-from ..scenario import RangeSpec, ScenarioModel, ranged, register_scenario
+from ..constants import AU, DEG
+from ..params import A_C_MM_S2, Quantity
+from ..scenario import RangeSpec, ScenarioModel, register_scenario
 
-__all__ = ["TransferSpec", "StudySpec", "TransferScenario"]
+__all__ = ["TransferSpec", "StudySpec", "TransferScenario", "QUANTITIES", "MODELS", "EFFORTS"]
 
-_MODELS = ("refined", "circle", "classical")
+MODELS = ("refined", "circle", "classical")
+EFFORTS = ("quick", "normal", "thorough")
+
+#: The inputs of a transfer, each declared once: the scenario fields, the ``esail transfer``
+#: options and the ``transfer`` sweep target's parameters are generated from these.
+QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
+    Quantity("r0", AU, 0.05, 100.0, "au", key="r0_au", doc="Initial circular orbit radius"),
+    Quantity("r1", AU, 0.05, 100.0, "au", key="r1_au", doc="Final circular orbit radius (!= r0)"),
+    A_C_MM_S2,
+    Quantity("model", choices=MODELS, key="model",
+             doc="Thrust model: refined (= circle, the analytical optimal law) or classical"),
+    # MT Eq. (3): the cone angle itself is limited, so any limit below 90 deg is a valid model
+    Quantity("alpha_max", DEG, 0.0, 90.0, "deg", lo_open=True, hi_open=True, key="alpha_max_deg",
+             doc="Classical model: largest cone angle"),
+    Quantity("theta1", DEG, -1e6, 1e6, "deg", key="theta1_deg",
+             doc="Fixed final polar angle, modulo 360 (omit: free)"),
+    Quantity("effort", choices=EFFORTS, key="effort",
+             doc="Search effort: stop at the first verified extremal, the default, or try every start"),
+    # the search's budget counts work (integration steps), so it is the same search on every machine
+    Quantity("max_work", 1.0, 0.0, 1e12, "work units", lo_open=True, key="max_work",
+             doc="Budget of the search in work units (integration steps)"),
+    # only an outer guard: a search cut short by it is reported with its own status
+    Quantity("time_limit", 1.0, 0.0, 3600.0, "s", lo_open=True, key="time_limit_s",
+             doc="Outer wall-clock guard of the search"),
+)}
+_Q = QUANTITIES
 
 
 class TransferSpec(ScenarioModel):
     """``[transfer]``: the circle-to-circle transfer (units in the key names)."""
 
-    r0_au: ranged(0.05, 100.0, "au") = 1.0
-    r1_au: ranged(0.05, 100.0, "au")
-    a_c_mm_s2: ranged(0.0, 1000.0, "mm/s^2", lo_open=True)
+    r0_au: _Q["r0_au"].field() = 1.0
+    r1_au: _Q["r1_au"].field()
+    a_c_mm_s2: _Q["a_c_mm_s2"].field()
     model: Literal["refined", "circle", "classical"] = "refined"
-    alpha_max_deg: ranged(0.0, 90.0, "deg", lo_open=True, hi_open=True) | None = None
+    alpha_max_deg: _Q["alpha_max_deg"].field() | None = None
     theta1_deg: float | None = None
     moving_target: bool = False
     effort: Literal["quick", "normal", "thorough"] = "normal"
-    # the search's budget in work units (integration steps), the API's solve.DEFAULT_MAX_WORK: the
-    # same search on every machine (docs/design.md, "Determinism")
-    max_work: ranged(0.0, 1e12, "work units", lo_open=True) = 3.0e7
-    # the outer wall-clock guard of the search, the API's solve.DEFAULT_TIME_LIMIT; a search cut
-    # short by it is reported as such (status 4)
-    time_limit_s: ranged(0.0, 3600.0, "s", lo_open=True) = 1800.0
+    max_work: _Q["max_work"].field() = 3.0e7
+    time_limit_s: _Q["time_limit_s"].field() = 1800.0
 
     @property
     def search_seconds(self) -> float:
+        """The outer wall-clock guard [s] (``time_limit_s``)."""
         return self.time_limit_s
 
     @model_validator(mode="after")

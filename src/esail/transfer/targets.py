@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..constants import AU, DEG, MM_S2
+from ..constants import AU
 from ..sweep import STATUS_FAILED, PointResult
-from ..sweep_targets import Param, Target, register_target
+from ..sweep.targets import Target, register_target
+from .scenario import QUANTITIES
 
 __all__ = ["transfer_point"]
 
@@ -50,15 +51,7 @@ def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU
 
 register_target(Target(
     "transfer", transfer_point,
-    {
-        "r0_au": Param("r0", AU, 0.05, 100.0, "au", doc="initial circular orbit radius"),
-        "r1_au": Param("r1", AU, 0.05, 100.0, "au", doc="final circular orbit radius"),
-        "a_c_mm_s2": Param("a_c", MM_S2, 0.0, 1000.0, "mm/s^2", lo_open=True),
-        "model": Param("model", choices=("refined", "circle", "classical"), doc="thrust model"),
-        "alpha_max_deg": Param("alpha_max", DEG, 0.0, 89.999, "deg", lo_open=True,
-                               doc="classical model: largest cone angle"),
-        "theta1_deg": Param("theta1", DEG, -1e6, 1e6, "deg", doc="fixed final polar angle (omit: free)"),
-    },
+    {key: QUANTITIES[key] for key in ("r0_au", "r1_au", "a_c_mm_s2", "model", "alpha_max_deg", "theta1_deg")},
     {"tof": "s, minimum flight time", "tof_days": "days, minimum flight time",
      "revolutions": "-, polar angle swept / 360 deg", "n_switches": "-, thrust switches",
      "n_coast_arcs": "-, thrust-off arcs", "residual": "-, boundary residual",
