@@ -4,10 +4,8 @@
 and ``figures/``. See :mod:`esail.papers.base` for how a paper adds a part.
 """
 
-from . import att, mt, dnko, aep  # noqa: F401  (registration, in the report's order)
-from .base import PAPERS, Number, Paper, PartContext
+from . import att, mt, dnko, aep  # noqa: F401  (registration)
+from .base import PAPER_KEYS, PAPERS, Number, Paper, PartContext
 from .report import Report, run_report, write_report
-
-PAPER_KEYS = tuple(PAPERS)
 
 __all__ = ["PAPERS", "PAPER_KEYS", "Number", "Paper", "PartContext", "Report", "run_report", "write_report"]

@@ -9,6 +9,7 @@ A paper module creates one :class:`Paper` and registers parts on it::
         ctx.number("Eq. (29)", "d", "", published="0.7477", computed=d, reason="...")
         ctx.figure("MT-fig3", "Fig. 3", "Cone angle and gamma against pitch angle", fig)
         ctx.invariant("Earth-Mars, a_c = 0.1 mm/s^2", "H", res.h_drift, tol=1e-8)
+        ctx.table("Derived parameters", ("sail", "sigma [kg/m/s]"), [("1", "1.2e-9")])
 
 Every long propagation a part reports declares its invariant with :meth:`PartContext.invariant`
 (the drift is taken from the result object, never recomputed here); a number computed from that
@@ -16,7 +17,8 @@ propagation names it with ``invariant=`` so the drift stands beside it in ``numb
 propagation without an invariant (a controlled run) is declared with ``drift=nan`` and the
 control experiment that checks the same integration in the case where one exists.
 
-A later issue adds its paper's analyses as further parts; nothing else changes.
+A paper's further analyses are added as further parts; nothing else changes. The report runs the
+papers in the order of :data:`PAPER_KEYS`.
 """
 
 from __future__ import annotations
@@ -25,9 +27,13 @@ import math
 import time
 import traceback
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
-__all__ = ["Number", "Invariant", "FigureItem", "PartResult", "PartContext", "Paper", "PAPERS", "register_paper"]
+__all__ = ["Number", "Invariant", "FigureItem", "TableItem", "PartResult", "PartContext", "Paper", "PAPERS",
+           "PAPER_KEYS", "register_paper"]
+
+# The papers of the report, in the report's order (the keys the paper modules register).
+PAPER_KEYS: tuple[str, ...] = ("ATT", "MT", "DNKO", "AEP")
 
 
 def _printed_tolerance(published: str) -> float:
@@ -41,38 +47,67 @@ def _printed_tolerance(published: str) -> float:
 
 @dataclass(frozen=True)
 class Number:
-    """A published number beside the value esail computes for it."""
+    """A published number beside the value esail computes for it.
+
+    Parameters
+    ----------
+    paper : str
+        Key of the paper (e.g. "MT").
+    ref : str
+        Equation, figure or section of the paper the number is printed in.
+    quantity : str
+        What the number is.
+    unit : str
+        Its unit as printed ("" for a dimensionless number).
+    published : str
+        The number as printed.
+    computed : float
+        esail's value [``unit``].
+    tol : float
+        Absolute tolerance of the comparison [``unit``].
+    reason : str
+        Why esail's value differs, when it does ("" otherwise).
+    invariant : str
+        The invariant of the propagation this number comes from ("" if none).
+    drift : float
+        Its largest relative change along that propagation [-] (NaN if none).
+    """
 
     paper: str
-    ref: str            # equation, figure or section of the paper
+    ref: str
     quantity: str
     unit: str
-    published: str      # as printed
+    published: str
     computed: float
-    tol: float          # absolute tolerance in ``unit``
-    reason: str = ""    # why esail's value differs, when it does
-    invariant: str = "" # the invariant of the propagation this number comes from ("" if none)
-    drift: float = math.nan   # its largest relative change along that propagation
+    tol: float
+    reason: str = ""
+    invariant: str = ""
+    drift: float = math.nan
 
     @property
     def published_value(self) -> float:
+        """The printed number as a float [``unit``]."""
         return float(self.published)
 
     @property
     def abs_diff(self) -> float:
+        """esail's value minus the printed one [``unit``]."""
         return self.computed - self.published_value
 
     @property
     def rel_diff(self) -> float:
+        """The difference relative to the printed value [-] (NaN where that is 0)."""
         p = self.published_value
         return self.abs_diff / abs(p) if p != 0 else math.nan
 
     @property
     def agrees(self) -> bool:
+        """Whether the difference is within the tolerance."""
         return abs(self.abs_diff) <= self.tol * (1 + 1e-9)
 
     @property
     def verdict(self) -> str:
+        """"match", "explained" (differs, with a reason) or "MISMATCH" (differs unexplained)."""
         if self.agrees:
             return "match"
         return "explained" if self.reason else "MISMATCH"
@@ -82,21 +117,34 @@ class Number:
 class Invariant:
     """The drift of an integral of the motion along one long propagation of the report.
 
-    ``drift`` is the largest relative change over the propagation's samples (NaN: the run has no
-    invariant, e.g. a controlled one, and ``case`` names the control experiment that checks it);
-    ``tol`` the bound it must stay under, justified by the integration tolerance (docs/design.md,
-    "Invariants in the report").
+    Parameters
+    ----------
+    paper : str
+        Key of the paper.
+    result : str
+        Which propagation (e.g. "E-sail 1, 2000 s, quaternions").
+    invariant : str
+        The integral, e.g. "h_z = rho^2 dphi/dt", "Jacobi constant", "H".
+    drift : float
+        Its largest relative change over the propagation's samples [-]; NaN: the run has no
+        invariant (a controlled one) and ``case`` names the control experiment that checks it.
+    tol : float
+        The bound the drift must stay under [-], justified by the integration tolerance
+        (docs/design.md, "Invariants in the report").
+    case : str
+        Where the invariant holds, when only in a special case.
     """
 
     paper: str
-    result: str         # which propagation (e.g. "E-sail 1, 2000 s, quaternions")
-    invariant: str      # e.g. "h_z = rho^2 dphi/dt", "Jacobi constant", "H"
+    result: str
+    invariant: str
     drift: float
     tol: float
-    case: str = ""      # where the invariant holds, when only in a special case
+    case: str = ""
 
     @property
     def verdict(self) -> str:
+        """"kept", "EXCEEDED" or "no invariant"."""
         if math.isnan(self.drift):
             return "no invariant"
         return "kept" if self.drift <= self.tol else "EXCEEDED"
@@ -104,28 +152,95 @@ class Invariant:
 
 @dataclass(frozen=True)
 class FigureItem:
-    """A figure of esail's, reproducing ``paper_figure`` of the paper."""
+    """A figure of esail's, reproducing ``paper_figure`` of the paper.
+
+    Parameters
+    ----------
+    id : str
+        File stem and HTML anchor (e.g. "MT-fig3").
+    paper_figure : str
+        The paper's figure it reproduces (e.g. "Fig. 3"), or where in the paper it belongs.
+    caption : str
+        The caption.
+    figure : matplotlib.figure.Figure
+        The figure.
+    notes : str
+        Further text after the caption.
+    """
 
     id: str
-    paper_figure: str   # e.g. "Fig. 3"
+    paper_figure: str
     caption: str
-    figure: Any         # matplotlib Figure
+    figure: Any
     notes: str = ""
+
+
+@dataclass(frozen=True)
+class TableItem:
+    """A table of derived values in a part (shown in ``index.html``, not in the CSV files).
+
+    Parameters
+    ----------
+    caption : str
+        What the table shows, with the conditions that hold for every row.
+    columns : tuple of str
+        The column headers, each with its unit.
+    rows : tuple of tuple of str
+        The cells, formatted.
+    position : int
+        The number of the part's notes written before it (the table is shown after them).
+    """
+
+    caption: str
+    columns: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+    position: int = 0
 
 
 @dataclass
 class PartResult:
+    """What one part of a paper recorded.
+
+    Parameters
+    ----------
+    title : str
+        The part's title.
+    numbers : list of Number
+        The published numbers it recomputed.
+    figures : list of FigureItem
+        Its figures.
+    notes : list of str
+        Its paragraphs (a traceback where it failed).
+    invariants : list of Invariant
+        The invariants of its long propagations.
+    tables : list of TableItem
+        Its tables of derived values.
+    error : str
+        The exception that ended it ("" when it completed).
+    seconds : float
+        Its run time [s].
+    """
+
     title: str
     numbers: list[Number] = field(default_factory=list)
     figures: list[FigureItem] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     invariants: list[Invariant] = field(default_factory=list)
+    tables: list[TableItem] = field(default_factory=list)
     error: str = ""
     seconds: float = 0.0
 
 
 class PartContext:
-    """What a part function receives: collectors for numbers, figures and notes."""
+    """What a part function receives: collectors for numbers, figures, tables and notes.
+
+    Parameters
+    ----------
+    paper : Paper
+        The paper the part belongs to.
+    result : PartResult
+        Where the records go.
+    """
 
     def __init__(self, paper: "Paper", result: PartResult) -> None:
         self._paper = paper
@@ -133,9 +248,33 @@ class PartContext:
 
     def number(self, ref: str, quantity: str, unit: str, published: str, computed: float,
                tol: float | None = None, reason: str = "", invariant: "Invariant | None" = None) -> Number:
-        """Record ``computed`` beside ``published`` (a string as printed). ``tol`` defaults to
-        half a unit of the last printed digit. ``invariant``: the :meth:`invariant` record of the
-        propagation the number comes from (its drift is shown beside the number)."""
+        """Record ``computed`` beside ``published``.
+
+        Parameters
+        ----------
+        ref : str
+            Equation, figure or section of the paper.
+        quantity : str
+            What the number is.
+        unit : str
+            Its unit as printed ("" if dimensionless).
+        published : str
+            The number as printed.
+        computed : float
+            esail's value [``unit``].
+        tol : float, optional
+            Absolute tolerance [``unit``]; default half a unit of the last printed digit.
+        reason : str
+            Why esail's value differs, where it does.
+        invariant : Invariant, optional
+            The :meth:`invariant` record of the propagation the number comes from (its drift is
+            shown beside the number).
+
+        Returns
+        -------
+        Number
+            The record.
+        """
         inv_name, drift = ("", math.nan) if invariant is None else (invariant.invariant, invariant.drift)
         n = Number(self._paper.key, ref, quantity, unit, published, float(computed),
                    _printed_tolerance(published) if tol is None else float(tol), reason, inv_name, float(drift))
@@ -169,10 +308,56 @@ class PartContext:
         return inv
 
     def figure(self, id: str, paper_figure: str, caption: str, figure: Any, notes: str = "") -> None:
+        """Record a figure.
+
+        Parameters
+        ----------
+        id : str
+            File stem and anchor, unique in the report (e.g. "MT-fig3").
+        paper_figure : str
+            The paper's figure it reproduces (e.g. "Fig. 3").
+        caption : str
+            The caption.
+        figure : matplotlib.figure.Figure
+            The figure.
+        notes : str
+            Further text after the caption.
+        """
         self._result.figures.append(FigureItem(id, paper_figure, caption, figure, notes))
 
     def note(self, text: str) -> None:
+        """Record a paragraph of the part.
+
+        Parameters
+        ----------
+        text : str
+            The paragraph (plain text).
+        """
         self._result.notes.append(text)
+
+    def table(self, caption: str, columns: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
+        """Record a table of derived values, shown after the notes recorded so far.
+
+        Parameters
+        ----------
+        caption : str
+            What the table shows, with the conditions common to every row.
+        columns : sequence of str
+            Column headers, each with its unit.
+        rows : sequence of sequence of str
+            The formatted cells, one sequence per row, as many cells as columns.
+
+        Raises
+        ------
+        ValueError
+            If a row has another number of cells than there are columns.
+        """
+        cols = tuple(str(c) for c in columns)
+        cells = tuple(tuple(str(c) for c in row) for row in rows)
+        for row in cells:
+            if len(row) != len(cols):
+                raise ValueError(f"table {caption!r}: a row has {len(row)} cells for {len(cols)} columns")
+        self._result.tables.append(TableItem(caption, cols, cells, len(self._result.notes)))
 
 
 PartFn = Callable[[PartContext], None]
@@ -180,14 +365,41 @@ PartFn = Callable[[PartContext], None]
 
 @dataclass
 class Paper:
+    """One paper of the report and its parts.
+
+    Parameters
+    ----------
+    key : str
+        Short key (e.g. "MT"), one of :data:`PAPER_KEYS`.
+    title : str
+        The paper's title.
+    citation : str
+        Authors, journal, volume, year, pages.
+    pending : str
+        What is not implemented yet (shown in the report); "" when all is.
+    parts : list of (str, callable)
+        The registered parts, (title, function), in the report's order.
+    """
+
     key: str
     title: str
     citation: str
-    pending: str = ""   # what is not implemented yet (shown in the report)
+    pending: str = ""
     parts: list[tuple[str, PartFn]] = field(default_factory=list)
 
     def part(self, title: str) -> Callable[[PartFn], PartFn]:
-        """Decorator registering a part of this paper's reproduction."""
+        """Decorator registering a part of this paper's reproduction.
+
+        Parameters
+        ----------
+        title : str
+            The part's title in the report.
+
+        Returns
+        -------
+        callable
+            The decorator; it returns the function unchanged.
+        """
 
         def deco(fn: PartFn) -> PartFn:
             self.parts.append((title, fn))
@@ -196,7 +408,20 @@ class Paper:
         return deco
 
     def run_part(self, title: str, fn: PartFn) -> PartResult:
-        """Run one part; an exception is recorded in the result, not raised."""
+        """Run one part; an exception is recorded in the result, not raised.
+
+        Parameters
+        ----------
+        title : str
+            The part's title.
+        fn : callable
+            The part function, called with a :class:`PartContext`.
+
+        Returns
+        -------
+        PartResult
+            What the part recorded, with its run time and, if it raised, the error.
+        """
         result = PartResult(title)
         t0 = time.perf_counter()
         try:
@@ -212,5 +437,17 @@ PAPERS: dict[str, Paper] = {}
 
 
 def register_paper(paper: Paper) -> Paper:
+    """Add ``paper`` to :data:`PAPERS` under its key.
+
+    Parameters
+    ----------
+    paper : Paper
+        The paper.
+
+    Returns
+    -------
+    Paper
+        The same paper, for ``MT = register_paper(Paper(...))``.
+    """
     PAPERS[paper.key] = paper
     return paper

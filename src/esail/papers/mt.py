@@ -29,14 +29,12 @@ def thrust_models(ctx: PartContext) -> None:
     a_c = 1.0 * MM_S2
     refined = get_model("refined", a_c=a_c)
     circle = get_model("circle", a_c=a_c)
-    linear = get_model("classical", a_c=a_c, alpha_max=45.0 * DEG)  # alpha = alpha_n/2 on [0, 90] deg
-    t_ref = tabulate(refined, num=361)
-    t_ref_signed = tabulate(refined, num=721, signed=True)
-    t_circle = tabulate(circle, num=361)
-    t_circle_signed = tabulate(circle, num=721, signed=True)
-    t_linear = tabulate(linear, num=361)
+    opt = _thrust_numbers(ctx, refined, circle)
+    _thrust_figures(ctx, refined, circle, opt)
 
-    # --- numbers ------------------------------------------------------------------------
+
+def _thrust_numbers(ctx: PartContext, refined, circle):
+    """The published numbers of the refined model and its circle form; returns the optimal-pitch table."""
     g90 = refined.gamma(0.5 * math.pi)
     ctx.number("Eq. (29)", "circle centre d = [gamma(0) + gamma(90 deg)]/2", "", "0.7477", circle.d,
                reason="the polynomial gives d = 0.747807: MT rounds it down to 0.7477 (REFERENCE: 0.7478)")
@@ -70,7 +68,17 @@ def thrust_models(ctx: PartContext) -> None:
     i_best = int(np.argmax(np.abs(ctrl["a_theta"])))
     ctx.number("Fig. 9, Eq. (44)", "|delta| of the largest transverse thrust", "deg", "90",
                abs(ctrl["nu"][i_best]) / DEG, tol=0.1)
+    return opt
 
+
+def _thrust_figures(ctx: PartContext, refined, circle, opt) -> None:
+    """The circle form against the polynomial, and Figs. 3, 5, 6, 10 and 11."""
+    linear = get_model("classical", a_c=refined.a_c, alpha_max=45.0 * DEG)  # alpha = alpha_n/2 on [0, 90] deg
+    t_ref = tabulate(refined, num=361)
+    t_ref_signed = tabulate(refined, num=721, signed=True)
+    t_circle = tabulate(circle, num=361)
+    t_circle_signed = tabulate(circle, num=721, signed=True)
+    t_linear = tabulate(linear, num=361)
     err_alpha = np.max(np.abs(t_ref.alpha - t_circle.alpha)) / DEG
     err_gamma = np.max(np.abs(t_ref.gamma - t_circle.gamma))
     ctx.note(
@@ -83,7 +91,6 @@ def thrust_models(ctx: PartContext) -> None:
         f"for the circle form."
     )
 
-    # --- figures ------------------------------------------------------------------------
     fig, (a, b) = new_axes(2)
     plot_cone_angle([t_ref, t_linear], ax=a, labels=["refined (Eq. 4)", r"$\alpha = \alpha_n/2$"])
     plot_gamma([t_ref], ax=b, labels=["refined (Eq. 6)"])
@@ -113,9 +120,7 @@ def thrust_models(ctx: PartContext) -> None:
                "nu = 2 alpha_n: cone angle (a) and gamma (b).", fig)
 
 
-# --------------------------------------------------------------------------------------------
-# Minimum-time transfers (Secs. 3-5): issue 6
-# --------------------------------------------------------------------------------------------
+# --- minimum-time transfers (Secs. 3-5) -----------------------------------------------------
 
 # Tolerance of the H drift (docs/design.md, "Invariants in the report"): the transfer solver's own
 # acceptance bound for an indirect extremal (H_DRIFT_ACCEPT of esail.transfer.solve). The direct
@@ -186,29 +191,43 @@ def control_law(ctx: PartContext) -> None:
 
 @MT.part("Minimum-time transfers (Sec. 5: Figs. 13-18, Eq. 49)")
 def transfers(ctx: PartContext) -> None:
-    from ..constants import AU, DAY
-    from ..plotting.transfer import plot_diagnostics, plot_eq49, plot_histories, plot_study, plot_trajectory
-    from ..transfer import CircleLaw, eq49_flight_time, law_for, min_time_transfer
-    from ..transfer import direct as direct_mod
-    from ..transfer.study import study_point_result, transfer_study
+    from ..constants import AU
 
     r_mars = 1.524 * AU
-    # --- the two studies (sweep layer, continuation chains both ways) -------------------
+    st13, st15, ac_vals, inv15 = _transfer_studies(ctx, r_mars)
+    em_low, em_printed, inv_low, inv_pr = _earth_mars_times(ctx, st15, ac_vals, inv15, r_mars)
+    _eq49_numbers(ctx, em_low, em_printed, inv_low, inv_pr, r_mars)
+    e49 = _eq49_validity(ctx, em_low, st15, ac_vals, inv_low)
+    _collocation_check(ctx, st13, st15, ac_vals, r_mars)
+    _transfer_figures(ctx, st13, st15, ac_vals, em_low, e49)
+
+
+def _transfer_studies(ctx: PartContext, r_mars: float):
+    """The Fig. 13 and Fig. 15 studies (sweep layer, continuation chains both ways) and their invariants."""
+    from ..transfer.study import transfer_study
+
     st13 = transfer_study("r1", _r1_values(), a_c=1.0 * MM_S2, workers=None)
     ac_vals = np.linspace(1.0, 0.1, 19) * MM_S2
     st15 = transfer_study("a_c", ac_vals, r1=r_mars, workers=None)
     for st, fig_ref in ((st13, "Fig. 13"), (st15, "Fig. 15")):
         ctx.note(f"{fig_ref}: {st.message} ({st.seconds:.1f} s through the sweep layer, two passes along "
                  f"the continuation chains).")
-    inv13 = _study_invariant(ctx, st13, "Fig. 13 study, a_c = 1 mm/s^2, r1 = 0.3-1.6 au")
+    # Fig. 13 has no published number: its drift is in the invariants table only.
+    _study_invariant(ctx, st13, "Fig. 13 study, a_c = 1 mm/s^2, r1 = 0.3-1.6 au")
     inv15 = _study_invariant(ctx, st15, "Fig. 15 study, Earth-Mars, a_c = 0.1-1 mm/s^2")
-    del inv13   # Fig. 13 has no published number; its drift is in the invariants table
+    return st13, st15, ac_vals, inv15
+
+
+def _earth_mars_times(ctx: PartContext, st15, ac_vals: np.ndarray, inv15, r_mars: float):
+    """The published Earth-Mars flight times: a_c = 0.1 mm/s^2 (full-precision and printed d, R) and
+    the refined-over-classical ratios of Fig. 15."""
+    from ..constants import AU, DAY
+    from ..transfer import CircleLaw, min_time_transfer
+
     t_ref = st15.tof("refined")
     t_cla = st15.tof("classical")
     i01 = int(np.argmin(np.abs(ac_vals - 0.1 * MM_S2)))
     i1 = int(np.argmin(np.abs(ac_vals - 1.0 * MM_S2)))
-
-    # --- published numbers --------------------------------------------------------------
     em_low = min_time_transfer(AU, r_mars, 0.1 * MM_S2, "refined", guess=st15.seed("refined", i01),
                                effort="quick", n_output=2001)
     tof_low = em_low.tof_days
@@ -224,8 +243,8 @@ def transfers(ctx: PartContext) -> None:
     ctx.number("Sec. 5, Fig. 17", "the same with MT's printed d = 0.7477, R = 0.2523", "days", "3281",
                em_printed.tof_days, invariant=inv_pr)
     ctx.note(f"Earth-Mars at a_c = 0.1 mm/s^2: {tof_low:.2f} days with d, R from the polynomial at full "
-             f"precision, {em_printed.tof_days:.2f} days with the printed 4-digit values: the 0.08% "
-             f"difference is the shift REFERENCE warns of. esail uses the full-precision values.")
+             f"precision, {em_printed.tof_days:.2f} days with the printed 4-digit values: a 0.08% "
+             f"difference (Notes on the papers, mt-d-r). esail uses the full-precision values.")
     diff_low = (t_ref[i01] - t_cla[i01]) / DAY
     ctx.number("Sec. 5, Fig. 15", "refined minus classical time at a_c = 0.1 mm/s^2 ('about')", "days", "1500",
                diff_low, tol=50.0, invariant=inv15)
@@ -235,6 +254,15 @@ def transfers(ctx: PartContext) -> None:
                       "not 100%: the 100% is loose wording", invariant=inv15)
     ctx.number("Sec. 5, Fig. 15", "increase of the refined over the classical time at a_c = 1 mm/s^2 ('about')",
                "%", "30", 100.0 * (t_ref[i1] / t_cla[i1] - 1.0), tol=2.0, invariant=inv15)
+    return em_low, em_printed, inv_low, inv_pr
+
+
+def _eq49_numbers(ctx: PartContext, em_low, em_printed, inv_low, inv_pr, r_mars: float) -> None:
+    """The approximate flight time of Eq. (49) in its two printed forms and its error."""
+    from ..constants import AU, DAY
+    from ..transfer import eq49_flight_time, law_for
+
+    tof_low = em_low.tof_days
     law = law_for("refined")[0]
     e49_paper = eq49_flight_time(AU, r_mars, 0.1 * MM_S2, gamma_bar=0.7891, alpha_bar=18.6 * DEG) / DAY
     e49_tan = eq49_flight_time(AU, r_mars, 0.1 * MM_S2, gamma_bar=0.7891, alpha_bar=18.65 * DEG) / DAY
@@ -251,39 +279,59 @@ def transfers(ctx: PartContext) -> None:
                invariant=inv_low)
     ctx.note(f"Eq. (49) with the circle form's exact largest transverse thrust R = {law.R:.6f} (gamma_bar "
              f"sin(alpha_bar) at alpha_n = 45 deg): {e49_exact:.1f} days. MT's remark on the error of Eq. (49) "
-             f"(2.3%, with a stray '75 days') reads as 77 days, 2.3% of 3281 days (REFERENCE).")
+             f"(2.3%, with a stray '75 days') reads as 77 days, 2.3% of 3281 days (Notes on the papers, mt-75-days).")
+
+
+def _eq49_validity(ctx: PartContext, em_low, st15, ac_vals: np.ndarray, inv_low) -> np.ndarray:
+    """The cone angle and coast arcs of the a_c = 0.1 mm/s^2 extremal (Figs. 16-17), and the error of
+    Eq. (49) along the Fig. 15 study (Fig. 18); returns Eq. (49)'s times along the study [s]."""
     h = em_low.history
     on = h.tau > 0
     ctx.number("Fig. 17", "mean optimal cone angle at a_c = 0.1 mm/s^2 ('about 18')", "deg", "18",
                float(np.mean(h.alpha[on])) / DEG, tol=0.5, invariant=inv_low)
     ctx.number("Fig. 16-17", "coast arcs at a_c = 0.1 mm/s^2 (a spiral without coasting)", "", "0",
                len(em_low.coast_arcs), invariant=inv_low)
-    # Eq. (49) validity (Fig. 18)
+    t_ref = st15.tof("refined")
     e49 = st15.eq49("refined")
     err = (t_ref - e49) / t_ref
+    i01 = int(np.argmin(np.abs(ac_vals - 0.1 * MM_S2)))
     i015 = int(np.argmin(np.abs(ac_vals - 0.15 * MM_S2)))
-    ctx.note("Fig. 18: error of Eq. (49) (largest transverse thrust) against the actual time: "
-             + ", ".join(f"{ac_vals[i] / MM_S2:.2f} mm/s^2: {100 * err[i]:.1f}%" for i in (i01, i015, 16, 14, 10, 0)
-                         if i < len(err)) + ". The paper calls it good for a_c <= 0.15 mm/s^2.")
+    rows = [(f"{ac_vals[i] / MM_S2:.2f}", f"{100 * err[i]:.1f}") for i in (i01, i015, 16, 14, 10, 0) if i < len(err)]
+    ctx.table("Fig. 18: error of Eq. (49) (largest transverse thrust) against the actual Earth-Mars time; the paper "
+              "calls it good for a_c <= 0.15 mm/s^2.", ("a_c [mm/s^2]", "error [%]"), rows)
+    return e49
 
-    # --- cross-check by direct collocation ----------------------------------------------
-    if direct_mod.available():
-        rows = []
-        for model, ac, r1 in (("refined", 1.0, r_mars), ("classical", 1.0, r_mars), ("refined", 0.1, r_mars),
-                              ("refined", 1.0, 0.5 * AU), ("classical", 1.0, 0.5 * AU)):
-            st, i = (st15, int(np.argmin(np.abs(ac_vals - ac * MM_S2)))) if r1 == r_mars else \
-                (st13, int(np.argmin(np.abs(st13.values - r1))))
-            r1 = float(st.values[i]) if st is st13 else r1       # the study's own point
-            ind = study_point_result(st, model, i, n_output=801)
-            d = direct_mod.direct_transfer(AU, r1, ac * MM_S2, model, segments=120, initial=ind)
-            rows.append(f"{model} r1 = {r1 / AU:.3g} au, a_c = {ac:g}: indirect {ind.tof_days:.3f} d, direct "
-                        f"{d.tof_days:.3f} d ({(d.tof - ind.tof) / ind.tof:+.1e})")
-        ctx.note("Indirect against direct collocation (CasADi/IPOPT, Hermite-Simpson, 120 segments, initialised "
-                 "with the indirect trajectory): " + "; ".join(rows) + ".")
-    else:
+
+def _collocation_check(ctx: PartContext, st13, st15, ac_vals: np.ndarray, r_mars: float) -> None:
+    """Five extremals of the studies against direct collocation initialised with them."""
+    from ..constants import AU
+    from ..transfer import direct as direct_mod
+    from ..transfer.study import study_point_result
+
+    if not direct_mod.available():
         ctx.note("Direct-collocation cross-check skipped: CasADi is not installed.")
+        return
+    rows = []
+    for model, ac, r1 in (("refined", 1.0, r_mars), ("classical", 1.0, r_mars), ("refined", 0.1, r_mars),
+                          ("refined", 1.0, 0.5 * AU), ("classical", 1.0, 0.5 * AU)):
+        st, i = (st15, int(np.argmin(np.abs(ac_vals - ac * MM_S2)))) if r1 == r_mars else \
+            (st13, int(np.argmin(np.abs(st13.values - r1))))
+        r1 = float(st.values[i]) if st is st13 else r1       # the study's own point
+        ind = study_point_result(st, model, i, n_output=801)
+        d = direct_mod.direct_transfer(AU, r1, ac * MM_S2, model, segments=120, initial=ind)
+        rows.append((model, f"{r1 / AU:.3g}", f"{ac:g}", f"{ind.tof_days:.3f}", f"{d.tof_days:.3f}",
+                     f"{(d.tof - ind.tof) / ind.tof:+.1e}"))
+    ctx.table("Indirect against direct collocation (CasADi/IPOPT, Hermite-Simpson, 120 segments, initialised "
+              "with the indirect trajectory).", ("model", "r1 [au]", "a_c [mm/s^2]", "indirect [days]",
+                                                  "direct [days]", "direct/indirect - 1"), rows)
 
-    # --- figures ------------------------------------------------------------------------
+
+def _transfer_figures(ctx: PartContext, st13, st15, ac_vals: np.ndarray, em_low, e49: np.ndarray) -> None:
+    """Figs. 13-18 and the diagnostics of the a_c = 0.1 mm/s^2 extremal."""
+    from ..constants import AU
+    from ..plotting.transfer import plot_diagnostics, plot_eq49, plot_histories, plot_study, plot_trajectory
+    from ..transfer.study import study_point_result
+
     fig, (a,) = new_axes(1)
     plot_study(st13, ax=a)
     ctx.figure("MT-fig13", "Fig. 13", "Minimum flight time against the final radius, r0 = 1 au, a_c = 1 mm/s^2: "
@@ -310,8 +358,8 @@ def transfers(ctx: PartContext) -> None:
                fig)
     fig, axes = new_axes(4, size=(4.0, 3.4))
     plot_histories(em_low, axes=axes)
-    ctx.figure("MT-fig17", "Fig. 17", f"Earth-Mars, refined model, a_c = 0.1 mm/s^2 ({tof_low:.1f} days): radius, "
-               "velocity components over the local circular speed, cone angle and angular momentum.", fig)
+    ctx.figure("MT-fig17", "Fig. 17", f"Earth-Mars, refined model, a_c = 0.1 mm/s^2 ({em_low.tof_days:.1f} days): "
+               "radius, velocity components over the local circular speed, cone angle and angular momentum.", fig)
     fig, (a,) = new_axes(1)
     plot_eq49(st15, e49, ax=a)
     ctx.figure("MT-fig18", "Fig. 18", "Earth-Mars: actual minimum time (solid) and Eq. (49) (dashed).", fig)
