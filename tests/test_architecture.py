@@ -1,6 +1,9 @@
 """Layering of the package (STYLE.md): a lower layer never imports a higher one.
 
-core (float kernels) < domain (thrust, displaced, sweep, analyses) < plotting < papers < cli.
+base (constants, units, errors, the registry, quantities, the result contract) < core (the
+propagation layer) < domain (thrust, the analyses' models and kernels, sweep) < plotting < papers <
+the front end (the commands and each analysis's ``analysis`` module, which runs it and writes its
+files and figures).
 Checked on the source with ast, so a new module is covered as soon as it exists.
 """
 
@@ -10,7 +13,8 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "esail"
-BASE = {"esail", "esail.constants", "esail.scales", "esail.errors", "esail._plugins"}
+BASE = {"esail", "esail.constants", "esail.scales", "esail.errors", "esail.registry", "esail.params",
+        "esail.results", "esail.cli_types"}
 
 
 def _module_name(path: Path) -> str:
@@ -48,7 +52,7 @@ def _layer(mod: str) -> str:
         return "base"
     if len(parts) > 1 and parts[1] == "core":
         return "core"
-    if parts[-1] == "cli" or (len(parts) > 1 and parts[1] in ("cli", "cli_types")):
+    if parts[-1] in ("cli", "analysis") or (len(parts) > 1 and parts[1] in ("cli", "cli_common")):
         return "cli"
     if len(parts) > 1 and parts[1] == "plotting":
         return "plotting"
