@@ -37,7 +37,23 @@ class ScenarioModel(BaseModel):
 
 def ranged(lo: float = -math.inf, hi: float = math.inf, unit: str = "", *, lo_open: bool = False,
            hi_open: bool = False) -> Any:
-    """A float type limited to [lo, hi] (open ends as asked); the error states the range."""
+    """A float type limited to [lo, hi] (open ends as asked); the error states the range.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The bounds, in the key's unit.
+    unit : str
+        The key's unit, written after the range in the message.
+    lo_open, hi_open : bool
+        Whether the lower / upper bound is excluded.
+
+    Returns
+    -------
+    typing.Annotated
+        ``float`` with a validator. A quantity used by more than one front end is better
+        declared as an :class:`esail.params.Quantity` (its :meth:`~esail.params.Quantity.field`).
+    """
 
     def check(v: float) -> float:
         bad = (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi)
@@ -55,7 +71,18 @@ SCENARIO_TYPES: dict[str, type[ScenarioModel]] = {}
 
 
 def register_scenario(kind: str) -> Callable[[type[ScenarioModel]], type[ScenarioModel]]:
-    """Class decorator registering the scenario model of analysis ``kind``."""
+    """Class decorator registering the scenario model of analysis ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        The analysis name (``analysis = "<kind>"`` in a file).
+
+    Returns
+    -------
+    callable
+        The decorator; it returns the class unchanged.
+    """
 
     def deco(cls: type[ScenarioModel]) -> type[ScenarioModel]:
         SCENARIO_TYPES[kind] = cls
@@ -198,7 +225,26 @@ def _fields_at(cls: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
 
 
 def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
-    """Validate parsed TOML ``data``; raise :class:`ScenarioError` with one line naming the problem."""
+    """Validate parsed TOML ``data``; raise :class:`ScenarioError` with one line naming the problem.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed file: a table with ``analysis`` (a registered name, or an older alias) and
+        that analysis's tables.
+    source : str
+        What to name in messages (the file name).
+
+    Returns
+    -------
+    ScenarioModel
+        The validated scenario of the analysis it names.
+
+    Raises
+    ------
+    ScenarioError
+        With one line naming the key, the value and the valid range (or the valid keys).
+    """
     from .registry import analyses, analysis_module, canonical_name
 
     for name in analyses():  # each analysis package registers its scenario model in its module ``scenario``
@@ -234,7 +280,23 @@ def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
 
 
 def load_scenario(path: str | Path) -> ScenarioModel:
-    """Read and validate the TOML scenario file at ``path``."""
+    """Read and validate the TOML scenario file at ``path``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The scenario file.
+
+    Returns
+    -------
+    ScenarioModel
+        The validated scenario.
+
+    Raises
+    ------
+    ScenarioError
+        When the file is missing, unreadable, not UTF-8 TOML, or not a valid scenario.
+    """
     p = Path(path)
     try:
         raw = p.read_bytes()

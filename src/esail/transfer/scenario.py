@@ -58,7 +58,29 @@ _Q = QUANTITIES
 
 
 class TransferSpec(ScenarioModel):
-    """``[transfer]``: the circle-to-circle transfer (units in the key names)."""
+    """``[transfer]``: the circle-to-circle transfer (units in the key names).
+
+    Parameters
+    ----------
+    r0_au, r1_au : float
+        Initial and final circular orbit radii [au], [0.05, 100]; r1 != r0. r0 defaults to 1.
+    a_c_mm_s2 : float
+        Characteristic acceleration [mm/s^2], (0, 1000].
+    model : str
+        ``"refined"`` (default), ``"circle"`` or ``"classical"``.
+    alpha_max_deg : float or None
+        Classical model: largest cone angle [deg], (0, 90); default 30.
+    theta1_deg : float or None
+        Fixed final polar angle [deg]; None leaves it free.
+    moving_target : bool
+        With ``theta1_deg``: the target moves on the final orbit and ``theta1_deg`` is its angle at t0.
+    effort : str
+        ``"quick"``, ``"normal"`` (default) or ``"thorough"``.
+    max_work : float
+        Budget of the search in work units (integration steps), (0, 1e12]; default 3e7.
+    time_limit_s : float
+        Outer wall-clock guard of the search [s], (0, 3600]; default 1800.
+    """
 
     r0_au: _Q["r0_au"].field() = 1.0
     r1_au: _Q["r1_au"].field()
@@ -88,13 +110,24 @@ class TransferSpec(ScenarioModel):
 
 
 class StudySpec(ScenarioModel):
-    """``[study]``: minimum time against one parameter, for one or more models."""
+    """``[study]``: minimum time against one parameter, for one or more models.
+
+    Parameters
+    ----------
+    param : str
+        ``"r1_au"`` or ``"a_c_mm_s2"``: the parameter varied.
+    values : list of float or RangeSpec
+        Its values (in the key's unit), a list or ``{ start, stop, num }``; each > 0.
+    models : list of str
+        The models solved at every value; default refined and classical.
+    """
 
     param: Literal["r1_au", "a_c_mm_s2"]
     values: list[float] | RangeSpec
     models: list[Literal["refined", "circle", "classical"]] = ["refined", "classical"]
 
     def value_list(self) -> list[float]:
+        """The values as a list (a ``{ start, stop, num }`` table expanded)."""
         return self.values.values() if isinstance(self.values, RangeSpec) else list(self.values)
 
     @model_validator(mode="after")
@@ -112,7 +145,17 @@ class StudySpec(ScenarioModel):
 
 @register_scenario("transfer")
 class TransferScenario(ScenarioModel):
-    """A minimum-time transfer (``esail transfer``), or a study of them with ``[study]``."""
+    """A minimum-time transfer (``esail transfer``), or a study of them with ``[study]``.
+
+    Parameters
+    ----------
+    analysis : str
+        ``"transfer"``.
+    transfer : TransferSpec
+        The ``[transfer]`` table.
+    study : StudySpec or None
+        The ``[study]`` table, for a study over r1 or a_c.
+    """
 
     analysis: Literal["transfer"]
     transfer: TransferSpec

@@ -24,8 +24,35 @@ def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU
                    prior_z1: float = 0.0, prior_z2: float = 0.0) -> PointResult:
     """One minimum-time transfer (SI arguments) as a sweep point; carries its seed.
 
-    ``prior = 1`` and ``prior_z0..2``: the canonical unknowns of an earlier solution of this
-    same point (the second, reversed pass of a study), tried beside the chain's guess.
+    Parameters
+    ----------
+    r1 : float
+        Final circular orbit radius [m].
+    a_c : float
+        Characteristic acceleration [m/s^2].
+    model : str
+        ``"refined"``, ``"circle"`` or ``"classical"``.
+    r0 : float
+        Initial circular orbit radius [m].
+    alpha_max : float or None
+        Classical model: largest cone angle [rad] (ignored by the other models).
+    theta1 : float or None
+        Fixed final polar angle [rad]; None or NaN leaves it free.
+    effort : str
+        Search effort: ``"quick"``, ``"normal"`` or ``"thorough"``.
+    guess : TransferResult or Seed or None
+        The neighbour's solution along a continuation chain (the sweep layer passes it).
+    prior : float
+        1 when ``prior_z0..2`` hold the canonical unknowns of an earlier solution of this same
+        point (the second, reversed pass of a study), tried beside ``guess``; 0 otherwise.
+    prior_z0, prior_z1, prior_z2 : float
+        Those unknowns [-] (canonical units).
+
+    Returns
+    -------
+    PointResult
+        The outputs listed in the target's table, success, status, message, and the seed
+        carried to the next point of the chain.
     """
     from .hamiltonian import law_for
     from .solve import Seed, min_time_transfer
