@@ -91,7 +91,7 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
     import time
 
     from ..sweep import point_list, run_sweep
-    from .targets import transfer_point
+    from .targets import prior_transfer_point, transfer_point
 
     if param not in ("r1", "a_c"):
         raise InputError(f"param = {param!r}: valid values are r1, a_c")
@@ -126,11 +126,10 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
     rows2 = []
     for i, r in enumerate(rows):
         ok = bool(first.loc[i, "success"])
-        rows2.append({**r, "prior": 1.0 if ok else 0.0,
-                      **{f"prior_z{k}": float(first.loc[i, f"z{k}"]) if ok else 0.0 for k in range(3)}})
+        rows2.append({**r, **{f"prior_z{k}": float(first.loc[i, f"z{k}"]) if ok else 0.0 for k in range(3)}})
     design2 = point_list(rows2, chains=[c[::-1] for c in chains])
     design2 = type(design2)(design2.params, design2.n, design2.chains, None, design2.seed, labels=("index",))
-    res2 = run_sweep(transfer_point, design2, fixed=fixed, workers=workers, out=out, progress=progress)
+    res2 = run_sweep(prior_transfer_point, design2, fixed=fixed, workers=workers, out=out, progress=progress)
     table = res2.table.reset_index()
     table["pass1_tof_days"] = np.asarray(first["tof_days"])
     n_bad = int((~table["success"].astype(bool)).sum())

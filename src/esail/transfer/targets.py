@@ -15,13 +15,12 @@ from ..sweep import STATUS_FAILED, PointResult
 from ..sweep.targets import Target, register_target
 from .scenario import QUANTITIES
 
-__all__ = ["transfer_point"]
+__all__ = ["transfer_point", "prior_transfer_point"]
 
 
 def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU,
                    alpha_max: float | None = None, theta1: float | None = None,
-                   effort: str = "normal", guess: Any = None, prior: float = 0.0, prior_z0: float = 0.0,
-                   prior_z1: float = 0.0, prior_z2: float = 0.0) -> PointResult:
+                   effort: str = "normal", guess: Any = None) -> PointResult:
     """One minimum-time transfer (SI arguments) as a sweep point; carries its seed.
 
     Parameters
@@ -42,11 +41,6 @@ def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU
         Search effort: ``"quick"``, ``"normal"`` or ``"thorough"``.
     guess : TransferResult or Seed or None
         The neighbour's solution along a continuation chain (the sweep layer passes it).
-    prior : float
-        1 when ``prior_z0..2`` hold the canonical unknowns of an earlier solution of this same
-        point (the second, reversed pass of a study), tried beside ``guess``; 0 otherwise.
-    prior_z0, prior_z1, prior_z2 : float
-        Those unknowns [-] (canonical units).
 
     Returns
     -------
@@ -54,16 +48,47 @@ def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU
         The outputs listed in the target's table, success, status, message, and the seed
         carried to the next point of the chain.
     """
-    from .hamiltonian import law_for
-    from .solve import Seed, min_time_transfer
-
-    am = alpha_max if model == "classical" else None
     if theta1 is not None and isinstance(theta1, float) and math.isnan(theta1):
         theta1 = None
+    return _point(r1, a_c, model, r0, alpha_max, theta1, effort, [guess])
+
+
+def prior_transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU,
+                         alpha_max: float | None = None, effort: str = "normal", guess: Any = None,
+                         prior_z0: float = 0.0, prior_z1: float = 0.0, prior_z2: float = 0.0) -> PointResult:
+    """A free-angle transfer point that also starts from an earlier solution of the same point.
+
+    The second, reversed pass of a study (:func:`esail.transfer.study.transfer_study`) gives
+    each point the canonical unknowns its first pass found, tried beside the chain's guess.
+
+    Parameters
+    ----------
+    r1, a_c, model, r0, alpha_max, effort, guess
+        As for :func:`transfer_point` (the final angle is free).
+    prior_z0, prior_z1, prior_z2 : float
+        The earlier solution's unknowns [-] (canonical units); all three zero when there is none
+        (zero costates are never an extremal: H(t1) = 1 needs a nonzero costate).
+
+    Returns
+    -------
+    PointResult
+        As :func:`transfer_point`.
+    """
     guesses = [guess]
-    if prior:
-        law = law_for(model, alpha_max=am)[0]
+    if (prior_z0, prior_z1, prior_z2) != (0.0, 0.0, 0.0):
+        from .hamiltonian import law_for
+        from .solve import Seed
+
+        law = law_for(model, alpha_max=alpha_max if model == "classical" else None)[0]
         guesses.append(Seed((prior_z0, prior_z1, prior_z2), r0, r1, a_c, law.describe()))
+    return _point(r1, a_c, model, r0, alpha_max, None, effort, guesses)
+
+
+def _point(r1: float, a_c: float, model: str, r0: float, alpha_max: float | None, theta1: float | None,
+           effort: str, guesses: list[Any]) -> PointResult:
+    from .solve import min_time_transfer
+
+    am = alpha_max if model == "classical" else None
     res = min_time_transfer(r0, r1, a_c, model, alpha_max=am, theta1=theta1, guess=guesses,
                             effort=effort, n_output=2)
     z = list(res.seed.z) + [math.nan] * (4 - len(res.seed.z)) if res.seed is not None else [math.nan] * 4
