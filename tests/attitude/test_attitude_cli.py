@@ -106,7 +106,7 @@ def test_scenario_errors_name_key_value_and_range(data, expected):
 
 def test_sweep_targets_of_the_attitude_analysis():
     from esail.sweep import grid, run_sweep
-    from esail.sweep_targets import get_target
+    from esail.sweep.targets import get_target
 
     t = get_target("attitude-removal")
     out = t.fn(N=100.0, L=10e3, omega=8.69 * 2 * math.pi / 3600, alpha_n=math.radians(10))

@@ -1,4 +1,4 @@
-"""Sweep targets of the attitude analysis (``esail sweep``, :mod:`esail.sweep_targets`).
+"""Sweep targets of the attitude analysis (``esail sweep``, :mod:`esail.sweep.targets`).
 
 * ``attitude-removal`` -- sigma1/sigma that removes the torque at a pitch angle (ATT Eq. 40, the
   numerical tether-by-tether root, the cycle-averaged law and Toivanen-Janhunen's Eq. 42).
@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from ..constants import CM3, DEG, KM, KV, RPH
-from ..sweep_targets import Param, Target, register_target
+from ..sweep.targets import Param, Target, register_target
 
 __all__ = ["removal_point", "periods_point"]
 

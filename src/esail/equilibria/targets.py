@@ -12,7 +12,7 @@ from typing import Any
 
 from ..constants import DAY, DEG, KM, KV, MASS_RATIO_SUN_EARTH_MOON, MM_S2, NPA, YEAR
 from ..solarwind import MODEL_NAMES
-from ..sweep_targets import Param, Target, register_target
+from ..sweep.targets import Param, Target, register_target
 from .montecarlo import OUTPUTS, random_wind_point
 
 __all__ = ["closed_loop_point"]

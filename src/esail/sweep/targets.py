@@ -1,0 +1,287 @@
+"""What ``esail sweep`` can sweep: named targets, their parameters (with units) and outputs.
+
+A target is a module-level point function taking SI keyword arguments, plus a table of the
+scenario keys it accepts, each a :class:`~esail.params.Quantity` (``alpha_n_deg`` -> ``alpha_n``
+in rad, with the valid range). Each analysis package registers its own targets in its module
+``targets``; :func:`all_targets` imports them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from ..constants import AU, DEG, KM, KV, NPA
+from ..errors import check_choice
+from ..params import A_C_MM_S2, ALPHA_MAX_DEG, EXPONENT, GAMMA_90, SHAPE_P, Quantity
+
+__all__ = ["Target", "TARGETS", "register_target", "get_target", "all_targets", "Distribution", "Sampler"]
+
+#: The parameters of a target's table were called ``Param``; they are quantities.
+Param = Quantity
+
+
+@dataclass(frozen=True)
+class Target:
+    """A named point function of ``esail sweep`` and the scenario keys it accepts.
+
+    Parameters
+    ----------
+    name : str
+        The target's name (``target = "<name>"`` in a sweep scenario).
+    fn : callable
+        The point function: SI keyword arguments in, a mapping of outputs or a
+        :class:`~esail.sweep.PointResult` out; module-level, so Dask workers can import it.
+    params : mapping of str to Quantity
+        Scenario key (with its unit, ``r_au``) -> the quantity: SI argument name, factor to SI,
+        range.
+    outputs : mapping of str to str
+        Output name -> its unit and meaning.
+    description : str
+        One line saying what a point computes.
+    defaults : mapping of str to object
+        Scenario key -> value used where the scenario gives none.
+    """
+
+    name: str
+    fn: Callable[..., Mapping[str, Any]]
+    params: Mapping[str, Quantity]
+    outputs: Mapping[str, str]
+    description: str
+    defaults: Mapping[str, Any] = field(default_factory=dict)
+
+
+TARGETS: dict[str, Target] = {}
+
+
+def register_target(target: Target) -> Target:
+    """Add ``target`` to the registry (under its name, replacing one of the same name).
+
+    Parameters
+    ----------
+    target : Target
+        The target to register.
+
+    Returns
+    -------
+    Target
+        ``target`` itself.
+    """
+    TARGETS[target.name] = target
+    return target
+
+
+def all_targets() -> dict[str, Target]:
+    """Every registered target, including those of the analysis packages (module ``targets``).
+
+    Returns
+    -------
+    dict of str to Target
+        Name -> target.
+    """
+    from .._plugins import import_optional
+
+    import_optional("targets")
+    return TARGETS
+
+
+def get_target(name: str) -> Target:
+    """The registered target called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The target's name.
+
+    Returns
+    -------
+    Target
+        The target.
+
+    Raises
+    ------
+    InputError
+        When no target has that name (the message lists the valid names).
+    """
+    check_choice("target", name, tuple(all_targets()))
+    return TARGETS[name]
+
+
+# --- Monte Carlo distributions ------------------------------------------------------------
+@dataclass(frozen=True)
+class Distribution:
+    """A random parameter of a Monte Carlo sweep.
+
+    Parameters
+    ----------
+    kind : str
+        ``"uniform"`` (a = low, b = high), ``"normal"`` (a = mean, b = standard deviation),
+        ``"lognormal"`` (a = median, b = sigma of the logarithm) or ``"gamma"`` (a = mean,
+        b = standard deviation).
+    a, b : float
+        The two parameters of the distribution, in the scenario key's unit (sigma of a
+        lognormal: dimensionless).
+    factor : float
+        Multiplier from the key's unit to SI.
+    """
+
+    kind: str
+    a: float
+    b: float
+    factor: float = 1.0
+
+    def draw(self, rng: np.random.Generator) -> float:
+        """One draw from ``rng``, in SI units (the key's unit times ``factor``)."""
+        if self.kind == "uniform":
+            x = rng.uniform(self.a, self.b)
+        elif self.kind == "normal":
+            x = rng.normal(self.a, self.b)
+        elif self.kind == "lognormal":
+            x = rng.lognormal(math.log(self.a), self.b)
+        else:  # gamma with mean a and standard deviation b
+            shape = (self.a / self.b) ** 2
+            x = rng.gamma(shape, self.a / shape)
+        return float(x) * self.factor
+
+
+@dataclass(frozen=True)
+class Sampler:
+    """Draws every random parameter of a point, in a fixed order, from the point's generator.
+
+    Parameters
+    ----------
+    dists : tuple of (str, Distribution)
+        SI argument name -> distribution, in the order of the draws.
+    """
+
+    dists: tuple[tuple[str, Distribution], ...]
+
+    def __call__(self, rng: np.random.Generator) -> dict[str, float]:
+        """The random parameters of one point (SI units), drawn from its generator ``rng``."""
+        return {name: d.draw(rng) for name, d in self.dists}
+
+
+# --- targets of the foundation -------------------------------------------------------------
+def thrust_point(model: str, a_c: float, alpha_n: float, r: float = AU, **options: float) -> dict[str, float]:
+    """Thrust of ``model`` at distance ``r`` and signed pitch ``alpha_n`` (target ``thrust``).
+
+    Parameters
+    ----------
+    model : str
+        Thrust model name (:func:`esail.thrust.get_model`).
+    a_c : float
+        Characteristic acceleration [m/s^2].
+    alpha_n : float
+        Signed pitch angle of the spin plane [rad].
+    r : float
+        Distance from the Sun [m].
+    **options : float
+        The model's own options (``alpha_max`` [rad], ``exponent``, ``P``, ``gamma_90``).
+
+    Returns
+    -------
+    dict
+        ``alpha`` (cone angle [rad]), ``gamma`` (thrust over Sun-facing thrust), ``a_r`` and
+        ``a_theta`` (radial and transverse thrust [m/s^2]).
+    """
+    from ..thrust import get_model
+
+    m = get_model(model, a_c=a_c, **options)
+    a_r, a_theta = m.planar_acceleration(r, alpha_n)
+    return {"alpha": m.cone_angle(alpha_n), "gamma": m.gamma(alpha_n), "a_r": a_r, "a_theta": a_theta}
+
+
+def design_point(N: float, L: float, V: float, mass: float, p_dyn: float, V_w: float = 1.0e3) -> dict[str, float]:
+    """Characteristic acceleration of a sail design (target ``design``; AEP Eq. 8).
+
+    Parameters
+    ----------
+    N : float
+        Number of tethers.
+    L : float
+        Tether length [m].
+    V : float
+        Tether voltage [V].
+    mass : float
+        Spacecraft mass [kg].
+    p_dyn : float
+        Solar-wind dynamic pressure [Pa].
+    V_w : float
+        Voltage equivalent of the solar-wind ions' kinetic energy [V].
+
+    Returns
+    -------
+    dict
+        ``a_c``: characteristic acceleration [m/s^2].
+    """
+    from ..thrust import characteristic_acceleration
+
+    return {"a_c": float(characteristic_acceleration(N, L, V, mass, p_dyn, V_w))}
+
+
+register_target(Target(
+    "thrust", thrust_point,
+    {
+        "model": Quantity("model", choices=("radial", "classical", "refined", "circle", "geometric", "shape"),
+                       doc="thrust model name"),
+        "a_c_mm_s2": A_C_MM_S2,
+        "alpha_n_deg": Quantity("alpha_n", DEG, -90.0, 90.0, "deg"),
+        "r_au": Quantity("r", AU, 0.0, 1000.0, "au", lo_open=True),
+        "alpha_max_deg": ALPHA_MAX_DEG,
+        "exponent": EXPONENT,
+        "P": SHAPE_P,
+        "gamma_90": GAMMA_90,
+    },
+    {"alpha": "rad, cone angle", "gamma": "-, thrust over Sun-facing thrust", "a_r": "m/s^2, radial thrust",
+     "a_theta": "m/s^2, transverse thrust"},
+    "thrust of a model against pitch angle, distance and its parameters",
+    {"model": "refined", "a_c_mm_s2": 1.0, "r_au": 1.0},
+))
+
+register_target(Target(
+    "design", design_point,
+    {
+        "N": Quantity("N", 1.0, 1.0, 1e5, "tethers"),
+        "L_km": Quantity("L", KM, 0.0, 1000.0, "km", lo_open=True),
+        "V_kv": Quantity("V", KV, 0.0, 1000.0, "kV"),
+        "mass_kg": Quantity("mass", 1.0, 0.0, 1e6, "kg", lo_open=True),
+        "p_dyn_npa": Quantity("p_dyn", NPA, 0.0, 1e3, "nPa", lo_open=True),
+        "V_w_kv": Quantity("V_w", KV, 0.0, 1000.0, "kV"),
+    },
+    {"a_c": "m/s^2, characteristic acceleration"},
+    "characteristic acceleration of a sail design (AEP Eq. 8)",
+    {"V_w_kv": 1.0, "p_dyn_npa": 2.0},
+))
+
+
+def dnko_growth_point(psi: float, w: float) -> Any:
+    """Nonlinear and linear growth rates of a displaced orbit (target ``dnko-growth``; DNKO Sec. 4).
+
+    Parameters
+    ----------
+    psi : float
+        Elevation of the orbit [rad].
+    w : float
+        ``(omega / omega_tilde)^2`` of the orbit [-].
+
+    Returns
+    -------
+    PointResult
+        The growth rates (:func:`esail.displaced.growth_point`).
+    """
+    from ..displaced import growth_point
+
+    return growth_point(psi, w)
+
+
+register_target(Target(
+    "dnko-growth", dnko_growth_point,
+    {"psi_deg": Quantity("psi", DEG, 0.0, 89.9, "deg"), "w": Quantity("w", 1.0, 0.0, 1000.0)},
+    {"growth": "omega_tilde, simulated growth rate", "growth_paper": "omega_tilde, linear (paper's a_ij)",
+     "growth_corrected": "omega_tilde, linear (corrected a_ij)",
+     "hz_drift": "-, largest relative change of h_z = rho^2 dphi/dt along the run (an integral)"},
+    "growth of a perturbed displaced orbit in the full 3-D motion against the linear predictions",
+))
