@@ -6,6 +6,9 @@
 * ``generated/figures/*.png``: the angle-definition figures of the concepts page.
 * ``generated/api.md``: the Python API pages, one section per registered analysis
   (:mod:`esail.registry`) after the shared modules.
+
+The docstrings cite each other with Sphinx roles (``:func:`name```); :func:`on_page_content` turns
+them into links to the API pages (the role itself is dropped where the target is not rendered).
 """
 
 from __future__ import annotations
@@ -64,6 +67,7 @@ def _type_name(schema: dict, defs: dict) -> str:
 
 def _scenarios(path: Path) -> None:
     import esail.scenario as sc
+    import esail.sweep.scenario  # noqa: F401  (analysis = "sweep")
     from esail.registry import analyses, analysis_module
 
     for name in analyses():
@@ -189,8 +193,9 @@ def _concept_figures(folder: Path) -> None:
 # result and scenario modules, then the layers above
 _API_SHARED = ("esail.constants", "esail.scales", "esail.errors", "esail.params", "esail.results",
                "esail.registry", "esail.core.propagate", "esail.solarwind", "esail.scenario", "esail.cases",
-               "esail.cli_common")
-_API_AFTER = ("esail.sweep", "esail.sweep.targets", "esail.papers", "esail.plotting")
+               "esail.io", "esail.cli_common")
+_API_AFTER = ("esail.sweep", "esail.sweep.targets", "esail.papers", "esail.plotting",
+              *(f"esail.plotting.{name}" for name in ("transfer", "displaced", "equilibria", "attitude")))
 
 
 def _api(path: Path) -> None:
@@ -204,3 +209,67 @@ def _api(path: Path) -> None:
         lines += [f"## {a.name}: {a.title}", "", f"::: {a.package}", "", f"::: {a.package}.analysis", ""]
     lines += ["## Sweeps, report and figures", ""] + [f"::: {m}\n" for m in _API_AFTER]
     path.write_text("\n".join(lines))
+
+
+# --- Sphinx roles in docstrings -> cross-references -----------------------------------------------
+_ROLE = re.compile(r":(?:func|class|meth|mod|data|attr|obj|exc):<code>(~?)([\w.]+)</code>")
+
+
+def _public_index() -> dict[str, str]:
+    """Short name -> full path of each public esail object whose short name is unambiguous."""
+    import importlib
+    import pkgutil
+
+    import esail
+
+    seen: dict[str, set[str]] = {}
+    for info in pkgutil.walk_packages(esail.__path__, prefix="esail."):
+        if any(part.startswith("_") for part in info.name.split(".")):
+            continue
+        try:
+            module = importlib.import_module(info.name)
+        except Exception:  # noqa: BLE001 - a module that cannot be imported gets no links
+            continue
+        for name in getattr(module, "__all__", ()):
+            try:
+                obj = getattr(module, name)
+            except Exception:  # noqa: BLE001
+                continue
+            home, qualname = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
+            path = f"{home}.{qualname}" if home and qualname and str(home).startswith("esail") else \
+                f"{module.__name__}.{name}"
+            seen.setdefault(name, set()).add(path)
+    return {name: next(iter(paths)) for name, paths in seen.items() if len(paths) == 1}
+
+
+_INDEX: dict[str, str] = {}
+
+
+def sphinx_roles_to_refs(html: str, index: dict[str, str]) -> str:
+    """Replace ``:role:<code>name</code>`` by an optional autorefs cross-reference to ``name``.
+
+    ``esail.``-qualified targets are linked as they are; a short name (or ``Class.method``) is
+    looked up in ``index``; ``~`` shows the last component only. autorefs renders a target that
+    no page documents as plain code.
+    """
+    def repl(match: re.Match) -> str:
+        tilde, target = match.groups()
+        shown = target.rsplit(".", 1)[-1] if tilde else target
+        head, _, rest = target.partition(".")
+        if target.startswith("esail."):
+            identifier = target
+        elif head in index:
+            identifier = index[head] + (f".{rest}" if rest else "")
+        else:
+            return f"<code>{shown}</code>"
+        return f'<autoref identifier="{identifier}" optional><code>{shown}</code></autoref>'
+
+    return _ROLE.sub(repl, html)
+
+
+def on_page_content(html: str, page, **kwargs) -> str:  # noqa: ARG001 (mkdocs hook signature)
+    if ":<code>" not in html:
+        return html
+    if not _INDEX:
+        _INDEX.update(_public_index())
+    return sphinx_roles_to_refs(html, _INDEX)
