@@ -82,9 +82,10 @@ def all_targets() -> dict[str, Target]:
     dict of str to Target
         Name -> target.
     """
-    from .._plugins import import_optional
+    from ..registry import analyses, analysis_module
 
-    import_optional("targets")
+    for name in analyses():  # each analysis registers its targets in its module ``targets``
+        analysis_module(name, "targets")
     return TARGETS
 
 
