@@ -103,7 +103,7 @@ def linear_stability(ctx: PartContext) -> None:
 
 def _step_only_maximum(aep, k1: float) -> tuple[float, float]:
     """Largest distance [m] over the steps alone of scipy's DOP853 at rtol = atol = 1e-12, and over its
-    dense output (the point of the issue: steps alone miss the peak)."""
+    dense output (the steps alone miss the peak)."""
     from scipy.integrate import solve_ivp
 
     from ..core.propagate import NUMPY_OPS
@@ -324,14 +324,15 @@ def tail(ctx: PartContext) -> None:
                   NO_INVARIANT, math.nan, math.nan,
                   case="the feedback and the leg-wise pressure do work on the sail; the circular part's "
                        "uncontrolled run checks the integrator")
-    ctx.note(f"The voltage saturates on legs with p < p_mean (V0/V_max)^2 = {law.saturation_pressure / NPA:.4f} nPa. "
-             "Same 100 runs (seed 0), 10 years, 1-day legs, k1 = 5, V0 = 25 kV, V_max = 80 kV, for each model. Columns: "
-             "model P(p < p_sat); mean thrust shortfall 1 - sqrt(p/p_sat) of a saturated leg; saturated legs drawn; "
-             "mean of the time-mean distances; mean of the run maxima; global maximum; runs lost.")
-    for r in study.rows:
-        ctx.note(f"{r.label}: P = {r.p_below_saturation:.2e}; shortfall {r.tail_depth:.2f}; saturated "
-                 f"{100 * r.saturated_fraction:.3f} %; mean {r.mean_distance / KM:,.0f} km; mean max "
-                 f"{r.mean_max_distance / KM:,.0f} km; global max {r.global_max_distance / KM:,.0f} km; lost {r.n_lost}")
+    ctx.table(f"The voltage saturates on legs with p < p_sat = p_mean (V0/V_max)^2 = "
+              f"{law.saturation_pressure / NPA:.4f} nPa. Same 100 runs (seed 0) for each pressure model: 10 years, "
+              "1-day legs, k1 = 5, V0 = 25 kV, V_max = 80 kV.",
+              ("pressure model", "P(p < p_sat) [-]", "mean thrust shortfall 1 - sqrt(p/p_sat) of a saturated leg [-]",
+               "saturated legs drawn [%]", "mean of the time-mean distances [km]", "mean of the run maxima [km]",
+               "global maximum [km]", "runs lost"),
+              [(r.label, f"{r.p_below_saturation:.2e}", f"{r.tail_depth:.2f}", f"{100 * r.saturated_fraction:.3f}",
+                f"{r.mean_distance / KM:,.0f}", f"{r.mean_max_distance / KM:,.0f}", f"{r.global_max_distance / KM:,.0f}",
+                f"{r.n_lost}") for r in study.rows])
     fit = [r for r in study.rows if r.n_lost == 0 and r.p_below_saturation >= 3e-4 and r.tail_depth > 0]
     c = [r.mean_max_distance / (math.sqrt(r.p_below_saturation) * r.tail_depth) for r in fit]
     best = min((r for r in study.rows if r.n_lost == 0),

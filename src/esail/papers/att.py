@@ -68,10 +68,11 @@ def sail_model(ctx: PartContext) -> None:
             f_c, t_c = compact_loads(s, a * DEG, 1.234, coefficients="shape")
             worst_t = max(worst_t, float(np.max(np.abs(tl.torque - t_c)) / np.linalg.norm(t_c)))
             worst_f = max(worst_f, float(np.max(np.abs(tl.force - f_c)) / np.linalg.norm(f_c)))
-        rows.append(f"sail {i}: sigma = {s.sigma:.4e} kg/m/s, b_l = {s.b_l:.5f}, M (Eq. 8) = {s.M_eq8:.5f}, "
-                    f"M (shape) = {ints.M:.5f}, P (shape) = {ints.P:.6f}, x_t/L = {s.shape().x_t / s.L:.6f}, "
-                    f"h = {s.h:.4g}")
-    ctx.note("Derived parameters at 20 kV and n = 5 cm^-3 (REFERENCE), rho = 1e-5 kg/m: " + "; ".join(rows) + ".")
+        rows.append((f"{i}", f"{s.sigma:.4e}", f"{s.b_l:.5f}", f"{s.M_eq8:.5f}", f"{ints.M:.5f}", f"{ints.P:.6f}",
+                     f"{s.shape().x_t / s.L:.6f}", f"{s.h:.4g}"))
+    ctx.table("Derived parameters of the five sails at 20 kV, n = 5 cm^-3 (Notes on the papers, att-density) and "
+              "rho = 1e-5 kg/m.", ("E-sail", "sigma [kg/m/s]", "b_l [-]", "M, Eq. (8) [-]", "M, shape [-]",
+                                   "P, shape [-]", "x_t/L [-]", "h [-]"), rows)
     ctx.note(f"The tether-by-tether sum (Eqs. 43-51, 32-point Gauss-Legendre quadrature along every tether, "
              f"logarithmic shape with the tip where the arc length is L) equals the compact Eqs. (4) and (6) with "
              f"the shape's own P and M to {max(worst_f, worst_t):.1e} (relative) at pitch 2, 10 and 30 deg for the "
@@ -82,9 +83,8 @@ def sail_model(ctx: PartContext) -> None:
 @ATT.part("Attitude without control (Sec. 3, Figs. 4-7)")
 def free_motion(ctx: PartContext) -> None:
     from ..attitude import from_case, heavy_top_periods, linear_periods, measure_periods, simulate_attitude
-    from ..plotting.attitude import plot_axis, plot_pitch, plot_thrust
 
-    lines = []
+    columns = []
     for name, span, num, figs in (("att-sail-1", SPAN_SAIL1, NUM_SAIL1, ("4", "5")),
                                   ("att-sail-5", SPAN_SAIL5, NUM_SAIL5, ("6", "7"))):
         s = from_case(name)
@@ -96,36 +96,50 @@ def free_motion(ctx: PartContext) -> None:
         lp = linear_periods(s.h, s.lam, s.omega)
         ex = heavy_top_periods(s.h, s.lam, s.omega, 10 * DEG)
         _free_motion_invariants(ctx, s, name, span, num, h, he)
-        lines.append(
-            f"{name} (h = {s.h:.4g}): alpha_n in [{np.min(h.alpha_n) / DEG:.3f}, 10] deg (heavy top: "
-            f"{ex.alpha_min / DEG:.3f}); pitch period {m.nutation:.4f} s measured, {ex.nutation:.4f} s exact, "
-            f"{lp.pitch:.4f} s linear ({(lp.pitch / m.nutation - 1):+.2%}); precession period {m.precession:.3f} s "
-            f"measured, {ex.precession:.3f} s exact, {lp.precession:.3f} s linear ({(lp.precession / m.precession - 1):+.2%}); "
-            f"inertial nutation period (linear) {lp.nutation_inertial:.3f} s; over {span:g} s the angular momentum "
-            f"about the Sun line drifts {h.sun_line_momentum_drift:.1e}, the energy {h.energy_drift:.1e} "
-            f"(relative), omega {h.spin_drift:.0e}; quaternion and 3-1-2 forms agree to "
-            f"{np.max(np.abs(h.alpha_n - he.alpha_n)) / DEG:.1e} deg")
-        fig, (a, b) = new_axes(2)
-        plot_pitch(h, ax=a)
-        plot_axis(h, ax=b)
-        ctx.figure(f"ATT-fig{figs[0]}", f"Fig. {figs[0]}", f"Pitch angle and inertial components k_x, k_y of the spin "
-                   f"axis of {name} from alpha_n = 10 deg, delta_n = 90 deg, psi = 0, at rest; {span:g} s.", fig)
-        fig, (a, b) = new_axes(2)
-        plot_thrust(h, ax=a, component="xy")
-        plot_thrust(h, ax=b, component="z")
-        ctx.figure(f"ATT-fig{figs[1]}", f"Fig. {figs[1]}", f"Thrust components in the inertial frame (z: the Sun "
-                   f"line), Eq. (9), {name}: the transverse components average out, the mean thrust is radial.", fig)
+        columns.append((
+            f"{s.h:.4g}", f"{np.min(h.alpha_n) / DEG:.3f}", f"{ex.alpha_min / DEG:.3f}", f"{m.nutation:.4f}",
+            f"{ex.nutation:.4f}", f"{lp.pitch:.4f} ({(lp.pitch / m.nutation - 1):+.2%})", f"{m.precession:.3f}",
+            f"{ex.precession:.3f}", f"{lp.precession:.3f} ({(lp.precession / m.precession - 1):+.2%})",
+            f"{lp.nutation_inertial:.3f}", f"{h.sun_line_momentum_drift:.1e}", f"{h.energy_drift:.1e}",
+            f"{h.spin_drift:.0e}", f"{np.max(np.abs(h.alpha_n - he.alpha_n)) / DEG:.1e}"))
+        _free_motion_figures(ctx, name, span, figs, h)
     ctx.note("Integration: heyoka (Taylor, rtol 1e-12) through esail.core.propagate, time scaled by omega; "
              "quaternion kinematics (the 3-1-2 form of Eqs. 11-13 run beside it as a check). psi0 is not given by "
              "the paper: psi0 = 0 (it only turns the k_x, k_y curves about the Sun line). The span is not given "
              f"either: {SPAN_SAIL1:g} s for sail 1, {SPAN_SAIL5:g} s for sail 5 (about 4 and 9 precession periods). "
              "Pitch period = period of alpha_n (the nutation of the figures); precession = mean turn of k about the "
              "Sun line; exact values from Lagrange's heavy top (the torque of Eq. 10 derives from -C cos alpha_n).")
-    for line in lines:
-        ctx.note(line)
+    ctx.table(f"Free motion from alpha_n = 10 deg, at rest: sail 1 over {SPAN_SAIL1:g} s, sail 5 over "
+              f"{SPAN_SAIL5:g} s. Linear values with their difference from the measured ones; drifts relative.",
+              ("quantity", "att-sail-1", "att-sail-5"),
+              [(q, *vals) for q, vals in zip(FREE_MOTION_ROWS, zip(*columns))])
     ctx.note("As the paper says, the nutation and precession are faster, and the nutation wider, for longer "
              "tethers: h grows as L^3 at fixed N L and omega L, from 0.29 (sail 1, gyroscopic: alpha_n stays "
              "within 8.1-10 deg) to 182 (sail 5, close to a spherical pendulum through the Sun line).")
+
+
+FREE_MOTION_ROWS = ("h [-]", "smallest alpha_n, simulated [deg]", "smallest alpha_n, heavy top [deg]",
+                    "pitch period, measured [s]", "pitch period, exact [s]", "pitch period, linear [s]",
+                    "precession period, measured [s]", "precession period, exact [s]",
+                    "precession period, linear [s]", "inertial nutation period, linear [s]",
+                    "drift of the angular momentum about the Sun line [-]", "drift of the energy [-]",
+                    "drift of omega [-]", "largest difference in alpha_n, quaternions vs 3-1-2 [deg]")
+
+
+def _free_motion_figures(ctx: PartContext, name: str, span: float, figs: tuple[str, str], h) -> None:
+    """Figs. 4-5 (sail 1) or 6-7 (sail 5): pitch angle and spin axis, then the thrust components."""
+    from ..plotting.attitude import plot_axis, plot_pitch, plot_thrust
+
+    fig, (a, b) = new_axes(2)
+    plot_pitch(h, ax=a)
+    plot_axis(h, ax=b)
+    ctx.figure(f"ATT-fig{figs[0]}", f"Fig. {figs[0]}", f"Pitch angle and inertial components k_x, k_y of the spin "
+               f"axis of {name} from alpha_n = 10 deg, delta_n = 90 deg, psi = 0, at rest; {span:g} s.", fig)
+    fig, (a, b) = new_axes(2)
+    plot_thrust(h, ax=a, component="xy")
+    plot_thrust(h, ax=b, component="z")
+    ctx.figure(f"ATT-fig{figs[1]}", f"Fig. {figs[1]}", f"Thrust components in the inertial frame (z: the Sun "
+               f"line), Eq. (9), {name}: the transverse components average out, the mean thrust is radial.", fig)
 
 
 # Tolerance of an invariant's drift over a report run (docs/design.md, "Invariants in the report"):
@@ -205,34 +219,12 @@ def removal(ctx: PartContext) -> None:
 
 @ATT.part("Torque removal in closed loop (beyond the paper)")
 def closed_loop(ctx: PartContext) -> None:
-    from ..attitude import (
-        SpinningSail, from_case, partition_average, simulate_attitude, simulate_torque_removal, torque_removal,
-        zero_drift_clock_angle,
-    )
-    from ..plotting.attitude import plot_closed_loop_azimuth, plot_closed_loop_pitch, plot_drift_vs_tethers
+    from ..attitude import from_case, simulate_attitude
+    from ..plotting.attitude import plot_closed_loop_azimuth, plot_closed_loop_pitch
 
     s5 = from_case("att-sail-5")
-    a10 = 10 * DEG
     span = CLOSED_LOOP_SPIN_PERIODS * 2 * math.pi / s5.omega
-    d_zero = zero_drift_clock_angle(s5.N)
-    runs, table = [], []
-    for law in ("eq40", "exact", "averaged"):
-        pa = partition_average(s5, a10, torque_removal(s5, a10, law).sigma1_ratio)
-        for start, d0 in (("at a crossing", 90 * DEG), ("zero-drift phase", d_zero)):
-            c = simulate_torque_removal(s5, span, alpha_n=a10, delta_n0=d0, law=law, num=4001,
-                                        label=f"{law}, {start}")
-            if not c.success:
-                raise RuntimeError(c.message)
-            runs.append(c)
-            table.append(f"{law}, start {start} (phase {c.start_phase * s5.N / math.pi:+.3f} pi/N): residual torque "
-                         f"{pa.residual_fraction:.2e} of the uncontrolled one (cycle average of the tether-by-tether "
-                         f"torque; closed form {c.residual_fraction:.2e}); pitch {math.degrees(c.pitch_offset):+.4f} deg "
-                         f"mean offset (predicted {math.degrees(c.predicted_pitch_offset):+.4f}), "
-                         f"{math.degrees(c.pitch_range):.4f} deg peak to peak; azimuth drift "
-                         f"{c.drift_rate / DEG * HOUR:+.2f} deg/h (predicted {c.predicted_drift_rate / DEG * HOUR:+.2f}: "
-                         f"residual {c.predicted_drift_residual / DEG * HOUR:+.2f}, ripple "
-                         f"{c.predicted_drift_ripple / DEG * HOUR:+.2f}); max | |F|/|F_equal| - 1 | = {c.thrust_change:.1e}; "
-                         f"spin rate within {c.spin_change:.1e}")
+    runs, rows = _closed_loop_runs(s5, span)
     free = simulate_attitude(s5, 120.0, num=1201)
     ctx.invariant(f"E-sail 5 held at 10 deg, {len(runs)} runs of {span / HOUR:.2f} h and the runs over N",
                   "none (controlled)", float("nan"), float("nan"),
@@ -244,8 +236,9 @@ def closed_loop(ctx: PartContext) -> None:
              f"(about {runs[0].switches} crossings, located as integration events). Laws: eq40 = Eq. (40); exact = the "
              "same balance with the exact shape integrals; averaged = the torque averaged over the switching cycle "
              "cancelled (factor pi/4 for N sin(pi/N)/4).")
-    for line in table:
-        ctx.note(line)
+    ctx.table("E-sail 5 held at 10 deg, per law and start: the residual torque is the cycle average of the "
+              "tether-by-tether torque over the uncontrolled one; predictions from the averaging theory.",
+              CLOSED_LOOP_COLUMNS, rows)
     fig, (a, b, c) = new_axes(3, size=(4.4, 3.8))
     plot_closed_loop_pitch([runs[0]], ax=a, free=free, t_max=120.0)
     plot_closed_loop_pitch([runs[0], runs[1]], ax=b, offset=True, t_max=120.0)
@@ -256,21 +249,7 @@ def closed_loop(ctx: PartContext) -> None:
                "pitch angle held at 10 deg against the free motion; (b) its excursion in millidegrees, for a start at "
                "a partition crossing and at the zero-drift phase; (c) azimuth of the spin axis about the Sun line over "
                f"{span / HOUR:.1f} h for the three laws and both starts.", fig)
-    groups = [[], []]
-    for n in DRIFT_N:
-        s = SpinningSail(N=n, L=s5.L, omega=s5.omega, V=s5.V, I_t=s5.I_t, lam=s5.lam)
-        spn = (10 if n > 100 else 20) * 2 * math.pi / s.omega
-        groups[0].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001))
-        groups[1].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001,
-                                                 delta_n0=zero_drift_clock_angle(n)))
-    fig, (a,) = new_axes(1)
-    plot_drift_vs_tethers(groups, ax=a, labels=("start at a crossing", "zero-drift start"))
-    ctx.figure("ATT-drift-N", "Sec. 4 (check)", "Azimuth drift of the held sail against the number of tethers "
-               "(E-sail 5's L, omega, V; law exact, so that only the discreteness of the tethers acts).", fig)
-    ctx.note("How the residual drift depends on N: " + "; ".join(
-        f"N = {c.N}: {c.drift_rate / DEG * HOUR:+.2f} deg/h from a crossing (predicted "
-        f"{c.predicted_drift_rate / DEG * HOUR:+.2f}), {z.drift_rate / DEG * HOUR:+.3f} deg/h from the zero-drift "
-        f"phase (predicted {z.predicted_drift_rate / DEG * HOUR:+.3f})" for c, z in zip(*groups)) + ".")
+    _drift_against_tethers(ctx, s5)
     ctx.note("Reading: the pitch angle is held (to 0.01 deg) and the thrust magnitude is unchanged to 2e-5, as the "
              "paper claims, but the transverse thrust turns about the Sun line. Two causes, both separated by the "
              "runs above: (1) the torque left by the law, averaged over the switching cycle: Eq. (40) balances the "
@@ -284,3 +263,60 @@ def closed_loop(ctx: PartContext) -> None:
              "averaging fails. What is left at the zero-drift start (3.4 deg/h at N = 100) falls as 1/N^2. With "
              "the paper's I_t = 1000 kg m^2 these rates are large; a real sail's tethers alone have "
              "I_t ~ N rho L^3/6 ~ 2e8 kg m^2, which scales h, the ripple and the drift down by that factor.")
+
+
+CLOSED_LOOP_COLUMNS = ("law", "start (phase [pi/N])", "residual torque [-]", "closed form [-]",
+                       "mean pitch offset [deg] (predicted)", "pitch peak to peak [deg]",
+                       "azimuth drift [deg/h] (predicted: residual + ripple)", "max | |F|/|F_equal| - 1 |",
+                       "spin rate change [-]")
+
+
+def _closed_loop_runs(s5, span: float) -> tuple[list, list[tuple[str, ...]]]:
+    """Sail 5 held at 10 deg under the three laws, from a partition crossing and from the zero-drift
+    phase: the runs and one table row per run."""
+    from ..attitude import partition_average, simulate_torque_removal, torque_removal, zero_drift_clock_angle
+
+    a10 = 10 * DEG
+    d_zero = zero_drift_clock_angle(s5.N)
+    runs, rows = [], []
+    for law in ("eq40", "exact", "averaged"):
+        pa = partition_average(s5, a10, torque_removal(s5, a10, law).sigma1_ratio)
+        for start, d0 in (("at a crossing", 90 * DEG), ("zero-drift phase", d_zero)):
+            c = simulate_torque_removal(s5, span, alpha_n=a10, delta_n0=d0, law=law, num=4001,
+                                        label=f"{law}, {start}")
+            if not c.success:
+                raise RuntimeError(c.message)
+            runs.append(c)
+            rows.append((law, f"{start} ({c.start_phase * s5.N / math.pi:+.3f})", f"{pa.residual_fraction:.2e}",
+                         f"{c.residual_fraction:.2e}",
+                         f"{math.degrees(c.pitch_offset):+.4f} ({math.degrees(c.predicted_pitch_offset):+.4f})",
+                         f"{math.degrees(c.pitch_range):.4f}",
+                         f"{c.drift_rate / DEG * HOUR:+.2f} ({c.predicted_drift_rate / DEG * HOUR:+.2f}: "
+                         f"{c.predicted_drift_residual / DEG * HOUR:+.2f} {c.predicted_drift_ripple / DEG * HOUR:+.2f})",
+                         f"{c.thrust_change:.1e}", f"{c.spin_change:.1e}"))
+    return runs, rows
+
+
+def _drift_against_tethers(ctx: PartContext, s5) -> None:
+    """The azimuth drift of the held sail against the number of tethers (law exact), both starts."""
+    from ..attitude import SpinningSail, simulate_torque_removal, zero_drift_clock_angle
+    from ..plotting.attitude import plot_drift_vs_tethers
+
+    a10 = 10 * DEG
+    groups = [[], []]
+    for n in DRIFT_N:
+        s = SpinningSail(N=n, L=s5.L, omega=s5.omega, V=s5.V, I_t=s5.I_t, lam=s5.lam)
+        spn = (10 if n > 100 else 20) * 2 * math.pi / s.omega
+        groups[0].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001))
+        groups[1].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001,
+                                                 delta_n0=zero_drift_clock_angle(n)))
+    fig, (a,) = new_axes(1)
+    plot_drift_vs_tethers(groups, ax=a, labels=("start at a crossing", "zero-drift start"))
+    ctx.figure("ATT-drift-N", "Sec. 4 (check)", "Azimuth drift of the held sail against the number of tethers "
+               "(E-sail 5's L, omega, V; law exact, so that only the discreteness of the tethers acts).", fig)
+    ctx.table("How the residual drift of the held sail depends on the number of tethers N (E-sail 5's L, omega "
+              "and V, law exact).", ("N", "drift from a crossing [deg/h]", "predicted [deg/h]",
+                                     "drift from the zero-drift phase [deg/h]", "predicted [deg/h]"),
+              [(f"{c.N}", f"{c.drift_rate / DEG * HOUR:+.2f}", f"{c.predicted_drift_rate / DEG * HOUR:+.2f}",
+                f"{z.drift_rate / DEG * HOUR:+.3f}", f"{z.predicted_drift_rate / DEG * HOUR:+.3f}")
+               for c, z in zip(*groups)])

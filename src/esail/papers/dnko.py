@@ -1,6 +1,8 @@
 """Niccolai, Quarta & Mengali (2018), "Electric sail-based displaced orbits with a refined thrust model".
 
-Thrust-model part (Sec. 2, Fig. 1). Displaced orbits (Secs. 2.1-4) plug in as further parts.
+Parts: the thrust model (Sec. 2, Fig. 1); the displaced-orbit design with the Type II, ecliptic and
+heliostationary families (Secs. 2.1 and 3, Figs. 3-6); the linear stability (Sec. 4, Figs. 7-8)
+with the corrected Eq. (24) coefficients, checked against nonlinear 3-D simulation.
 """
 
 from __future__ import annotations
@@ -16,8 +18,6 @@ DNKO = register_paper(Paper(
     "DNKO",
     "Electric sail-based displaced orbits with a refined thrust model",
     "L. Niccolai, A. A. Quarta, G. Mengali, Proc. IMechE Part G 232 (2018) 423-432",
-    pending="Secs. 2.1-4: displaced-orbit design, Type II, ecliptic and heliostationary cases, "
-            "linear stability, Figs. 3-8 (issue 4).",
 ))
 
 
@@ -99,9 +99,9 @@ def families(ctx: PartContext) -> None:
     j80 = int(np.argmin(np.abs(psi - 80 * DEG)))
     j80o = int(np.argmin(np.abs(psi_o - 80 * DEG)))
     ratios = [c_ref.a_c[0, i, j80] / c_orig.a_c[0, i, j80o] for i in range(len(TYPE2_R_AU))]
-    ctx.note("Refined over original Type II requirement at psi = 80 deg: " + ", ".join(
-        f"r = {x:g} au: {q:.3f}" for x, q in zip(TYPE2_R_AU, ratios)) +
-        f" (the two models coincide in exponent only at 1 au: ratio {ratios[i1]:.3f} there).")
+    ctx.table(f"Type II requirement at psi = 80 deg, refined over original model (the two coincide in exponent "
+              f"only at 1 au: ratio {ratios[i1]:.3f} there).", ("r [au]", "a_c refined / a_c original [-]"),
+              [(f"{x:g}", f"{q:.3f}") for x, q in zip(TYPE2_R_AU, ratios)])
 
     a_c = np.linspace(0.02, 3.0, 150) * MM_S2
     T = np.array(ECLIPTIC_T_YEARS) * YEAR
@@ -122,7 +122,7 @@ def families(ctx: PartContext) -> None:
 def stability(ctx: PartContext) -> None:
     from scipy.optimize import brentq
 
-    from ..displaced import kernels as k
+    from ..core import displaced as k
     from ..displaced import critical_elevation, default_model, growth_comparison, stability_map
     from ..plotting.displaced import plot_admissible, plot_growth_comparison, plot_stability_map
 
