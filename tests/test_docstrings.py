@@ -15,6 +15,7 @@ The other codes of numpydoc (summary style, See Also, Examples, ...) are not enf
 from __future__ import annotations
 
 import ast
+import enum
 import importlib
 import inspect
 import pkgutil
@@ -107,6 +108,11 @@ def _returns_none(obj: Any) -> bool:
                    for r in returns(node))
 
 
+def _no_constructor(obj: Any) -> bool:
+    """Enums and protocols are not built by the user: their members / attributes are documented instead."""
+    return inspect.isclass(obj) and (issubclass(obj, enum.Enum) or bool(getattr(obj, "_is_protocol", False)))
+
+
 def offences(qualified: str, obj: Any) -> list[str]:
     """The enforced numpydoc codes that ``obj`` (importable as ``qualified``) fails, with the message."""
     errors = numpydoc_validate.validate(qualified)["errors"]
@@ -115,6 +121,8 @@ def offences(qualified: str, obj: Any) -> list[str]:
         if code not in CODES:
             continue
         if code == "RT01" and (inspect.isclass(obj) or _returns_none(obj)):
+            continue
+        if code in ("PR01", "PR02") and _no_constructor(obj):
             continue
         out.append(f"{code} {message}")
     return out
@@ -231,3 +239,22 @@ def test_the_check_catches_bad_docstrings(name, expected):
 def test_the_report_names_each_offender():
     text = _report({"esail.x.f": ["GL08 The object does not have a docstring"]})
     assert "esail.x.f: GL08" in text
+
+
+def test_sphinx_roles_become_cross_references():
+    """The API pages turn ``:func:`name``` in docstrings into links (docs/hooks.py)."""
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs"))
+    try:
+        from hooks import sphinx_roles_to_refs
+    finally:
+        sys.path.pop(0)
+    index = {"check_range": "esail.errors.check_range", "PressureModel": "esail.solarwind.models.PressureModel"}
+    html = ("see :func:<code>check_range</code>, :meth:<code>PressureModel.draw</code>, "
+            ":class:<code>~esail.scales.Scales</code> and :func:<code>nowhere</code>")
+    out = sphinx_roles_to_refs(html, index)
+    assert '<autoref identifier="esail.errors.check_range" optional><code>check_range</code></autoref>' in out
+    assert 'identifier="esail.solarwind.models.PressureModel.draw"' in out
+    assert '<autoref identifier="esail.scales.Scales" optional><code>Scales</code></autoref>' in out
+    assert "<code>nowhere</code>" in out and ":func:" not in out
