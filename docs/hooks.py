@@ -194,7 +194,8 @@ def _concept_figures(folder: Path) -> None:
 _API_SHARED = ("esail.constants", "esail.scales", "esail.errors", "esail.params", "esail.results",
                "esail.registry", "esail.core.propagate", "esail.solarwind", "esail.scenario", "esail.cases",
                "esail.io", "esail.cli_common")
-_API_AFTER = ("esail.sweep", "esail.sweep.targets", "esail.papers", "esail.plotting",
+_API_AFTER = ("esail.sweep", *(f"esail.sweep.{m}" for m in ("design", "result", "engine", "store", "cluster", "targets")),
+              "esail.papers", "esail.plotting",
               *(f"esail.plotting.{name}" for name in ("transfer", "displaced", "equilibria", "attitude")))
 
 
