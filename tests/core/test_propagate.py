@@ -569,7 +569,7 @@ def test_advance_fast_path_equals_the_general_loop():
     limit, backward runs, t1 = t0, a non-finite start and a zero at the start."""
     import dataclasses
 
-    from esail.core.propagate import Event, OdeSystem, PropagationResult, Propagator, _Span
+    from esail.core.propagate import Event, OdeSystem, PropagationResult, Propagator, Span
 
     osc = OdeSystem("osc_advance_cmp", ("x", "v"), ("k",), lambda t, y, p, ops: [y[1], -p[0] * y[0]])
     ev = {n: Event(n, fn, terminal=True, direction=d) for n, fn, d in (
@@ -585,7 +585,7 @@ def test_advance_fast_path_equals_the_general_loop():
         for y0, t0, t1 in starts:
             pars = np.array([4.0])
             a = prop.advance(np.array(y0), t0, t1, pars)
-            b = prop._run(prop._ta, np.array(y0), float(t0), [_Span(float(t1), None, pars)], None, False)
+            b = prop._run(prop._integrator, np.array(y0), float(t0), [Span(float(t1), None, pars)], None, False)
             assert type(a) is type(b) is PropagationResult
             for f in dataclasses.fields(PropagationResult):
                 va, vb = getattr(a, f.name), getattr(b, f.name)

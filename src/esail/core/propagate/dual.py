@@ -1,10 +1,12 @@
 """Forward-mode automatic differentiation over the propagation layer's ``ops`` namespaces.
 
-The transfer problem writes its Hamiltonian **once** (:func:`esail.transfer.hamiltonian.hamiltonian`);
-the canonical equations dx/dt = dH/dlambda, dlambda/dt = -dH/dx and their variational equations
-are derived from it here by dual numbers, not written by hand. The same code runs on heyoka
-expressions (``esail.core.propagate.heyoka_ops``: the derivatives become compiled Taylor code) and
-on numpy floats (``NUMPY_OPS``: the scipy cross-check backend and the numeric checks).
+A function written **once** against ``ops`` is differentiated here by dual numbers, not by hand:
+the transfer problem writes its Hamiltonian once (:func:`esail.transfer.hamiltonian.hamiltonian`)
+and derives the canonical equations dx/dt = dH/dlambda, dlambda/dt = -dH/dx and their variational
+equations from it. The same code runs on heyoka expressions
+(:func:`esail.core.propagate.heyoka_ops`: the derivatives become compiled Taylor code) and on
+numpy floats (:data:`esail.core.propagate.NUMPY_OPS`: the scipy cross-check backend and the
+numeric checks).
 
 A :class:`Dual` is ``v + sum_k d[k] eps_k`` with nilpotent ``eps_k``. Duals nest: a Dual whose
 ``v`` and ``d`` entries are themselves Duals carries second derivatives. Each Dual has a
@@ -25,7 +27,13 @@ _TAGS = itertools.count(1)
 
 
 def new_tag() -> int:
-    """A fresh tag, larger than every tag handed out before (an outer layer of duals)."""
+    """A fresh tag for an outer layer of duals.
+
+    Returns
+    -------
+    int
+        A tag larger than every tag handed out before.
+    """
     return next(_TAGS)
 
 
@@ -60,7 +68,17 @@ def _neg(a: Any) -> Any:
 
 
 class Dual:
-    """A value with first-order tangents: ``v + sum_k d[k] eps_k`` (see the module docstring)."""
+    """A value with first-order tangents: ``v + sum_k d[k] eps_k`` (see the module docstring).
+
+    Parameters
+    ----------
+    v : float, heyoka.expression or Dual
+        The value (a Dual of a lower tag for nested derivatives).
+    d : sequence
+        The tangents, one per perturbation ``eps_k`` (the float 0.0 for a structural zero).
+    tag : int
+        The layer (:func:`new_tag`); the higher tag is the outer layer.
+    """
 
     __slots__ = ("v", "d", "tag")
 
@@ -114,6 +132,13 @@ class Dual:
     __rmul__ = __mul__
 
     def reciprocal(self) -> "Dual":
+        """``1 / self``.
+
+        Returns
+        -------
+        Dual
+            The reciprocal, with tangents ``-d / v**2``.
+        """
         inv = 1.0 / self.v
         m = _neg(_mul(inv, inv))
         return Dual(inv, [_mul(m, a) for a in self.d], self.tag)
@@ -147,6 +172,12 @@ class DualOps:
 
     Only what the transfer equations use is differentiable here (``sqrt`` and arithmetic);
     ``select``, comparisons and the like pass through for non-dual arguments only.
+
+    Parameters
+    ----------
+    base : Ops or DualOps
+        The namespace of the values (:data:`~esail.core.propagate.NUMPY_OPS` or
+        :func:`~esail.core.propagate.heyoka_ops`).
     """
 
     def __init__(self, base: Any) -> None:
@@ -154,6 +185,18 @@ class DualOps:
         self.pi = base.pi
 
     def sqrt(self, x: Any) -> Any:
+        """Square root, differentiable.
+
+        Parameters
+        ----------
+        x : float, heyoka.expression or Dual
+            The argument.
+
+        Returns
+        -------
+        float, heyoka.expression or Dual
+            ``sqrt(x)``, with tangents ``d / (2 sqrt(v))`` for a Dual.
+        """
         if not isinstance(x, Dual):
             return self.base.sqrt(x)
         s = self.sqrt(x.v)
@@ -161,6 +204,20 @@ class DualOps:
         return Dual(s, [_mul(a, half_inv) for a in x.d], x.tag)
 
     def powi(self, x: Any, n: int) -> Any:
+        """``x**n`` for an integer ``n >= 1`` as repeated products (see :meth:`Ops.powi`).
+
+        Parameters
+        ----------
+        x : float, heyoka.expression or Dual
+            The base.
+        n : int
+            The exponent, >= 1.
+
+        Returns
+        -------
+        float, heyoka.expression or Dual
+            ``x * ... * x`` (``n`` factors).
+        """
         out = x
         for _ in range(int(n) - 1):
             out = out * x
@@ -180,9 +237,20 @@ class DualOps:
 def gradient(fn: Callable[[list, Any], Any], y: Sequence[Any], ops: Any) -> list[Any]:
     """The gradient of the scalar ``fn(y, ops)`` with respect to every entry of ``y``.
 
-    ``y`` entries may be plain values or Duals of lower tags (a variational layer); the result
-    entries are then Duals of those layers. ``ops`` is the base namespace (numpy or heyoka, or
-    a :class:`DualOps` already).
+    Parameters
+    ----------
+    fn : callable
+        ``fn(y, ops)``, a scalar written against ``ops``.
+    y : sequence
+        The point; entries may be plain values or Duals of lower tags (a variational layer).
+    ops : Ops or DualOps
+        The base namespace (numpy or heyoka), or a :class:`DualOps` already.
+
+    Returns
+    -------
+    list
+        ``d fn / d y[i]`` for every ``i`` (Duals of the lower layers where ``y`` holds them;
+        the float 0.0 where ``fn`` does not depend on ``y[i]``).
     """
     tag = new_tag()
     n = len(y)

@@ -1,0 +1,425 @@
+"""The ``"heyoka"`` backend: heyoka's adaptive Taylor integrator, compiled from the ``rhs``.
+
+The system and its events are built symbolically (``ops`` = :func:`heyoka_ops`) and compiled
+into a ``heyoka.taylor_adaptive`` integrator (Biscani & Izzo 2021, MNRAS 504, 2614, "Revisiting
+high-order Taylor methods for astrodynamics and celestial mechanics"), kept in the
+compiled-integrator cache. Every event is a heyoka *terminal* event without callback, so the
+integrator pickles; the loop here records each stop and, for a non-terminal event, continues.
+Dense output is the per-step Taylor coefficients (``write_tc=True`` and a step callback),
+evaluated by Horner's rule.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from ...errors import InputError
+from . import cache
+from .backend import Backend, Run, Span
+from .ops import heyoka_ops, hy
+from .results import (
+    STATUS_NONFINITE,
+    STATUS_SOLVER_FAILED,
+    STATUS_STEP_LIMIT,
+    STATUS_SUCCESS,
+    STATUS_TERMINAL_EVENT,
+    PropagationResult,
+)
+from .systems import Event, OdeSystem, as_expr
+
+__all__ = ["HeyokaBackend"]
+
+_DIR = {1: "positive", -1: "negative", 0: "any"}
+_HY_OK: tuple = ()
+_NEW_RESULT = object.__new__
+_NO_POINTS = np.zeros(0)
+_NO_POINTS.flags.writeable = False
+
+
+def _hy_ok_outcomes(h) -> tuple:
+    """heyoka's outcomes of a run that reached its end time (looked up once)."""
+    global _HY_OK
+    _HY_OK = (h.taylor_outcome.time_limit, h.taylor_outcome.success)
+    return _HY_OK
+
+
+def _event_plan(events: Sequence[Event], exprs: list) -> list[tuple[Any, int, list[int]]]:
+    """The heyoka events to compile: ``[(expression, direction, [esail event indices])]``.
+
+    Events with the same expression share heyoka events: heyoka stops at the first of two
+    zeros at the same instant and may miss the second on restart (it lies at the very start
+    of the next step), so one heyoka event per (expression, direction) reports all of them.
+    Same expression, mixed directions: one heyoka event per direction (a crossing is up or
+    down, never both), an esail event with direction 0 listening to both.
+    """
+    groups: dict[str, list[int]] = {}
+    for k, e in enumerate(exprs):
+        groups.setdefault(str(e), []).append(k)
+    plan = []
+    for members in groups.values():
+        expr = exprs[members[0]]
+        dirs = {events[k].direction for k in members}
+        if len(dirs) == 1:
+            plan.append((expr, dirs.pop(), members))
+        else:
+            for d in (1, -1):
+                plan.append((expr, d, [k for k in members if events[k].direction in (0, d)]))
+    return plan
+
+
+def _compile(system: OdeSystem, sym: list, ev_exprs: list, rtol: float, options: dict):
+    """Build the ``taylor_adaptive`` integrator (every event terminal, no callback)."""
+    h = hy()
+    t_events = [h.t_event(e, direction=getattr(h.event_direction, _DIR[d])) for e, d in ev_exprs]
+    try:
+        return h.taylor_adaptive(sym, [0.0] * system.n_state, pars=[0.0] * system.n_par, tol=rtol,
+                                 t_events=t_events, **options)
+    except ValueError as exc:
+        if "number of parameter" not in str(exc):
+            raise
+        # heyoka sizes the parameter array by the highest par[i] the expressions use
+        raise InputError(
+            f"par_names = {system.par_names}: the last parameter(s) appear in neither the right-hand "
+            f"side nor an event of system {system.name!r}; drop them or use them ({exc})"
+        ) from None
+
+
+def _get_integrator(system: OdeSystem, events: Sequence[Event], rtol: float,
+                    options: dict) -> tuple[Any, str, list[list[int]]]:
+    """A heyoka integrator for (system, events, rtol), from memory, disk or compiled.
+
+    Returns (integrator, source, members): ``members[i]`` lists the esail events that heyoka
+    event ``i`` reports.
+    """
+    h = hy()
+    sym = system.symbolic()
+    xs = [v for v, _ in sym]
+    ps = [h.par[i] for i in range(system.n_par)]
+    exprs = [as_expr(ev.fn(h.time, list(xs), ps, heyoka_ops())) for ev in events]
+    plan = _event_plan(events, exprs)
+    members = [m for _, _, m in plan]
+    ev_exprs = [(e, d) for e, d, _ in plan]
+    key = cache.cache_key(
+        h.__version__, system.name, system.state_names, system.par_names,
+        [(str(v), str(e)) for v, e in sym], [(str(e), d) for e, d in ev_exprs],
+        float(rtol).hex(), sorted(options.items()))
+    ta, source = cache.fetch(key, system.name,
+                             lambda: _compile(system, sym, ev_exprs, rtol, options))
+    return ta, source, members
+
+
+class _TaylorRecorder:
+    """heyoka step callback: keeps each step's Taylor coefficients (``write_tc=True``).
+
+    Used for dense output instead of ``propagate_until(c_output=True)``, which costs a fixed
+    ~1.5-3 ms per call in heyoka 7.13 (measured; it dominates short spans and runs with many
+    event stops), against ~1 us per step for this callback.
+    """
+
+    __slots__ = ("tcs", "ts")
+
+    def __init__(self) -> None:
+        self.tcs: list[np.ndarray] = []
+        self.ts: list[float] = []
+
+    def __call__(self, ta) -> bool:
+        self.tcs.append(ta.tc.copy())
+        self.ts.append(ta.time)
+        return True
+
+    def segment(self, t_start: float, drop_last: bool) -> "_TaylorSegment | None":
+        times = np.array([t_start] + self.ts, dtype=float)
+        tcs = np.array(self.tcs, dtype=float)
+        n = len(self.tcs) - (1 if drop_last else 0)
+        while n > 0 and not (np.all(np.isfinite(tcs[n - 1])) and math.isfinite(times[n])):
+            n -= 1
+        if n <= 0:
+            return None
+        return _TaylorSegment(times[: n + 1], tcs[:n])
+
+
+class _TaylorSegment:
+    """Piecewise Taylor polynomials: step i covers [times[i], times[i+1]] and is expanded
+    about times[i], ``y(t) = sum_k tcs[i, :, k] (t - times[i])**k`` (Horner)."""
+
+    __slots__ = ("times", "tcs", "_asc")
+
+    def __init__(self, times: np.ndarray, tcs: np.ndarray) -> None:
+        self.times, self.tcs = times, tcs
+        self._asc = times[-1] >= times[0]
+
+    def __call__(self, ts: np.ndarray) -> np.ndarray:
+        n_steps = len(self.tcs)
+        if self._asc:
+            idx = np.searchsorted(self.times, ts, side="right") - 1
+        else:   # backward: times decrease
+            idx = len(self.times) - 1 - np.searchsorted(self.times[::-1], ts, side="left")
+        idx = np.clip(idx, 0, n_steps - 1)
+        h = (ts - self.times[idx])[:, None]
+        c = self.tcs[idx]                       # (m, n_state, order + 1)
+        val = c[:, :, -1]
+        for k in range(c.shape[2] - 2, -1, -1):
+            val = val * h + c[:, :, k]
+        return val
+
+
+class HeyokaBackend(Backend):
+    """heyoka's adaptive Taylor integrator (compiled; the default backend).
+
+    ``options``: ``compact_mode`` (compiles large systems faster) and ``high_accuracy``
+    (compensated summation), passed to ``heyoka.taylor_adaptive``.
+
+    Parameters
+    ----------
+    system : OdeSystem
+        The equations.
+    events : sequence of Event
+        The events to locate.
+    rtol : float
+        heyoka's ``tol``: the local error of each step is kept below ``rtol`` times
+        ``max(1, ||state||_inf)``.
+    max_steps : int
+        Step limit of one run, all legs together.
+    options : dict
+        ``compact_mode`` and ``high_accuracy`` (bool).
+
+    Raises
+    ------
+    esail.errors.InputError
+        If a declared parameter appears in neither the right-hand side nor an event, or the
+        right-hand side or an event returns something that is not an expression.
+    """
+
+    name = "heyoka"
+    dense_rows = True
+    threads = True      # propagate_until releases the GIL
+
+    def __init__(self, system: OdeSystem, events: Sequence[Event], *, rtol: float,
+                 max_steps: int, options: dict) -> None:
+        super().__init__(system, events, rtol=rtol, max_steps=max_steps, options=options)
+        self.ta, self.setup_source, self._members = _get_integrator(
+            system, self.events, rtol, self.options)
+        # advance()'s single-call path (every event terminal): heyoka's outcome code of each of
+        # its events -> the names of the esail events that event reports, in order
+        self._ev_names = tuple(ev.name for ev in self.events)
+        self._fast: dict[int, tuple[str, ...]] | None = None
+        if all(ev.terminal for ev in self.events):
+            if not _HY_OK:
+                _hy_ok_outcomes(hy())
+            self._fast = {-(i + 1): tuple(self.events[k].name for k in m)
+                          for i, m in enumerate(self._members)}
+
+    def clone(self) -> "HeyokaBackend":
+        """A copy with its own deep copy of the integrator, for another thread.
+
+        Returns
+        -------
+        HeyokaBackend
+            The copy.
+        """
+        other = copy.copy(self)
+        other.ta = copy.deepcopy(self.ta)
+        return other
+
+    def integrate(self, run: Run, y0: np.ndarray, t0: float, spans: list[Span],
+                  dense: bool) -> tuple[float, np.ndarray]:
+        """Integrate one run (see :meth:`Backend.integrate`).
+
+        Parameters
+        ----------
+        run : Run
+            The run's accumulator.
+        y0 : numpy.ndarray
+            ``(n_state,)`` initial state.
+        t0 : float
+            Initial time.
+        spans : list of Span
+            The legs.
+        dense : bool
+            Whether to record the Taylor coefficients for dense output.
+
+        Returns
+        -------
+        tuple of (float, numpy.ndarray)
+            The final time and state (the last good ones after a degenerate step).
+        """
+        h = hy()
+        if not _HY_OK:
+            _hy_ok_outcomes(h)
+        ta = self.ta
+        ta.time = t0
+        ta.state[:] = y0
+        if self._members:
+            ta.reset_cooldowns()
+        for sp in spans:
+            ta.pars[:] = sp.pars
+            if not self._span(run, sp, dense):
+                break
+        if not math.isfinite(ta.time):    # a degenerate step: report the last good state
+            return run.last_good
+        return float(ta.time), ta.state.copy()
+
+    def _span(self, run: Run, sp: Span, dense: bool) -> bool:
+        """Integrate one leg; False when the run must stop (terminal event or failure)."""
+        ta = self.ta
+        pts = sp.grid if (sp.grid is not None and not dense) else _NO_POINTS
+        gi = 0
+        while True:
+            left = self.max_steps - run.n_steps
+            if left <= 0:
+                return run.fail(STATUS_STEP_LIMIT, f"step limit max_steps = {self.max_steps} "
+                                f"reached at t = {float(ta.time)!r}")
+            t_cur = float(ta.time)
+            state = ta.state
+            run.last_good = (t_cur, state.copy())
+            while gi < len(pts) and pts[gi] == t_cur:      # grid point at an event stop
+                run.add_grid(pts[gi:gi + 1], ta.state[None, :])
+                gi += 1
+            try:
+                out, co, gi = self._call(run, sp, pts, gi, dense, left)
+            except (ValueError, RuntimeError) as exc:   # e.g. a NaN time left by a bad step
+                return run.fail(STATUS_SOLVER_FAILED, f"heyoka failed after t = "
+                                f"{t_cur!r}: {exc}")
+            done = self._outcome(run, out, co, t_cur)
+            if done is not None:
+                return done
+
+    def _call(self, run: Run, sp: Span, pts: np.ndarray, gi: int, dense: bool,
+              left: int) -> tuple[tuple, _TaylorRecorder | None, int]:
+        """One heyoka call up to the leg's end, the next event or ``left`` steps."""
+        ta = self.ta
+        if dense:
+            co = _TaylorRecorder()
+            out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=co)
+            return out, co, gi
+        if gi < len(pts):
+            rest = pts[gi:]
+            g = np.concatenate(([float(ta.time)], rest, [sp.t_end] if rest[-1] != sp.t_end else []))
+            out = ta.propagate_grid(g, max_steps=left)
+            rows = np.asarray(out[5])[1:]
+            k = min(len(rows), len(rest))
+            run.add_grid(rest[:k], rows[:k])
+            return out, None, gi + k
+        return ta.propagate_until(sp.t_end, max_steps=left), None, gi
+
+    def _outcome(self, run: Run, out: tuple, co: _TaylorRecorder | None,
+                 t_cur: float) -> bool | None:
+        """Handle one call's outcome: True leg done, False stop, None continue (an event)."""
+        h = hy()
+        ta = self.ta
+        outcome, n_steps = out[0], out[3]
+        run.n_steps += int(n_steps)
+        if co is not None:
+            seg = co.segment(t_cur, drop_last=outcome == h.taylor_outcome.err_nf_state)
+            if seg is not None:
+                run.segments.append((seg.times[0], seg.times[-1], seg))
+        if not (math.isfinite(ta.time) and np.isfinite(ta.state).all()) \
+                and outcome != h.taylor_outcome.err_nf_state:
+            return run.fail(STATUS_NONFINITE, f"non-finite time or state in a step after "
+                            f"t = {t_cur!r} (a Taylor recurrence degenerated: see "
+                            "Ops.powi)")
+        if outcome in _HY_OK:
+            return True
+        code = int(outcome)
+        if -len(self._members) <= code <= -1:
+            te, ye = float(ta.time), ta.state.copy()
+            hits = [run.record_event(k, te, ye) for k in self._members[-code - 1]]
+            return False if any(hits) else None
+        if outcome == h.taylor_outcome.err_nf_state:
+            where = (f"near t = {float(ta.time)!r}" if math.isfinite(ta.time)
+                     else f"in a step after t = {t_cur!r}")
+            return run.fail(STATUS_NONFINITE, f"non-finite state detected {where} (the "
+                            "solution blew up or hit a singularity, or a Taylor recurrence "
+                            "degenerated: see Ops.powi)")
+        if outcome == h.taylor_outcome.step_limit:
+            stalled = " (no progress: zero step sizes)" if ta.time == t_cur else ""
+            return run.fail(STATUS_STEP_LIMIT, f"step limit max_steps = {self.max_steps} "
+                            f"reached at t = {float(ta.time)!r}{stalled}")
+        return run.fail(STATUS_SOLVER_FAILED, f"heyoka stopped with outcome {outcome!r} "
+                        f"at t = {float(ta.time)!r}")
+
+    def advance(self, y0: np.ndarray, t0: float, t1: float,
+                pars: np.ndarray) -> PropagationResult | None:
+        """One ``propagate_until`` call and a directly assembled result, for the usual outcomes.
+
+        Taken when every event is terminal: t1 reached, or a stop at an event (the first stop
+        ends the run unless its zero lies in the start window). Anything else (a zero in that
+        window, a failure, a non-finite state, an exception) gives None: the general loop then
+        redoes the run from the same inputs with its full handling (heyoka is deterministic:
+        the same steps). The result equals the general loop's field for field; the layer's
+        cost per call drops from ~12 us to ~3 us (a shooting residual makes one call per arc).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` initial state.
+        t0, t1 : float
+            Initial and final time (different).
+        pars : numpy.ndarray
+            ``(n_par,)`` parameters.
+
+        Returns
+        -------
+        PropagationResult or None
+            The result, or None for the general loop.
+        """
+        fast = self._fast
+        if fast is None:
+            return None
+        ta = self.ta
+        ta.time = t0
+        ta.state[:] = y0
+        ta.pars[:] = pars
+        if fast:
+            ta.reset_cooldowns()
+        try:
+            out = ta.propagate_until(t1, self.max_steps)     # (t, max_steps)
+        except (ValueError, RuntimeError):
+            return None
+        t_fin = ta.time
+        y_fin = ta.state.copy()
+        # finite sum => all finite (a NaN or inf propagates); a sum that overflows goes to _run
+        if not (math.isfinite(t_fin) and math.isfinite(sum(y_fin.tolist()))):
+            return None
+        outcome = out[0]
+        if outcome in _HY_OK:
+            status, terminal, hit = STATUS_SUCCESS, None, ()
+            message = f"reached t1 = {t_fin!r}"
+        else:
+            hit = fast.get(int(outcome))
+            if hit is None or abs(t_fin - t0) <= 10.0 * self.rtol * max(1.0, abs(t0)):
+                return None
+            status, terminal = STATUS_TERMINAL_EVENT, hit[0]
+            message = f"terminal event '{terminal}' at t = {t_fin!r}"
+        return self._fast_result(y0, t0, t_fin, y_fin, (status, message, terminal, hit),
+                                 int(out[3]))
+
+    def _fast_result(self, y0: np.ndarray, t0: float, t_fin: float, y_fin: np.ndarray,
+                     stop: tuple, n_steps: int) -> PropagationResult:
+        """The result of :meth:`advance`, its fields filled directly."""
+        status, message, terminal, hit = stop
+        n = len(y_fin)
+        t_events: dict[str, np.ndarray] = {}
+        y_events: dict[str, np.ndarray] = {}
+        for name in self._ev_names:     # every event, in order; those of the stop hold it
+            if name in hit:
+                t_events[name] = np.array((t_fin,))
+                y_events[name] = y_fin.reshape(1, n).copy()
+            else:
+                t_events[name] = np.empty(0)
+                y_events[name] = np.empty((0, n))
+        # the frozen dataclass's __init__ (object.__setattr__ per field) costs ~1.5 us: fill the
+        # instance's fields directly, in field order
+        res = _NEW_RESULT(PropagationResult)
+        res.__dict__.update(
+            success=True, status=status, message=message,
+            t=np.array((t0, t_fin)), y=np.array((y0, y_fin), dtype=float),
+            t_final=t_fin, y_final=y_fin, terminal_event=terminal,
+            t_events=t_events, y_events=y_events, dense=None, n_steps=n_steps,
+            backend="heyoka",
+        )
+        return res
