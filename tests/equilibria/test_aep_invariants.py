@@ -16,6 +16,7 @@ from esail.constants import AU, YEAR
 from esail.core.propagate import OdeSystem, Propagator
 from esail.equilibria import Feedback, aep_at_distance, jacobi_drift, simulate, synodic_scales
 from esail.equilibria import dynamics as dyn
+from esail.equilibria import kernels
 from esail.errors import InputError
 
 TOL_UNITS = 1000.0
@@ -42,7 +43,7 @@ def test_jacobi_drift_is_nan_where_there_is_no_integral(aep):
 
 def _wrong_rhs(t, y, p, ops):
     """The circular problem made wrong: the E-sail thrust falling as 1/rho_s^2 (a solar sail's law)."""
-    out = dyn._circular_rhs(False)(t, y, p, ops)
+    out = kernels._circular_rhs(False)(t, y, p, ops)
     x, yy = y[0], y[1]
     mu, beta0 = p[0], p[1]
     xs = x + mu

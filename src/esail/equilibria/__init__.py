@@ -13,14 +13,19 @@ Map of the package
                  (k*, root finder), :func:`eigenvalue_curves` (Figs. 3, 5), :func:`out_of_plane_frequency`
 ``control``      :class:`Feedback` (k1, k2), :class:`VoltageLaw` (Eqs. 24-27, the V_max cap),
                  :class:`Perturbation` (Eq. 28)
-``dynamics``     the equations written once for heyoka and numpy: circular (Eq. 2 with Eqs. 9-10) and
-                 elliptic (pulsating frame) problems, planar or spatial; :func:`jacobi_constant`
-``closed_loop``  :func:`simulate` (P/PD, circular or elliptic; Figs. 4, 6), :func:`simulate_random_wind`
-                 (one run with leg-wise pressures), :func:`anomaly_scan`; results with success/status/message
+``kernels``      the equations written once for heyoka and numpy: circular (Eq. 2 with Eqs. 9-10) and
+                 elliptic (pulsating frame) problems, planar or spatial, and their events
+``dynamics``     :func:`synodic_scales`, the propagator, :func:`jacobi_constant`, anomaly conversions
+``closed_loop``  :func:`simulate` (P/PD, circular or elliptic; Figs. 4, 6), :class:`ClosedLoopResult`,
+                 :class:`ClosedLoopStatus`, :class:`RunOptions`, :func:`anomaly_scan`
+``random_wind``  :func:`simulate_random_wind` (one run with leg-wise pressures, Eqs. 24-27)
+``hermite``, ``sampling``  extrema and means of a run from its samples (closed-form Hermite maxima)
 ``montecarlo``   :func:`run_monte_carlo` through :mod:`esail.sweep` (reproducible seeds),
-                 :func:`monte_carlo_run` (re-run run i), :func:`random_wind_point` (the sweep target)
+                 :func:`monte_carlo_run` (re-run run i), :class:`RandomWindSettings`, :func:`random_wind_point`
 ``sensitivity``  :func:`tail_sensitivity`: the Monte Carlo against the pressure model's lower tail
-``scenario``     the ``analysis = "aep"`` scenario files; ``targets``: sweep targets; ``cli``: ``esail aep``
+``scenario``     the ``analysis = "equilibria"`` scenario files (``"aep"`` is accepted as an alias);
+                 ``targets``: sweep targets; ``analysis``: ``run(spec)``, ``write_outputs``;
+                 ``cli``: ``esail equilibria`` (alias ``esail aep``)
 
 Example::
 
@@ -38,20 +43,20 @@ Names are imported lazily, so ``import esail.equilibria`` (done by the ``esail``
 
 from __future__ import annotations
 
-from .._plugins import lazy_exports
+import lazy_loader
 
-_NAMES = {
-    "design": ("Aep", "aep_at_distance", "aep_for_acceleration", "lightness_number", "natural_l1_distance"),
-    "linear": ("state_matrix", "control_matrix", "gain_matrix", "closed_loop_matrix", "closed_loop_eigenvalues",
+__getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
+    "design": ["Aep", "aep_at_distance", "aep_for_acceleration", "lightness_number", "natural_l1_distance"],
+    "linear": ["state_matrix", "control_matrix", "gain_matrix", "closed_loop_matrix", "closed_loop_eigenvalues",
                "unstable_eigenvalue", "out_of_plane_frequency", "critical_gain", "CriticalGain", "EigenvalueCurves",
-               "eigenvalue_curves"),
-    "control": ("Feedback", "VoltageLaw", "Perturbation", "PAPER_PERTURBATION"),
-    "dynamics": ("jacobi_constant", "jacobi_drift", "synodic_scales"),
-    "closed_loop": ("ClosedLoopResult", "RandomWindResult", "simulate", "simulate_random_wind", "AnomalyScan",
-                 "anomaly_scan", "STATUS_OK", "STATUS_LOST", "STATUS_FAILED"),
-    "montecarlo": ("run_monte_carlo", "monte_carlo_run", "random_wind_point", "random_wind_run", "MonteCarloResult",
-                   "PAPER_RHO_SUN0"),
-    "sensitivity": ("tail_sensitivity", "SensitivityStudy", "SensitivityRow", "pressure_tail", "PressureTail",
-                    "lognormal_family"),
-}
-__all__, __getattr__, __dir__ = lazy_exports(__name__, _NAMES)
+               "eigenvalue_curves"],
+    "control": ["Feedback", "VoltageLaw", "Perturbation", "PAPER_PERTURBATION"],
+    "dynamics": ["jacobi_constant", "jacobi_drift", "synodic_scales"],
+    "closed_loop": ["ClosedLoopStatus", "RunOptions", "ClosedLoopResult", "RandomWindResult", "simulate",
+                    "AnomalyScan", "anomaly_scan", "STATUS_OK", "STATUS_LOST", "STATUS_FAILED"],
+    "random_wind": ["simulate_random_wind"],
+    "montecarlo": ["run_monte_carlo", "monte_carlo_run", "random_wind_point", "random_wind_run", "MonteCarloResult",
+                   "MonteCarloStatus", "RandomWindSettings", "PAPER_RHO_SUN0"],
+    "sensitivity": ["tail_sensitivity", "SensitivityStudy", "SensitivityRow", "pressure_tail", "PressureTail",
+                    "lognormal_family"],
+})

@@ -210,7 +210,8 @@ def _single_run(plan: Any) -> tuple[Any, Any]:
     import numpy as np
 
     from .montecarlo import n_legs_for
-    from .closed_loop import simulate, simulate_random_wind
+    from .closed_loop import simulate
+    from .random_wind import simulate_random_wind
     from ..solarwind import pressure_model
 
     common = {"perturbation": plan.perturbation, "spatial": plan.spatial, "lost_distance": plan.lost_distance}

@@ -1,38 +1,11 @@
-"""Equations of motion near an L1-type artificial equilibrium point (AEP), written once.
+"""The closed-loop problem's setting: canonical units, the propagator, the Jacobi integral, anomalies.
 
-Circular restricted three-body problem, Sun-[Earth+Moon], synodic frame (Niccolai, Caruso, Quarta
-& Mengali, AEP Eq. 2): origin at the barycentre, Sun at (-mu, 0, 0), Earth+Moon at (1 - mu, 0, 0),
-length unit l = 1 au, time unit 1/omega with omega = sqrt(G (m_sun + m_earth) / l^3). The E-sail
-faces the Sun (n_hat = rho_hat, AEP Sec. II-B), so its acceleration is the radial
-a = beta (1 - mu) rho_vec / rho^2 of AEP Eqs. (9)-(10). Voltage feedback (AEP Eqs. 21-22) sets
-
-    beta_cmd = beta0 * q - k1 (x - x0) - k2 x_dot,       beta = clip(beta_cmd, 0, beta0 * s)
-
-where ``q`` is the leg's feedforward factor (1, or the saturated fraction of AEP Eq. 27) and
-``s`` the leg's voltage cap as a multiple of beta0 (the cap on the total voltage, see
-docs/equilibria.md "Decisions"); a thrust cannot point at the Sun, hence the clip at 0.
-
-Elliptic restricted problem: the standard pulsating (rotating, scaled) frame with the true
-anomaly f of the Earth+Moon as independent variable (Szebehely 1967, *Theory of Orbits*, Sec. 10.3):
-lengths in units of the instantaneous Sun-[Earth+Moon] distance r(f) = a (1 - e^2)/(1 + e cos f),
-a = 1 au, and
-
-    x'' - 2 y' = U_x / (1 + e cos f),   y'' + 2 x' = U_y / (1 + e cos f),
-    z'' = U_z / (1 + e cos f) - z,      U = (x^2 + y^2 + z^2)/2 + (1 - mu)/rho_s + mu/rho_e.
-
-A physical acceleration A enters as A r^3 / (G M p) with p = a (1 - e^2); for the E-sail (|A| =
-a_c r_E / distance) that is (1/(1 + e cos f)) beta r(f) (1 - mu) rho_vec / rho_s^2 with r(f) in au:
-the thrust falls as 1/r while gravity falls as 1/r^2, so a constant beta does not keep a point
-fixed in this frame. ``feedforward = 1`` adds the nominal beta0 / r(f) that does (the pulsating
-AEP); ``feedforward = 0`` keeps beta0 and leaves it to the feedback (what reproduces the paper's
-elliptic numbers; see docs/equilibria.md). At e = 0 the equations are those of the circular case.
-
-Events (compiled with each system): ``lost`` -- the distance from the AEP reaches the radius
-sqrt(r_lost2) (terminal); ``merge`` (circular only) -- beta_cmd reaches beta0 * s_event
-(terminal; guards merged legs, see :mod:`esail.equilibria.closed_loop`). Event functions are kept of
-order <= 1 (the merge event as an arctangent): with heyoka 7.13 the error control loosens with
-their magnitude (measured here: an event function of size 5e4 halved the number of steps and cost
-2 km of accuracy over 50 years; of size 0.5 it changes nothing).
+The equations themselves (circular and elliptic restricted problems with the Sun-facing E-sail
+and its voltage feedback, AEP Eqs. 2, 9-10, 21-22) are written once in :mod:`.kernels`; this
+module builds a :class:`~esail.core.propagate.Propagator` from them and holds the functions of
+the problem that are not equations of motion: :func:`synodic_scales`, :func:`jacobi_constant`
+(the circular problem's integral with a constant-beta sail), and the conversions between true and
+mean anomaly used by the elliptic problem, whose independent variable is the true anomaly f.
 """
 
 from __future__ import annotations
@@ -44,130 +17,19 @@ from typing import Any
 import numpy as np
 
 from ..constants import AU, GM_SUN
-from ..core.propagate import Event, NUMPY_OPS, OdeSystem, Propagator
+from ..core.propagate import Propagator
 from ..scales import Scales
+from .kernels import (CIRCULAR_PARS, ELLIPTIC_PARS, NO_CAP, NO_EVENT, circular_system,  # noqa: F401  (used here and by callers)
+                      elliptic_system, evaluate_rhs, events_for)
 
-__all__ = [
-    "CIRCULAR_PARS", "ELLIPTIC_PARS", "circular_system", "elliptic_system", "events_for", "propagator",
-    "synodic_scales", "jacobi_constant", "jacobi_drift", "pulsating_distance_factor", "true_to_mean_anomaly",
-    "mean_to_true_anomaly", "NO_CAP", "NO_EVENT",
-]
-
-CIRCULAR_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "q_ff", "s_cap", "s_event", "r_lost2")
-ELLIPTIC_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "ecc", "feedforward", "r_lost2")
-NO_CAP = 1.0e6      # s_cap meaning "no voltage cap"
-NO_EVENT = 1.0e6    # s_event meaning "no merged leg to guard"
+__all__ = ["propagator", "synodic_scales", "jacobi_constant", "jacobi_drift", "pulsating_distance_factor",
+           "true_to_mean_anomaly", "mean_to_true_anomaly"]
 
 
 def synodic_scales(mass_ratio: float) -> Scales:
     """Canonical units of the Sun-[Earth+Moon] problem: 1 au and G (m_sun + m_earth) =
     GM_sun / (1 - mu), so one time unit is 1/(2 pi) of a sidereal year (58.13 days)."""
     return Scales(length=AU, gm=GM_SUN / (1.0 - mass_ratio))
-
-
-def _beta_clip(ops: Any, b_cmd: Any, cap: Any) -> Any:
-    b = ops.select(ops.lt(b_cmd, cap), b_cmd, cap)
-    return ops.select(ops.gt(b, 0.0), b, 0.0)
-
-
-def _primary_distances(ops: Any, x: Any, yy: Any, z: Any, mu: Any, spatial: bool) -> tuple:
-    """x offsets from the Sun and the Earth+Moon, their squared distances and distances."""
-    xs = x + mu
-    xe = x - 1.0 + mu
-    rs2 = xs * xs + yy * yy + (z * z if spatial else 0.0)
-    re2 = xe * xe + yy * yy + (z * z if spatial else 0.0)
-    return xs, xe, rs2, re2, ops.sqrt(rs2), ops.sqrt(re2)
-
-
-def _circular_rhs(spatial: bool):
-    def rhs(t, y, p, ops):
-        if spatial:
-            x, yy, z, vx, vy, vz = y
-        else:
-            x, yy, vx, vy = y
-            z = 0.0
-        mu, beta0, k1, k2, x0, q_ff, s_cap = p[:7]
-        xs, xe, rs2, re2, rs, re = _primary_distances(ops, x, yy, z, mu, spatial)
-        beta = _beta_clip(ops, beta0 * q_ff - k1 * (x - x0) - k2 * vx, beta0 * s_cap)
-        gs = (beta * rs - 1.0) * (1.0 - mu) / (rs2 * rs)     # gravity of the Sun + thrust, over rho_s
-        ge = mu / (re2 * re)
-        ax = 2.0 * vy + x + gs * xs - ge * xe
-        ay = -2.0 * vx + yy + gs * yy - ge * yy
-        if spatial:
-            return [vx, vy, vz, ax, ay, gs * z - ge * z]
-        return [vx, vy, ax, ay]
-
-    return rhs
-
-
-def _elliptic_rhs(spatial: bool):
-    def rhs(f, y, p, ops):
-        if spatial:
-            x, yy, z, vx, vy, vz = y
-        else:
-            x, yy, vx, vy = y
-            z = 0.0
-        mu, beta0, k1, k2, x0, ecc, ff = p[:7]
-        c = 1.0 + ecc * ops.cos(f)
-        r = (1.0 - ecc * ecc) / c            # r(f) / a
-        xs, xe, rs2, re2, rs, re = _primary_distances(ops, x, yy, z, mu, spatial)
-        b_nom = beta0 * (1.0 + ff * (1.0 / r - 1.0))
-        beta = _beta_clip(ops, b_nom - k1 * (x - x0) - k2 * vx, NO_CAP * beta0)
-        gs = (beta * r * rs - 1.0) * (1.0 - mu) / (rs2 * rs)
-        ge = mu / (re2 * re)
-        ux = x + gs * xs - ge * xe
-        uy = yy + gs * yy - ge * yy
-        ax = 2.0 * vy + ux / c
-        ay = -2.0 * vx + uy / c
-        if spatial:
-            return [vx, vy, vz, ax, ay, (gs * z - ge * z + z) / c - z]
-        return [vx, vy, ax, ay]
-
-    return rhs
-
-
-def _state_names(spatial: bool) -> tuple[str, ...]:
-    return ("x", "y", "z", "vx", "vy", "vz") if spatial else ("x", "y", "vx", "vy")
-
-
-def circular_system(spatial: bool = False) -> OdeSystem:
-    """The controlled circular problem (planar: x, y, vx, vy; spatial: x, y, z, vx, vy, vz)."""
-    return OdeSystem(f"aep_cr3bp_{'3d' if spatial else '2d'}", _state_names(spatial), CIRCULAR_PARS,
-                     _circular_rhs(spatial))
-
-
-def elliptic_system(spatial: bool = False) -> OdeSystem:
-    """The controlled elliptic problem in the pulsating frame; the independent variable is f."""
-    return OdeSystem(f"aep_er3bp_{'3d' if spatial else '2d'}", _state_names(spatial), ELLIPTIC_PARS,
-                     _elliptic_rhs(spatial))
-
-
-def events_for(elliptic: bool, spatial: bool) -> list[Event]:
-    """The events compiled with a system (see the module docstring)."""
-    iz = 2 if spatial else None
-
-    def d2(y, p):
-        out = (y[0] - p[4]) * (y[0] - p[4]) + y[1] * y[1]
-        return out + y[iz] * y[iz] if iz is not None else out
-
-    if elliptic:
-        def lost(f, y, p, ops):
-            r = (1.0 - p[5] * p[5]) / (1.0 + p[5] * ops.cos(f))
-            return r * r * d2(y, p) - p[7]
-
-        return [Event("lost", lost, terminal=True, direction=1)]
-
-    def lost_c(t, y, p, ops):
-        return d2(y, p) - p[8]
-
-    iv = 3 if spatial else 2
-
-    def merge(t, y, p, ops):
-        b_cmd = p[1] * p[5] - p[2] * (y[0] - p[4]) - p[3] * y[iv]
-        return 0.5 * ops.atan(b_cmd / p[1] - p[7])    # bounded by pi/4, same zero
-
-    return [Event("lost", lost_c, terminal=True, direction=1),
-            Event("merge", merge, terminal=True, direction=1)]
 
 
 _LOCAL = threading.local()
@@ -258,13 +120,3 @@ def mean_to_true_anomaly(M: Any, ecc: float) -> Any:
             break
     fr = 2.0 * np.arctan2(math.sqrt(1.0 + ecc) * np.sin(0.5 * E), math.sqrt(1.0 - ecc) * np.cos(0.5 * E))
     return 2 * math.pi * k + fr
-
-
-def evaluate_rhs(elliptic: bool, spatial: bool, s: np.ndarray, y: np.ndarray, pars: np.ndarray) -> np.ndarray:
-    """Numeric right-hand side at many states: ``y`` (m, n_state), ``s`` (m,) independent variable,
-    ``pars`` (m, n_par) or (n_par,). Returns (m, n_state)."""
-    rhs = _elliptic_rhs(spatial) if elliptic else _circular_rhs(spatial)
-    pars = np.broadcast_to(np.asarray(pars, dtype=float), (len(y), np.shape(pars)[-1]))
-    with np.errstate(all="ignore"):
-        out = rhs(s, list(y.T), list(pars.T), NUMPY_OPS)
-    return np.array(np.broadcast_arrays(*[np.asarray(o, dtype=float) for o in out])).T

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from enum import IntEnum
 from functools import lru_cache
 from typing import Any, Mapping
 
@@ -25,14 +26,15 @@ import numpy as np
 from ..constants import DAY, KM, KV, MASS_RATIO_SUN_EARTH_MOON, SOLAR_WIND_PRESSURE_1AU, YEAR
 from ..errors import InputError, check_range
 from ..solarwind import PressureModel, pressure_model
-from ..sweep import STATUS_OK as SWEEP_OK
 from ..sweep import PointResult, monte_carlo, point_rng, run_sweep
 from .control import Feedback, Perturbation, VoltageLaw
 from .design import Aep, aep_at_distance, aep_for_acceleration
-from .closed_loop import STATUS_LOST, RandomWindResult, simulate_random_wind
+from .closed_loop import MAX_LEGS, RandomWindResult
+from .random_wind import simulate_random_wind
 
-__all__ = ["random_wind_point", "run_monte_carlo", "monte_carlo_run", "MonteCarloResult", "PAPER_RHO_SUN0",
-           "OUTPUTS", "MC_SAMPLE_INTERVAL", "random_wind_run", "n_legs_for"]
+__all__ = ["random_wind_point", "run_monte_carlo", "monte_carlo_run", "MonteCarloResult", "MonteCarloStatus",
+           "MonteCarloOptions", "RandomWindSettings", "PAPER_RHO_SUN0", "OUTPUTS", "MC_SAMPLE_INTERVAL",
+           "random_wind_run", "n_legs_for"]
 
 PAPER_RHO_SUN0 = 0.980521     # AEP Sec. IV-C (a_c0 = 0.3 mm/s^2)
 MC_SAMPLE_INTERVAL = 5.0 * DAY   # samples of a run, plus every leg edge (max distance within ~10 m of daily samples)
@@ -81,8 +83,6 @@ def _aep(rho_sun0: float | None, a_c0: float | None, mass_ratio: float) -> Aep:
 
 def n_legs_for(duration: float, leg: float) -> int:
     """Legs of a run: duration / leg rounded up (the last leg then overruns the duration slightly)."""
-    from .closed_loop import MAX_LEGS
-
     duration = float(check_range("duration", duration, 0.0, 1000 * YEAR, lo_open=True, unit="s"))
     leg = float(check_range("leg", leg, 0.0, duration, lo_open=True, unit="s"))
     n = duration / leg
@@ -91,40 +91,178 @@ def n_legs_for(duration: float, leg: float) -> int:
     return max(1, int(math.ceil(n - 1e-9)))
 
 
-def random_wind_run(rng: np.random.Generator, *, rho_sun0: float | None = None, a_c0: float | None = None,
-                    k1: float = 5.0, k2: float = 0.0, V0: float = 25.0 * KV, V_max: float = 80.0 * KV,
-                    p_mean: float = SOLAR_WIND_PRESSURE_1AU, cap: str = "total", duration: float = 10.0 * YEAR,
-                    leg: float = DAY, pressure_model: Any = "empirical", convention: str = "omni",
-                    p_median: float | None = None, p_sigma: float | None = None, p_model_mean: float | None = None,
-                    p_std: float | None = None, pressure_path: str | None = None, pressure_scale: float = 1.0,
-                    dx: float = 1000.0 * KM, dy: float = 1000.0 * KM, dz: float = 0.0, dvx: float = 1.0,
-                    dvy: float = 1.0, dvz: float = 0.0, sample_interval: float = MC_SAMPLE_INTERVAL,
-                    lost_distance: float | None = None, mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON,
-                    merge_legs: bool = True) -> RandomWindResult:
-    """One random-wind run with its pressures drawn from ``rng`` (all arguments SI)."""
-    aep, feedback, law, pert, n = _settings_objects(rho_sun0, a_c0, mass_ratio, k1, k2, V0, V_max, p_mean, cap,
-                                                    duration, leg, dx, dy, dz, dvx, dvy, dvz)
-    model = _model(pressure_model, convention=convention, median=p_median, sigma=p_sigma, mean=p_model_mean,
-                   std=p_std, path=pressure_path, scale=pressure_scale)
-    pressures = np.asarray(model.draw(rng, n), dtype=float)
-    return simulate_random_wind(aep, feedback, law, pressures, leg, perturbation=pert,
-                                sample_interval=min(sample_interval, n * leg), lost_distance=lost_distance,
-                                merge_legs=merge_legs)
+@dataclass(frozen=True, kw_only=True)
+class RandomWindSettings:
+    """The settings of one random-wind run, SI (the keyword arguments of :func:`random_wind_run` and
+    of the sweep target ``aep-montecarlo``); validated on construction.
+
+    Parameters
+    ----------
+    rho_sun0 : float or None
+        Sun-AEP distance over 1 au [-]; None: the paper's 0.980521 (unless ``a_c0`` is given).
+    a_c0 : float or None
+        Characteristic acceleration of the AEP [m/s^2] (instead of ``rho_sun0``).
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-].
+    k1, k2 : float
+        Feedback gains of Eq. (22) [-, canonical units].
+    V0, V_max : float
+        Nominal and largest grid voltage [V] (Eqs. 24-25).
+    p_mean : float
+        Mean pressure of Eq. (24) [Pa].
+    cap : str
+        What V_max caps: ``"total"`` or ``"feedforward"``.
+    duration, leg : float
+        Length of the run and of a leg [s].
+    pressure_model : str or PressureModel
+        A model name of :func:`esail.solarwind.pressure_model`, or a model.
+    convention : str
+        Pressure convention of the named model (``"omni"`` or ``"protons"``).
+    p_median, p_sigma, p_model_mean, p_std : float or None
+        Options of the named model: lognormal median [Pa] and sigma [-], gamma mean and
+        standard deviation [Pa].
+    pressure_path : str or None
+        File of the ``samples`` / ``tabulated`` models.
+    pressure_scale : float
+        Factor on the drawn pressures [-].
+    dx, dy, dz : float
+        Insertion position error [m].
+    dvx, dvy, dvz : float
+        Insertion velocity error [m/s].
+    sample_interval : float
+        Time between samples [s] (leg edges are samples too).
+    lost_distance : float or None
+        Radius of the neighbourhood [m]; None: a quarter of the Earth-AEP distance.
+    merge_legs : bool
+        Integrate consecutive equal legs as one.
+    """
+
+    rho_sun0: float | None = None
+    a_c0: float | None = None
+    mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON
+    k1: float = 5.0
+    k2: float = 0.0
+    V0: float = 25.0 * KV
+    V_max: float = 80.0 * KV
+    p_mean: float = SOLAR_WIND_PRESSURE_1AU
+    cap: str = "total"
+    duration: float = 10.0 * YEAR
+    leg: float = DAY
+    pressure_model: Any = "empirical"
+    convention: str = "omni"
+    p_median: float | None = None
+    p_sigma: float | None = None
+    p_model_mean: float | None = None
+    p_std: float | None = None
+    pressure_path: str | None = None
+    pressure_scale: float = 1.0
+    dx: float = 1000.0 * KM
+    dy: float = 1000.0 * KM
+    dz: float = 0.0
+    dvx: float = 1.0
+    dvy: float = 1.0
+    dvz: float = 0.0
+    sample_interval: float = MC_SAMPLE_INTERVAL
+    lost_distance: float | None = None
+    merge_legs: bool = True
+
+    def __post_init__(self) -> None:
+        self.objects()
+        self.model()
+
+    def objects(self) -> tuple[Aep, Feedback, VoltageLaw, Perturbation, int]:
+        """The validated objects of the run (built once for equal settings).
+
+        Returns
+        -------
+        tuple
+            ``(aep, feedback, law, perturbation, n_legs)``.
+
+        Raises
+        ------
+        InputError
+            When a setting is outside its range.
+        """
+        return _settings_objects((self.rho_sun0, self.a_c0, self.mass_ratio, self.k1, self.k2, self.V0, self.V_max,
+                                  self.p_mean, self.cap, self.duration, self.leg, self.dx, self.dy, self.dz, self.dvx,
+                                  self.dvy, self.dvz))
+
+    def model(self) -> PressureModel:
+        """The pressure model the legs are drawn from.
+
+        Returns
+        -------
+        PressureModel
+            ``pressure_model`` itself, or the named model with its options.
+
+        Raises
+        ------
+        InputError
+            When the name or an option is not valid.
+        """
+        return _model(self.pressure_model, convention=self.convention, median=self.p_median, sigma=self.p_sigma,
+                      mean=self.p_model_mean, std=self.p_std, path=self.pressure_path, scale=self.pressure_scale)
+
+
+def random_wind_run(rng: np.random.Generator, settings: RandomWindSettings | None = None, /,
+                    **keywords: Any) -> RandomWindResult:
+    """One random-wind run with its leg pressures drawn from ``rng``.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The run's generator (the only random numbers it uses).
+    settings : RandomWindSettings, optional
+        The run's settings; default :class:`RandomWindSettings` of ``keywords``.
+    **keywords
+        Fields of :class:`RandomWindSettings` (SI), replacing those of ``settings``.
+
+    Returns
+    -------
+    RandomWindResult
+        The run.
+
+    Raises
+    ------
+    InputError
+        When a setting is outside its range.
+    """
+    if settings is None:
+        settings = RandomWindSettings(**keywords)
+    elif keywords:
+        settings = replace(settings, **keywords)
+    aep, feedback, law, pert, n = settings.objects()
+    pressures = np.asarray(settings.model().draw(rng, n), dtype=float)
+    return simulate_random_wind(aep, feedback, law, pressures, settings.leg, perturbation=pert,
+                                sample_interval=min(settings.sample_interval, n * settings.leg),
+                                lost_distance=settings.lost_distance, merge_legs=settings.merge_legs)
 
 
 @lru_cache(maxsize=64)
-def _settings_objects(rho_sun0: float | None, a_c0: float | None, mass_ratio: float, k1: float, k2: float, V0: float,
-                      V_max: float, p_mean: float, cap: str, duration: float, leg: float, dx: float, dy: float,
-                      dz: float, dvx: float, dvy: float, dvz: float) -> tuple[Aep, Feedback, VoltageLaw, Perturbation, int]:
+def _settings_objects(key: tuple) -> tuple[Aep, Feedback, VoltageLaw, Perturbation, int]:
     """The validated objects of a run's settings (the same for every run of a Monte Carlo: built once)."""
+    rho_sun0, a_c0, mass_ratio, k1, k2, V0, V_max, p_mean, cap, duration, leg, dx, dy, dz, dvx, dvy, dvz = key
     return (_aep(rho_sun0, a_c0, mass_ratio), Feedback(k1, k2), VoltageLaw(V0, V_max, p_mean, cap),
             Perturbation((dx, dy, dz), (dvx, dvy, dvz)), n_legs_for(duration, leg))
 
 
-def random_wind_point(rng: np.random.Generator, **kwargs: Any) -> PointResult:
-    """Sweep point function: one run (see :func:`random_wind_run` for the arguments); returns the
-    outputs of :data:`OUTPUTS`, with ``success`` False and status 1 when the point was lost."""
-    r = random_wind_run(rng, **kwargs)
+def random_wind_point(rng: np.random.Generator, **settings: Any) -> PointResult:
+    """Sweep point function: one random-wind run (the sweep target ``aep-montecarlo``).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The point's generator.
+    **settings
+        Fields of :class:`RandomWindSettings` (SI).
+
+    Returns
+    -------
+    PointResult
+        The outputs of :data:`OUTPUTS`; ``success`` False with the run's status (1: lost, 2:
+        the integrator failed) when it did not hold the point.
+    """
+    r = random_wind_run(rng, RandomWindSettings(**settings))
     out = {
         "max_distance": r.max_distance, "mean_distance": r.mean_distance, "final_distance": float(r.distance[-1]),
         "t_max_distance": r.t_max_distance, "max_beta_variation": r.max_beta_variation,
@@ -133,11 +271,58 @@ def random_wind_point(rng: np.random.Generator, **kwargs: Any) -> PointResult:
         "voltage_low": r.voltage_low,
         "pressure_mean": float(r.pressures.mean()), "t_lost": r.t_lost, "n_legs_integrated": r.n_legs_integrated,
     }
-    return PointResult(out, success=r.success, status=SWEEP_OK if r.success else (1 if r.status == STATUS_LOST else 2),
-                       message=r.message if not r.success else "")
+    return PointResult(out, success=r.success, status=int(r.status), message=r.message if not r.success else "")
 
 
-@dataclass(frozen=True, eq=False)
+class MonteCarloStatus(IntEnum):
+    """How a Monte Carlo ended."""
+
+    OK = 0       #: every run held the AEP
+    LOST = 1     #: some runs lost the point (a result, not a failure)
+    FAILED = 2   #: some runs failed (integrator or worker)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MonteCarloOptions:
+    """The keyword options (``**options``) of :func:`run_monte_carlo` besides the run's core settings.
+
+    Parameters
+    ----------
+    perturbation : Perturbation
+        Insertion error of every run [m, m/s]; default AEP Eq. (28).
+    sample_interval : float
+        Time between samples of a run [s] (leg edges are samples too).
+    lost_distance : float or None
+        Radius of the neighbourhood [m]; None: a quarter of the Earth-AEP distance.
+    pressure_options : mapping or None
+        Options of a named pressure model: convention, median, sigma, mean, std, path, scale (SI).
+    workers : int or None
+        1: in this process; otherwise a local cluster of that many processes (None: one per core).
+    scheduler : str or None
+        Address of a running Dask scheduler.
+    client : object
+        A ``dask.distributed.Client`` to run on.
+    out : path-like or None
+        Directory of the sweep's parts and table (:func:`esail.sweep.run_sweep`).
+    batch_size : int or None
+        Runs per task.
+    progress : bool
+        Show a progress bar.
+    """
+
+    perturbation: Perturbation = Perturbation()
+    sample_interval: float = MC_SAMPLE_INTERVAL
+    lost_distance: float | None = None
+    pressure_options: Mapping[str, Any] | None = None
+    workers: int | None = 1
+    scheduler: str | None = None
+    client: Any = None
+    out: Any = None
+    batch_size: int | None = None
+    progress: bool = False
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class MonteCarloResult:
     """N random-wind runs: the per-run ``table`` (pandas, one row per run, SI) and statistics.
 
@@ -146,7 +331,7 @@ class MonteCarloResult:
     ``saturated_fraction`` counts the legs of all runs."""
 
     success: bool
-    status: int
+    status: MonteCarloStatus
     message: str
     table: Any = field(repr=False)
     runs: int
@@ -185,53 +370,31 @@ def _settings(aep: Aep | None, feedback: Feedback, law: VoltageLaw, duration: fl
     return s
 
 
-def run_monte_carlo(aep: Aep | None = None, feedback: Feedback = Feedback(5.0, 0.0), law: VoltageLaw = VoltageLaw(),
-                    pressure: Any = "empirical", *, runs: int = 100, seed: int = 0, duration: float = 10.0 * YEAR,
-                    leg: float = DAY, perturbation: Perturbation = Perturbation(), sample_interval: float = MC_SAMPLE_INTERVAL,
-                    lost_distance: float | None = None, pressure_options: Mapping[str, Any] | None = None,
-                    workers: int | None = 1, scheduler: str | None = None, client: Any = None, out: Any = None,
-                    batch_size: int | None = None, progress: bool = False) -> MonteCarloResult:
-    """``runs`` random-wind runs of ``duration`` with legs of ``leg`` [s] (AEP Sec. IV-C: 100 runs,
-    10 years, 1-day legs, V0 = 25 kV, V_max = 80 kV, k1 = 5, at rho_sun0 = 0.980521).
-
-    ``pressure``: a model name of :func:`esail.solarwind.pressure_model` (its options in
-    ``pressure_options``: convention, median, sigma, mean, std, path, scale; SI) or a
-    :class:`~esail.solarwind.PressureModel`. ``workers=1`` runs in this process; otherwise
-    :func:`esail.sweep.run_sweep` on a local cluster (``workers`` processes, None: one per core), on
-    ``scheduler``, or on ``client``; the numbers are the same.
-    """
-    import pandas as pd
-
-    fixed = _settings(aep, feedback, law, duration, leg, perturbation, sample_interval, lost_distance)
-    opts = dict(pressure_options or {})
+def _fixed_settings(pressure: Any, fixed: dict[str, Any], opts: dict[str, Any]) -> PressureModel:
+    """Validate the pressure model and add it (its name and options, or the model) to ``fixed``."""
     unknown = set(opts) - {"convention", "median", "sigma", "mean", "std", "path", "scale"}
     if unknown:
         raise InputError(f"pressure_options: unknown key(s) {', '.join(sorted(unknown))}; valid keys are "
                          "convention, median, sigma, mean, std, path, scale")
     model = _model(pressure, **opts)          # validate before any work
+    fixed["pressure_model"] = pressure
     if isinstance(pressure, str):
-        fixed["pressure_model"] = pressure
         for k, kk in (("convention", "convention"), ("median", "p_median"), ("sigma", "p_sigma"),
                       ("mean", "p_model_mean"), ("std", "p_std"), ("path", "pressure_path"), ("scale", "pressure_scale")):
             if k in opts and opts[k] is not None:
                 fixed[kk] = str(opts[k]) if k in ("path", "convention") else float(opts[k])
-    else:
-        fixed["pressure_model"] = pressure
-    design = monte_carlo(runs, None, seed)
-    t0 = time.perf_counter()
-    sw = run_sweep(random_wind_point, design, fixed=fixed, workers=workers, scheduler=scheduler, client=client,
-                   out=out, batch_size=batch_size, progress=progress,
-                   metadata={"analysis": "aep-montecarlo", "pressure": model.describe()})
-    elapsed = time.perf_counter() - t0
-    tab = sw.table
+    return model
+
+
+def _statistics(tab: Any, runs: int, n_leg: int) -> dict[str, Any]:
+    """Status, message and statistics of a Monte Carlo's table (the fields of :class:`MonteCarloResult`)."""
     failed = tab[~tab["success"] & (tab["status"] != 1)] if len(tab) else tab
     ok = tab[tab["status"].isin([0, 1])] if len(tab) else tab
     n_lost = int((tab["status"] == 1).sum()) if len(tab) else 0
     mx = ok["max_distance"].to_numpy(dtype=float) if len(ok) else np.array([math.nan])
     mean_d = ok["mean_distance"].to_numpy(dtype=float) if len(ok) else np.array([math.nan])
-    n_leg = n_legs_for(duration, leg)
     sat = float(ok["n_saturated"].sum() / (n_leg * max(len(ok), 1))) if len(ok) else math.nan
-    status = 2 if len(failed) else (1 if n_lost else 0)
+    status = MonteCarloStatus.FAILED if len(failed) else (MonteCarloStatus.LOST if n_lost else MonteCarloStatus.OK)
     if len(failed):
         msg = f"{len(failed)} of {runs} runs failed: {failed['message'].iloc[0]}"
     elif n_lost:
@@ -239,17 +402,76 @@ def run_monte_carlo(aep: Aep | None = None, feedback: Feedback = Feedback(5.0, 0
         msg = f"{n_lost} of {runs} runs lost the point (first at t = {first / YEAR:.4g} years)"
     else:
         msg = f"{runs} runs held the AEP; global maximum distance {np.max(mx) / KM:.6g} km"
-    pct = {q: float(np.percentile(mx, q)) for q in (50, 90, 99)}
+    return dict(
+        success=len(failed) == 0, status=status, message=msg, mean_distance=float(np.mean(mean_d)),
+        mean_max_distance=float(np.mean(mx)), global_max_distance=float(np.max(mx)),
+        max_distance_percentiles={q: float(np.percentile(mx, q)) for q in (50, 90, 99)}, saturated_fraction=sat,
+        n_lost=n_lost, max_beta_variation=float(ok["max_beta_variation"].max()) if len(ok) else math.nan,
+        voltage_mean=float(ok["voltage_mean"].mean()) if len(ok) else math.nan,
+        voltage_peak=float(ok["voltage_peak"].max()) if len(ok) else math.nan)
+
+
+def run_monte_carlo(aep: Aep | None = None, feedback: Feedback = Feedback(5.0, 0.0), law: VoltageLaw = VoltageLaw(),
+                    pressure: Any = "empirical", *, runs: int = 100, seed: int = 0, duration: float = 10.0 * YEAR,
+                    leg: float = DAY, **options: Any) -> MonteCarloResult:
+    """``runs`` random-wind runs of ``duration`` with legs of ``leg`` (AEP Sec. IV-C).
+
+    The paper's case: 100 runs, 10 years, 1-day legs, V0 = 25 kV, V_max = 80 kV, k1 = 5, at
+    rho_sun0 = 0.980521. Run i draws its pressures from ``point_rng(seed, i)``; the numbers are
+    the same serially and on any cluster.
+
+    Parameters
+    ----------
+    aep : Aep or None
+        The equilibrium point; None: the paper's (rho_sun0 = 0.980521).
+    feedback : Feedback
+        The gains of Eq. (22).
+    law : VoltageLaw
+        The leg-wise voltage law.
+    pressure : str or PressureModel
+        A model name of :func:`esail.solarwind.pressure_model` (its options in
+        ``pressure_options``) or a :class:`~esail.solarwind.PressureModel`.
+    runs : int
+        Number of runs.
+    seed : int
+        Seed of the Monte Carlo.
+    duration : float
+        Length of a run [s].
+    leg : float
+        Length of a leg [s].
+    **options
+        :class:`MonteCarloOptions`: ``perturbation``, ``sample_interval`` [s], ``lost_distance``
+        [m], ``pressure_options``, and where to run: ``workers`` (1: this process; otherwise a
+        local cluster of that many processes, None: one per core), ``scheduler``, ``client``,
+        ``out``, ``batch_size``, ``progress``.
+
+    Returns
+    -------
+    MonteCarloResult
+        The per-run table and its statistics.
+
+    Raises
+    ------
+    InputError
+        When an input is of the wrong type or outside its range.
+    """
+    import pandas as pd
+
+    o = MonteCarloOptions(**options)
+    fixed = _settings(aep, feedback, law, duration, leg, o.perturbation, o.sample_interval, o.lost_distance)
+    model = _fixed_settings(pressure, fixed, dict(o.pressure_options or {}))
+    design = monte_carlo(runs, None, seed)
+    t0 = time.perf_counter()
+    sw = run_sweep(random_wind_point, design, fixed=fixed, workers=o.workers, scheduler=o.scheduler, client=o.client,
+                   out=o.out, batch_size=o.batch_size, progress=o.progress,
+                   metadata={"analysis": "aep-montecarlo", "pressure": model.describe()})
+    elapsed = time.perf_counter() - t0
+    tab = sw.table
     settings = {k: v for k, v in fixed.items() if k not in ("pressure_model", "convention", "p_median", "p_sigma",
                                                              "p_model_mean", "p_std", "pressure_path", "pressure_scale")}
-    return MonteCarloResult(
-        success=len(failed) == 0, status=status, message=msg, table=pd.DataFrame(tab), runs=int(runs), seed=int(seed),
-        pressure=model.describe(), model=model, settings=settings, mean_distance=float(np.mean(mean_d)),
-        mean_max_distance=float(np.mean(mx)), global_max_distance=float(np.max(mx)), max_distance_percentiles=pct,
-        saturated_fraction=sat, n_lost=n_lost,
-        max_beta_variation=float(ok["max_beta_variation"].max()) if len(ok) else math.nan,
-        voltage_mean=float(ok["voltage_mean"].mean()) if len(ok) else math.nan,
-        voltage_peak=float(ok["voltage_peak"].max()) if len(ok) else math.nan, elapsed=elapsed)
+    return MonteCarloResult(table=pd.DataFrame(tab), runs=int(runs), seed=int(seed), pressure=model.describe(),
+                            model=model, settings=settings, elapsed=elapsed,
+                            **_statistics(tab, runs, n_legs_for(duration, leg)))
 
 
 def monte_carlo_run(i: int, result: MonteCarloResult | None = None, *, seed: int | None = None,
