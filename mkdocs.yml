@@ -19,6 +19,7 @@ plugins:
           options:
             show_source: false
             docstring_style: numpy
+            docstring_section_style: table   # Parameters, Returns, Raises as tables
             show_root_heading: true
             members_order: source
             filters: ["!^_"]

@@ -45,7 +45,7 @@ def test_check_range_messages():
 def test_cases_are_sourced_and_typed():
     assert len(case_names("aep")) == 4 and len(case_names("attitude")) == 5
     for case in CASES.values():
-        assert case.source and case.title and case.kind in ("thrust", "transfer", "aep", "attitude")
+        assert case.source and case.title and case.kind in ("thrust", "transfer", "equilibria", "attitude")
     assert get_case("earth-mars").params["r1"] == pytest.approx(1.524 * c.AU)
     with pytest.raises(InputError, match="valid names are"):
         get_case("mars")

@@ -11,7 +11,7 @@ from types import MappingProxyType
 from typing import Any, Mapping
 
 from .constants import AU, DEG, KM, KV, MASS_RATIO_SUN_EARTH_MOON, MM_S2, RPH, YEAR
-from .errors import check_choice
+from .errors import InputError, check_choice
 
 __all__ = ["Case", "CASES", "get_case", "case_names"]
 
@@ -25,7 +25,8 @@ class Case:
     name : str
         The preset's name, as given to ``--case`` (for example ``"earth-mars"``).
     kind : str
-        The analysis it feeds: ``"thrust"``, ``"transfer"``, ``"equilibria"`` or ``"attitude"`` (see :mod:`esail.registry`).
+        The analysis it feeds: ``"thrust"``, ``"transfer"``, ``"equilibria"`` or ``"attitude"``
+        (see :mod:`esail.registry`).
     title : str
         A one-line description.
     source : str
@@ -105,7 +106,8 @@ def case_names(kind: str | None = None) -> tuple[str, ...]:
     Parameters
     ----------
     kind : str or None, optional
-        Only the presets that feed this analysis (see :class:`Case`); None (default) for all.
+        Only the presets that feed this analysis (see :class:`Case`), by its name or an older
+        alias (``"aep"``); None (default) for all.
 
     Returns
     -------
@@ -113,7 +115,6 @@ def case_names(kind: str | None = None) -> tuple[str, ...]:
         The names, in the order of definition.
     """
     if kind is not None:
-        from .errors import InputError
         from .registry import canonical_name
 
         try:  # an analysis's older name (``aep``) selects its cases too
@@ -131,7 +132,7 @@ def get_case(name: str, kind: str | None = None) -> Case:
     name : str
         The preset's name (see :func:`case_names`).
     kind : str or None, optional
-        When given, only presets of this analysis are accepted.
+        When given, only presets of this analysis (name or alias) are accepted.
 
     Returns
     -------
