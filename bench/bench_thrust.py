@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from esail.constants import AU, MM_S2
-from esail.core.thrust_kernels import B_COEFFS_DEG, C_COEFFS_DEG
+from esail.thrust.kernels import B_COEFFS_DEG, C_COEFFS_DEG
 from esail.thrust import get_model, model_names
 
 

@@ -3,7 +3,8 @@
 import pytest
 
 from esail.constants import DEG, MM_S2
-from esail.scenario import ScenarioError, ThrustScenario, load_scenario, parse_scenario
+from esail.scenario import ScenarioError, load_scenario, parse_scenario
+from esail.thrust.scenario import ThrustScenario
 
 
 def _write(tmp_path, text, name="s.toml"):

@@ -166,35 +166,6 @@ class Sampler:
 
 
 # --- targets of the foundation -------------------------------------------------------------
-def thrust_point(model: str, a_c: float, alpha_n: float, r: float = AU, **options: float) -> dict[str, float]:
-    """Thrust of ``model`` at distance ``r`` and signed pitch ``alpha_n`` (target ``thrust``).
-
-    Parameters
-    ----------
-    model : str
-        Thrust model name (:func:`esail.thrust.get_model`).
-    a_c : float
-        Characteristic acceleration [m/s^2].
-    alpha_n : float
-        Signed pitch angle of the spin plane [rad].
-    r : float
-        Distance from the Sun [m].
-    **options : float
-        The model's own options (``alpha_max`` [rad], ``exponent``, ``P``, ``gamma_90``).
-
-    Returns
-    -------
-    dict
-        ``alpha`` (cone angle [rad]), ``gamma`` (thrust over Sun-facing thrust), ``a_r`` and
-        ``a_theta`` (radial and transverse thrust [m/s^2]).
-    """
-    from ..thrust import get_model
-
-    m = get_model(model, a_c=a_c, **options)
-    a_r, a_theta = m.planar_acceleration(r, alpha_n)
-    return {"alpha": m.cone_angle(alpha_n), "gamma": m.gamma(alpha_n), "a_r": a_r, "a_theta": a_theta}
-
-
 def design_point(N: float, L: float, V: float, mass: float, p_dyn: float, V_w: float = 1.0e3) -> dict[str, float]:
     """Characteristic acceleration of a sail design (target ``design``; AEP Eq. 8).
 
@@ -224,25 +195,6 @@ def design_point(N: float, L: float, V: float, mass: float, p_dyn: float, V_w: f
 
 
 register_target(Target(
-    "thrust", thrust_point,
-    {
-        "model": Quantity("model", choices=("radial", "classical", "refined", "circle", "geometric", "shape"),
-                       doc="thrust model name"),
-        "a_c_mm_s2": A_C_MM_S2,
-        "alpha_n_deg": Quantity("alpha_n", DEG, -90.0, 90.0, "deg"),
-        "r_au": Quantity("r", AU, 0.0, 1000.0, "au", lo_open=True),
-        "alpha_max_deg": ALPHA_MAX_DEG,
-        "exponent": EXPONENT,
-        "P": SHAPE_P,
-        "gamma_90": GAMMA_90,
-    },
-    {"alpha": "rad, cone angle", "gamma": "-, thrust over Sun-facing thrust", "a_r": "m/s^2, radial thrust",
-     "a_theta": "m/s^2, transverse thrust"},
-    "thrust of a model against pitch angle, distance and its parameters",
-    {"model": "refined", "a_c_mm_s2": 1.0, "r_au": 1.0},
-))
-
-register_target(Target(
     "design", design_point,
     {
         "N": Quantity("N", 1.0, 1.0, 1e5, "tethers"),
@@ -255,34 +207,4 @@ register_target(Target(
     {"a_c": "m/s^2, characteristic acceleration"},
     "characteristic acceleration of a sail design (AEP Eq. 8)",
     {"V_w_kv": 1.0, "p_dyn_npa": 2.0},
-))
-
-
-def dnko_growth_point(psi: float, w: float) -> Any:
-    """Nonlinear and linear growth rates of a displaced orbit (target ``dnko-growth``; DNKO Sec. 4).
-
-    Parameters
-    ----------
-    psi : float
-        Elevation of the orbit [rad].
-    w : float
-        ``(omega / omega_tilde)^2`` of the orbit [-].
-
-    Returns
-    -------
-    PointResult
-        The growth rates (:func:`esail.displaced.growth_point`).
-    """
-    from ..displaced import growth_point
-
-    return growth_point(psi, w)
-
-
-register_target(Target(
-    "dnko-growth", dnko_growth_point,
-    {"psi_deg": Quantity("psi", DEG, 0.0, 89.9, "deg"), "w": Quantity("w", 1.0, 0.0, 1000.0)},
-    {"growth": "omega_tilde, simulated growth rate", "growth_paper": "omega_tilde, linear (paper's a_ij)",
-     "growth_corrected": "omega_tilde, linear (corrected a_ij)",
-     "hz_drift": "-, largest relative change of h_z = rho^2 dphi/dt along the run (an integral)"},
-    "growth of a perturbed displaced orbit in the full 3-D motion against the linear predictions",
 ))

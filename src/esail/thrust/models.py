@@ -18,21 +18,27 @@ the registry):
 * ``a_c`` is the Sun-facing acceleration at 1 au; the magnitude scales as (r_E / r)**exponent.
 
 To add a model: subclass :class:`ThrustModel`, set ``name``, ``label``, ``source`` and
-``exponent``, implement ``_cone`` and ``_gamma`` (signed pitch, radians, arrays), and decorate the
-class with :func:`register`. Document what it does outside its range.
+``exponent``, implement ``_cone`` and ``_gamma`` (signed pitch, radians, arrays), declare its
+constructor options in ``OPTIONS`` (one :class:`esail.params.Quantity` each, whose ``si_name`` is
+the constructor argument), and decorate the class with :func:`register`. The scenario ``[model]``
+table, the ``esail thrust`` options and the ``thrust`` sweep target are made from ``OPTIONS``.
+Document what it does outside its range. The checklist is in docs/extending.md ("Add a thrust
+model").
 """
 
 from __future__ import annotations
 
 import math
+import sys
 from abc import ABC, abstractmethod
 from typing import Any, ClassVar
 
 import numpy as np
 
 from ..constants import AU, DEG
-from ..core import thrust_kernels as k
 from ..errors import InputError, check_choice, check_finite, check_range
+from ..params import ALPHA_MAX_DEG, EXPONENT, GAMMA_90, SHAPE_P, Quantity
+from . import kernels as k
 
 __all__ = [
     "ThrustModel",
@@ -57,20 +63,87 @@ REGISTRY: dict[str, type["ThrustModel"]] = {}
 
 
 def register(cls: type["ThrustModel"]) -> type["ThrustModel"]:
-    """Class decorator adding a thrust model to the registry under ``cls.name``."""
+    """Class decorator adding a thrust model to the registry under ``cls.name``.
+
+    A model registered after the scenario models were built (a third-party model) brings its
+    ``OPTIONS`` into the scenario ``[model]`` table too.
+
+    Parameters
+    ----------
+    cls : type
+        A :class:`ThrustModel` subclass with ``name``, ``label``, ``source`` and ``OPTIONS``.
+
+    Returns
+    -------
+    type
+        ``cls``, unchanged.
+    """
     REGISTRY[cls.name] = cls
+    scenario = sys.modules.get("esail.thrust.scenario")
+    if scenario is not None:
+        scenario.refresh_model_options()
     return cls
 
 
 def model_names() -> tuple[str, ...]:
-    """Names of the registered thrust models."""
+    """Names of the registered thrust models.
+
+    Returns
+    -------
+    tuple of str
+        The names, in registration order.
+    """
     return tuple(REGISTRY)
 
 
 def get_model(name: str, **params: Any) -> "ThrustModel":
-    """Build the registered model ``name`` with ``params`` (``a_c`` [m/s^2] and model options)."""
+    """Build the registered model ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered model name (:func:`model_names`).
+    **params
+        ``a_c`` [m/s^2] and the model's options in SI (its ``OPTIONS``' ``si_name``).
+
+    Returns
+    -------
+    ThrustModel
+        The model.
+
+    Raises
+    ------
+    InputError
+        An unknown name or an option outside its range.
+    """
     check_choice("model", name, tuple(REGISTRY))
     return REGISTRY[name](**params)
+
+
+def check_option(q: Quantity, value: Any, unit: str = "") -> float:
+    """Validate a model option given in SI against the range its quantity declares.
+
+    Parameters
+    ----------
+    q : Quantity
+        The option's declaration (its range is in the key's unit, ``factor`` converts to SI).
+    value : float
+        The value in SI.
+    unit : str
+        The SI unit named in the message (``"rad"``).
+
+    Returns
+    -------
+    float
+        ``value``.
+
+    Raises
+    ------
+    InputError
+        When ``value`` lies outside the range.
+    """
+    return check_range(q.si_name, value, q.lo * q.factor, q.hi * q.factor, lo_open=q.lo_open, hi_open=q.hi_open,
+                       unit=unit)
 
 
 def _scalar_or_array(x: np.ndarray) -> float | np.ndarray:
@@ -78,11 +151,19 @@ def _scalar_or_array(x: np.ndarray) -> float | np.ndarray:
 
 
 class ThrustModel(ABC):
-    """Base class of the thrust models (see the module docstring for the contract)."""
+    """Base class of the thrust models (see the module docstring for the contract).
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
+    """
 
     name: ClassVar[str]
     label: ClassVar[str]
     source: ClassVar[str]
+    #: The constructor's options besides ``a_c``, one quantity each (``si_name`` = argument name).
+    OPTIONS: ClassVar[tuple[Quantity, ...]] = ()
 
     def __init__(self, a_c: float) -> None:
         self.a_c = check_range("a_c", a_c, 0.0, A_C_MAX, lo_open=True, unit="m/s^2")
@@ -243,15 +324,23 @@ class RadialModel(ThrustModel):
 
     Janhunen & Sandroos (2007) as written by Quarta & Mengali (2016), Eq. (1). The model has no
     attitude dependence: any sail normal gives the Sun-facing thrust (cone angle 0, gamma 1).
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
+    exponent : float
+        Exponent of 1/r of the thrust [-], in (0, 3].
     """
 
     name = "radial"
     label = "radial, 1/r^(7/6) (MT Eq. 1)"
     source = "Quarta & Mengali (2016), Eq. (1)"
+    OPTIONS = (EXPONENT,)
 
     def __init__(self, a_c: float, exponent: float = 7.0 / 6.0) -> None:
         super().__init__(a_c)
-        self.exponent = check_range("exponent", exponent, 0.0, 3.0, lo_open=True)
+        self.exponent = check_option(EXPONENT, exponent)
 
     def _cone(self, alpha_n: np.ndarray) -> np.ndarray:
         return np.zeros_like(alpha_n)
@@ -268,16 +357,26 @@ class ClassicalModel(ThrustModel):
     the cone angle law of Mengali, Quarta & Janhunen (2008). Beyond alpha_n = 2 alpha_max the
     cone angle stays at alpha_max (the constraint of Eqs. 2-3), so every pitch in [0, 90] deg is
     admissible.
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
+    alpha_max : float
+        Largest cone angle [rad], in (0, pi/4].
+    exponent : float
+        Exponent of 1/r of the thrust [-], in (0, 3].
     """
 
     name = "classical"
     label = "classical, alpha = alpha_n/2 <= alpha_max (MT Eqs. 2-3)"
     source = "Quarta & Mengali (2016), Eqs. (2)-(3)"
+    OPTIONS = (ALPHA_MAX_DEG, EXPONENT)
 
     def __init__(self, a_c: float, alpha_max: float = 30.0 * DEG, exponent: float = 1.0) -> None:
         super().__init__(a_c)
-        self.alpha_max = check_range("alpha_max", alpha_max, 0.0, 0.25 * math.pi, lo_open=True, unit="rad")
-        self.exponent = check_range("exponent", exponent, 0.0, 3.0, lo_open=True)
+        self.alpha_max = check_option(ALPHA_MAX_DEG, alpha_max, unit="rad")
+        self.exponent = check_option(EXPONENT, exponent)
 
     def params(self) -> dict[str, float]:
         return {**super().params(), "alpha_max": self.alpha_max}
@@ -298,9 +397,14 @@ class RefinedModel(ThrustModel):
 
     Quarta & Mengali (2016), Table 1 and Eqs. (4)-(7), (9)-(10); Niccolai et al. (2018), Eq. (5).
     Out of range: the fit's cone angle turns negative at alpha_n > 89.88 deg (-0.13 deg at 90 deg);
-    esail holds it at 0 there (see :func:`esail.core.thrust_kernels.poly_cone`). The fit is
+    esail holds it at 0 there (see :func:`esail.thrust.kernels.poly_cone`). The fit is
     defined on [0, 90] deg; Quarta & Mengali advise alpha_n <= 60 deg in practice (mechanical
     stability), which is the caller's choice, not a limit of the model.
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
     """
 
     name = "refined"
@@ -335,16 +439,24 @@ class CircleModel(ThrustModel):
     gamma sin(alpha) = R sin(nu), with d and R from the polynomial gamma at 0 and 90 deg computed
     at full precision (the printed 4-digit values shift minimum times by ~0.1%, see docs/papers-notes.md#mt-d-r). Exact
     on all of [-90, 90] deg: the cone angle is 0 at 90 deg.
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
+    gamma_90 : float, optional
+        gamma at 90 deg pitch [-], in (0, 1); default that of the polynomial fit.
     """
 
     name = "circle"
     label = "refined, analytical circle form (MT Eqs. 29-35)"
     source = "Quarta & Mengali (2016), Eqs. (29)-(35)"
+    OPTIONS = (GAMMA_90,)
 
     def __init__(self, a_c: float, gamma_90: float | None = None) -> None:
         super().__init__(a_c)
         g90 = float(k.poly_gamma(np.asarray(HALF_PI))) if gamma_90 is None else gamma_90
-        self.gamma_90 = check_range("gamma_90", g90, 0.0, 1.0, lo_open=True, hi_open=True)
+        self.gamma_90 = check_option(GAMMA_90, g90)
         self.d, self.R = k.circle_coefficients(1.0, self.gamma_90)
 
     def params(self) -> dict[str, float]:
@@ -389,6 +501,11 @@ class GeometricModel(ThrustModel):
     Huo et al. as used by Niccolai et al. (AEP), Eq. (7), and Bassetto et al. (2019), Eq. (9).
     gamma = sqrt(1 + 3 cos^2 alpha_n)/2, tan(alpha) = sin(alpha_n) cos(alpha_n)/(1 + cos^2 alpha_n);
     defined for every attitude.
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
     """
 
     name = "geometric"
@@ -419,15 +536,23 @@ class ShapeModel(ThrustModel):
     i.e. as 1/r. P in [2/3, 1] (P = 1 flat, the approximation of Eq. 8, equal to the geometric
     model): below 2/3 Eq. (4) turns the thrust to the far side of the Sun line and the Sun-facing
     attitude stops giving the largest thrust, so the characteristic acceleration loses its meaning.
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2], in (0, 1].
+    P : float
+        Thrust shape coefficient [-], in [2/3, 1].
     """
 
     name = "shape"
     label = "curved tethers, shape coefficient P (ATT Eq. 4)"
     source = "Bassetto et al. (2019), Eqs. (4)-(8)"
+    OPTIONS = (SHAPE_P,)
 
     def __init__(self, a_c: float, P: float = 1.0) -> None:
         super().__init__(a_c)
-        self.P = check_range("P", P, 2.0 / 3.0, 1.0)
+        self.P = check_option(SHAPE_P, P)
 
     def params(self) -> dict[str, float]:
         return {**super().params(), "P": self.P}

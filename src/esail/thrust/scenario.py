@@ -1,0 +1,173 @@
+"""Scenario tables of the thrust models: ``[model]`` (used by every analysis) and ``analysis = "thrust"``.
+
+The option fields of ``[model]`` are made from the ``OPTIONS`` the registered model classes
+declare (:class:`esail.params.Quantity`): one field per option key, its range that of the
+quantity; a model registered later adds its options (:func:`refresh_model_options`).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import AfterValidator, field_validator, model_validator
+from pydantic.fields import FieldInfo
+
+from ..params import A_C_MM_S2, Quantity
+from ..scenario import ScenarioModel, register_scenario
+from .models import REGISTRY, get_model, model_names
+
+__all__ = ["ThrustModelSpec", "ThrustTableSpec", "ThrustScenario", "model_options", "refresh_model_options"]
+
+
+def model_options() -> dict[str, Quantity]:
+    """Every option of the registered models, by scenario key.
+
+    Returns
+    -------
+    dict of str to Quantity
+        Key -> quantity, keys in case-insensitive alphabetical order (the order of the
+        ``[model]`` fields).
+    """
+    found: dict[str, Quantity] = {}
+    for cls in REGISTRY.values():
+        for q in cls.OPTIONS:
+            found.setdefault(q.key, q)
+    return {key: found[key] for key in sorted(found, key=str.lower)}
+
+
+_SPEC_DOC = """``[model]``: a registered thrust model and its options (each model accepts only its own).
+
+    Parameters
+    ----------
+    name : str
+        A registered model name.
+    a_c_mm_s2 : float
+        Characteristic acceleration [mm/s^2], (0, 1000]; default 1.
+"""
+
+
+class ThrustModelSpec(ScenarioModel):
+    __doc__ = _SPEC_DOC
+
+    name: str
+    a_c_mm_s2: A_C_MM_S2.field() = 1.0
+
+    @field_validator("name")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        names = model_names()
+        if v not in names:
+            raise ValueError(f"unknown thrust model; valid names are {', '.join(names)}")
+        return v
+
+    @model_validator(mode="after")
+    def _options_fit_model(self) -> "ThrustModelSpec":
+        allowed = self.allowed_options(self.name)
+        for key in model_options():
+            if getattr(self, key, None) is not None and key not in allowed:
+                raise ValueError(
+                    f"{key} is not an option of model {self.name!r} (its options: {', '.join(allowed) or 'none'})"
+                )
+        return self
+
+    @staticmethod
+    def allowed_options(name: str) -> tuple[str, ...]:
+        """The option keys of model ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A registered model name.
+
+        Returns
+        -------
+        tuple of str
+            Its options' keys, in the order the model declares them.
+        """
+        return tuple(q.key for q in REGISTRY[name].OPTIONS)
+
+    def build(self) -> Any:
+        """The :class:`esail.thrust.ThrustModel` this table describes.
+
+        Returns
+        -------
+        ThrustModel
+            The model, its options converted to SI.
+        """
+        kwargs = {q.si_name: q.to_si(getattr(self, q.key)) for q in REGISTRY[self.name].OPTIONS
+                  if getattr(self, q.key, None) is not None}
+        return get_model(self.name, a_c=A_C_MM_S2.to_si(self.a_c_mm_s2), **kwargs)
+
+
+def _add_option_fields() -> bool:
+    """Add a field (and its docstring entry) for every declared option not yet in ``[model]``."""
+    fields = ThrustModelSpec.model_fields
+    added = False
+    for key, q in model_options().items():
+        if key not in fields:
+            fields[key] = FieldInfo.from_annotated_attribute(q.field() | None, None)
+            added = True
+    ThrustModelSpec.__doc__ = _SPEC_DOC + "".join(
+        f"    {key} : float, optional\n        {q.help_text()}\n" for key, q in model_options().items())
+    return added
+
+
+def refresh_model_options() -> None:
+    """Add to ``[model]`` the options of models registered since it was built, and rebuild the
+    scenario models that hold a ``[model]`` table (called by :func:`esail.thrust.register`)."""
+    if not _add_option_fields():
+        return
+    ThrustModelSpec.model_rebuild(force=True)
+    todo = list(ScenarioModel.__subclasses__())
+    while todo:
+        cls = todo.pop()
+        todo.extend(cls.__subclasses__())
+        if cls is not ThrustModelSpec:
+            cls.model_rebuild(force=True)
+
+
+def _int_range(lo: int, hi: int) -> Any:
+    def check(v: int) -> int:
+        if not lo <= v <= hi:
+            raise ValueError(f"outside the valid range [{lo}, {hi}]")
+        return v
+
+    return Annotated[int, AfterValidator(check)]
+
+
+class ThrustTableSpec(ScenarioModel):
+    """``[table]``: how to sample the pitch angle.
+
+    Parameters
+    ----------
+    num : int
+        Number of pitch angles [-], in [2, 100001]; default 181.
+    signed : bool
+        Pitch angles on [-90, 90] deg instead of [0, 90] deg.
+    """
+
+    num: _int_range(2, 100_001) = 181
+    signed: bool = False
+
+
+_add_option_fields()
+ThrustModelSpec.model_rebuild(force=True)
+
+
+@register_scenario("thrust")
+class ThrustScenario(ScenarioModel):
+    """A thrust-model tabulation (``esail thrust``).
+
+    Parameters
+    ----------
+    analysis : str
+        ``"thrust"``.
+    model : ThrustModelSpec
+        The ``[model]`` table.
+    table : ThrustTableSpec
+        The ``[table]`` table.
+    """
+
+    analysis: Literal["thrust"]
+    model: ThrustModelSpec
+    table: ThrustTableSpec = ThrustTableSpec()
