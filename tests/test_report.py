@@ -5,7 +5,7 @@ import csv
 import pytest
 
 from esail.cli import main
-from esail.papers import PAPERS
+from esail.papers import PAPER_KEYS, PAPERS
 from esail.papers.base import Paper, _printed_tolerance
 
 
@@ -39,6 +39,61 @@ def test_a_failing_part_is_recorded_not_raised():
 
 def test_every_paper_is_registered():
     assert set(PAPERS) == {"ATT", "MT", "DNKO", "AEP"}
+    assert sorted(PAPER_KEYS) == sorted(PAPERS) and PAPER_KEYS[0] == "ATT"   # the report's order
+
+
+@pytest.mark.parametrize("rel,text", [(0.0, "0 %"), (0.008, "+0.80 %"), (-0.000229, "-0.023 %"),
+                                      (0.842, "+84 %"), (0.0243, "+2.4 %"), (1.6e-16, "+1.6e-14 %"),
+                                      (float("nan"), "")])
+def test_relative_differences_are_shown_as_percentages(rel, text):
+    from esail.papers.report import _fmt_percent
+
+    assert _fmt_percent(rel) == text
+
+
+def test_a_table_row_must_fill_the_columns():
+    p = Paper("X", "t", "c")
+
+    def part(ctx):
+        ctx.table("caption", ("a [m]", "b [s]"), [("1", "2", "3")])
+
+    assert "ValueError" in p.run_part("t", part).error
+
+
+def test_index_opens_with_a_summary_and_contents_and_shows_tables(tmp_path):
+    """Per-paper counts and figure links at the top, a table of contents, a part's table where it
+    was recorded, differences in percent, and the link to the notes on the papers."""
+    from matplotlib.figure import Figure
+
+    from esail.papers.report import PaperResult, Report, write_report
+
+    p = Paper("X", "A paper", "c")
+
+    def part(ctx):
+        ctx.note("first note")
+        ctx.table("Derived values", ("case", "value [m]"), [("one", "1.5"), ("two", "2.5")])
+        ctx.note("second note")
+        ctx.number("Eq. 1", "q", "", "0.7477", 0.74774)
+        ctx.number("Eq. 2", "q", "", "0.7477", 0.7478, reason="misprint")
+        ctx.figure("X-fig3", "Fig. 3", "A caption.", Figure())
+
+    result = p.run_part("A part", part)
+    assert not result.error, result.error
+    out = tmp_path / "rep"
+    out.mkdir()
+    write_report(Report([PaperResult(p, [result])]), out)
+    html = (out / "index.html").read_text()
+    summary = html[html.index("id='summary'"):html.index("id='contents'")]
+    assert "<a href='#X'>X</a>" in summary and "<a href='#X-fig3'>Fig. 3</a>" in summary
+    assert "<td class='num match'>1</td>" in summary and "<td class='num explained'>1</td>" in summary
+    assert "<a href='#X-part1'>A part</a>" in html and "<h3 id='X-part1'>" in html
+    assert "<figure id='X-fig3'>" in html and "Reproduces X Fig. 3." in html
+    assert html.index("first note") < html.index("Derived values") < html.index("second note")
+    assert "<td>two</td><td>2.5</td>" in html
+    assert "+0.0053 %" in html and "+0.013 %" in html
+    assert "Notes on the papers" in html and "papers-notes" in html
+    rows = list(csv.DictReader(open(out / "numbers.csv")))
+    assert [r["rel_diff"] for r in rows] == ["5.34974e-05", "0.000133743"]     # the CSV keeps the fraction
 
 
 @pytest.fixture(scope="module")
