@@ -41,14 +41,15 @@ def _walk_modules() -> tuple[list[Any], list[str]]:
     """Every public module under esail, imported; and the import errors, as readable lines."""
     failures: list[str] = []
     modules = [esail]
-    for info in pkgutil.walk_packages(esail.__path__, prefix="esail.", onerror=failures.append):
+    # a package that cannot be imported is reported below, where the loop imports it first
+    for info in pkgutil.walk_packages(esail.__path__, prefix="esail.", onerror=lambda name: None):
         if not _public_module(info.name):
             continue
         try:
             modules.append(importlib.import_module(info.name))
         except Exception as exc:  # noqa: BLE001 - reported as an offender
             failures.append(f"{info.name}: cannot be imported ({type(exc).__name__}: {exc})")
-    return modules, [str(f) for f in failures]
+    return modules, failures
 
 
 def _is_checked_callable(obj: Any) -> bool:
