@@ -11,7 +11,8 @@ import numpy as np
 
 from esail.constants import AU, DEG, MM_S2
 from esail.sweep import grid, monte_carlo, run_sweep, read_table
-from esail.sweep.targets import design_point, thrust_point
+from esail.sweep.targets import design_point
+from esail.thrust.targets import thrust_point
 
 # %% [markdown]
 # A grid: the thrust of the refined model against pitch angle at two distances. `workers=1`

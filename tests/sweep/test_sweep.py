@@ -208,3 +208,22 @@ def test_a_different_sweep_in_the_same_directory_is_refused(tmp_path):
     run_sweep(f.square, grid(x=[1.0, 2.0]), workers=1, out=tmp_path, progress=False)
     with pytest.raises(InputError, match="holds a different sweep"):
         run_sweep(f.square, grid(x=[1.0, 3.0]), workers=1, out=tmp_path, progress=False)
+
+
+def test_status_vocabulary_keeps_its_integers():
+    from esail.sweep import STATUS_OK, STATUS_WORKER_LOST, PointResult, SweepStatus
+
+    assert [int(s) for s in SweepStatus] == [0, 1, 2, 3]
+    assert (STATUS_OK, STATUS_FAILED, STATUS_EXCEPTION, STATUS_WORKER_LOST) == (0, 1, 2, 3)
+    assert STATUS_WORKER_LOST is SweepStatus.WORKER_LOST
+    r = run_sweep(f.fails_sometimes, grid(x=np.arange(6)), workers=1, progress=False)
+    assert r.status is SweepStatus.OK and r.success
+    assert list(r.table["status"]) == [2, 0, 0, 2, 0, 1]
+    assert r.table["status"].dtype.kind == "i"
+    assert list(r.table.columns[-3:]) == ["success", "status", "message"]
+
+    class Solved:  # any result with success, status and message
+        success, status, message = False, SweepStatus.FAILED, "no convergence"
+
+    p = PointResult.from_outcome(Solved(), {"z": 1.0}, carry=2.0)
+    assert (p.outputs, p.success, p.status, p.message, p.carry) == ({"z": 1.0}, False, 1, "no convergence", 2.0)

@@ -62,6 +62,27 @@ class PointResult:
     message: str = ""
     carry: Any = None
 
+    @classmethod
+    def from_outcome(cls, result: Any, outputs: Mapping[str, Any] | None = None, carry: Any = None) -> "PointResult":
+        """The point result of any solver result that has ``success``, ``status`` and ``message``.
+
+        Parameters
+        ----------
+        result : esail.results.Outcome
+            The solver's result; its own status (an IntEnum) is recorded as its integer.
+        outputs : mapping of str to object, optional
+            The point's outputs (one column each).
+        carry : object, optional
+            What the next point of a chain receives as ``guess``.
+
+        Returns
+        -------
+        PointResult
+            The outputs with ``result``'s success, status and message.
+        """
+        row = outcome_row(result)
+        return cls(dict(outputs or {}), row["success"], result.status, row["message"], carry)
+
 
 def point_record(point_id: int, params: Mapping[str, Any], result: Any,
                  outputs: Mapping[str, Any] | None = None) -> dict[str, Any]:

@@ -14,13 +14,13 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from ..constants import AU, DEG, KM, KV, NPA
+from ..constants import KM, KV, NPA
 from ..errors import check_choice
-from ..params import A_C_MM_S2, ALPHA_MAX_DEG, EXPONENT, GAMMA_90, SHAPE_P, Quantity
+from ..params import Quantity
 
 __all__ = ["Target", "TARGETS", "register_target", "get_target", "all_targets", "Distribution", "Sampler"]
 
-#: The parameters of a target's table were called ``Param``; they are quantities.
+#: Another name of :class:`~esail.params.Quantity` for a target's parameter table.
 Param = Quantity
 
 
@@ -135,7 +135,18 @@ class Distribution:
     factor: float = 1.0
 
     def draw(self, rng: np.random.Generator) -> float:
-        """One draw from ``rng``, in SI units (the key's unit times ``factor``)."""
+        """One draw of the parameter.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The point's generator.
+
+        Returns
+        -------
+        float
+            The value drawn, in SI units (the key's unit times ``factor``).
+        """
         if self.kind == "uniform":
             x = rng.uniform(self.a, self.b)
         elif self.kind == "normal":
@@ -161,11 +172,22 @@ class Sampler:
     dists: tuple[tuple[str, Distribution], ...]
 
     def __call__(self, rng: np.random.Generator) -> dict[str, float]:
-        """The random parameters of one point (SI units), drawn from its generator ``rng``."""
+        """The random parameters of one point.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The point's generator.
+
+        Returns
+        -------
+        dict of str to float
+            SI argument name -> value drawn (SI units).
+        """
         return {name: d.draw(rng) for name, d in self.dists}
 
 
-# --- targets of the foundation -------------------------------------------------------------
+# --- the sweep layer's own target -------------------------------------------------------------
 def design_point(N: float, L: float, V: float, mass: float, p_dyn: float, V_w: float = 1.0e3) -> dict[str, float]:
     """Characteristic acceleration of a sail design (target ``design``; AEP Eq. 8).
 
