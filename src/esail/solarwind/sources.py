@@ -221,7 +221,7 @@ def pressure_model(name: str, *, convention: str = "omni", median: float | None 
     ------
     InputError
         If ``name`` or ``convention`` is unknown, ``scale`` or a model parameter is out of its
-        range, or the file is missing, unreadable or malformed.
+        range, a file model has no ``path``, or the file is unreadable or malformed.
     """
     check_choice("pressure model", name, MODEL_NAMES)
     scale = float(check_range("scale", scale, 0.0, 100.0, lo_open=True))
