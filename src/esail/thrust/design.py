@@ -49,9 +49,26 @@ def _first(value: Any, bad: np.ndarray) -> Any:
 
 
 def sigma(V: Any, n: Any = SOLAR_WIND_DENSITY_1AU, V_w: float = SOLAR_WIND_POTENTIAL) -> Any:
-    """Design parameter sigma [kg m^-1 s^-1] = 0.18 max(0, V - V_w) sqrt(eps0 m_p n) (ATT Eq. 5).
+    """Design parameter sigma = 0.18 max(0, V - V_w) sqrt(eps0 m_p n) (ATT Eq. 5).
 
-    ``V`` tether voltage [V], ``n`` solar-wind number density [m^-3], ``V_w`` [V].
+    Parameters
+    ----------
+    V : float or array_like
+        Tether voltage [V], in [0, 1e6].
+    n : float or array_like
+        Solar-wind number density [m^-3], > 0.
+    V_w : float
+        Solar-wind ion potential [V], in [0, 1e6].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        sigma [kg m^-1 s^-1].
+
+    Raises
+    ------
+    InputError
+        An input outside its range.
     """
     V = check_range("V", V, 0.0, V_MAX, unit="V")
     n = _positive("n", n, "m^-3")
@@ -62,10 +79,29 @@ def sigma(V: Any, n: Any = SOLAR_WIND_DENSITY_1AU, V_w: float = SOLAR_WIND_POTEN
 def characteristic_acceleration(
     N: Any, L: Any, V: Any, mass: Any, p_dyn: Any = SOLAR_WIND_PRESSURE_1AU, V_w: float = SOLAR_WIND_POTENTIAL
 ) -> Any:
-    """a_c [m/s^2] = 0.18 N L max(0, V - V_w) sqrt(eps0 p_dyn) / m (AEP Eq. 8, exact form).
+    """a_c = 0.18 N L max(0, V - V_w) sqrt(eps0 p_dyn) / m (AEP Eq. 8, exact form).
 
-    ``N`` tethers of length ``L`` [m] at voltage ``V`` [V], spacecraft ``mass`` [kg], solar-wind
-    dynamic pressure ``p_dyn`` [Pa] at 1 au. Pass ``V_w=0`` for the paper's approximate form.
+    Pass ``V_w=0`` for the paper's approximate form.
+
+    Parameters
+    ----------
+    N : float or array_like
+        Number of tethers, in [1, 1e5].
+    L : float or array_like
+        Tether length [m], in (0, 1e6].
+    V : float or array_like
+        Tether voltage [V], in [0, 1e6].
+    mass : float or array_like
+        Spacecraft mass [kg], > 0.
+    p_dyn : float or array_like
+        Solar-wind dynamic pressure at 1 au [Pa], > 0.
+    V_w : float
+        Solar-wind ion potential [V], in [0, 1e6].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The characteristic acceleration [m/s^2].
 
     Raises
     ------
@@ -94,7 +130,27 @@ def characteristic_acceleration(
 def voltage_for_characteristic_acceleration(
     a_c: Any, N: Any, L: Any, mass: Any, p_dyn: Any = SOLAR_WIND_PRESSURE_1AU, V_w: float = SOLAR_WIND_POTENTIAL
 ) -> Any:
-    """Tether voltage [V] that gives characteristic acceleration ``a_c`` [m/s^2]: the inverse of AEP Eq. (8).
+    """Tether voltage that gives a characteristic acceleration: the inverse of AEP Eq. (8).
+
+    Parameters
+    ----------
+    a_c : float or array_like
+        Characteristic acceleration [m/s^2], in (0, 1].
+    N : float or array_like
+        Number of tethers, in [1, 1e5].
+    L : float or array_like
+        Tether length [m], in (0, 1e6].
+    mass : float or array_like
+        Spacecraft mass [kg], > 0.
+    p_dyn : float or array_like
+        Solar-wind dynamic pressure at 1 au [Pa], > 0.
+    V_w : float
+        Solar-wind ion potential [V], in [0, 1e6].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The voltage [V].
 
     Raises
     ------
@@ -139,8 +195,30 @@ def torque_shape_coefficient(
 ) -> Any:
     """Torque shape coefficient M = ln(4) sigma u / (rho omega^2 L) (ATT Eq. 8; P = 1 there).
 
-    ``sigma_`` [kg m^-1 s^-1], ``L`` [m], spin rate ``omega`` [rad/s], solar-wind speed ``u`` [m/s],
-    tether linear density ``rho`` [kg/m]. Valid for a fast spin (M << 1).
+    Valid for a fast spin (M << 1).
+
+    Parameters
+    ----------
+    sigma_ : float or array_like
+        Design parameter sigma [kg m^-1 s^-1], >= 0.
+    L : float or array_like
+        Tether length [m], in (0, 1e6].
+    omega : float or array_like
+        Spin rate [rad/s], > 0.
+    u : float
+        Solar-wind speed [m/s], > 0.
+    rho : float
+        Tether linear density [kg/m], > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        M [-].
+
+    Raises
+    ------
+    InputError
+        An input outside its range.
     """
     sigma_ = check_range("sigma", sigma_, 0.0, unit="kg/m/s")
     L = _positive("L", L, "m", 1e6)
@@ -155,6 +233,34 @@ class SailDesign:
     """A spinning, axially symmetric E-sail: tethers, voltage, mass and local solar wind.
 
     Thrust and torque follow Bassetto et al. (2019), Eqs. (4)-(8), with P = 1 unless given.
+
+    Parameters
+    ----------
+    N : int
+        Number of tethers, >= 1.
+    L : float
+        Tether length [m].
+    V : float
+        Tether voltage [V].
+    mass : float
+        Spacecraft mass [kg] (only for accelerations).
+    n : float
+        Solar-wind number density [m^-3].
+    u : float
+        Solar-wind speed [m/s].
+    V_w : float
+        Solar-wind ion potential [V].
+    rho : float
+        Tether linear density [kg/m].
+    omega : float, optional
+        Spin rate [rad/s] (needed for the torque coefficient).
+    P : float
+        Thrust shape coefficient (ATT Eq. 4) [-], in [2/3, 1].
+
+    Raises
+    ------
+    InputError
+        A field outside its range.
     """
 
     N: int                        # number of tethers

@@ -62,7 +62,7 @@ HALF_PI = 0.5 * math.pi
 REGISTRY: dict[str, type["ThrustModel"]] = {}
 
 
-def register(cls: type["ThrustModel"]) -> type["ThrustModel"]:
+def register(model_cls: type["ThrustModel"]) -> type["ThrustModel"]:
     """Class decorator adding a thrust model to the registry under ``cls.name``.
 
     A model registered after the scenario models were built (a third-party model) brings its
@@ -70,19 +70,21 @@ def register(cls: type["ThrustModel"]) -> type["ThrustModel"]:
 
     Parameters
     ----------
-    cls : type
+    model_cls : type
         A :class:`ThrustModel` subclass with ``name``, ``label``, ``source`` and ``OPTIONS``.
 
     Returns
     -------
     type
-        ``cls``, unchanged.
+        ``model_cls``, unchanged.
     """
-    REGISTRY[cls.name] = cls
-    scenario = sys.modules.get("esail.thrust.scenario")
-    if scenario is not None:
-        scenario.refresh_model_options()
-    return cls
+    REGISTRY[model_cls.name] = model_cls
+    # the scenario module, once loaded, adds the model's options to ``[model]``; while it is still
+    # importing this module it has no attributes yet and builds ``[model]`` itself afterwards
+    refresh = getattr(sys.modules.get("esail.thrust.scenario"), "refresh_model_options", None)
+    if refresh is not None:
+        refresh()
+    return model_cls
 
 
 def model_names() -> tuple[str, ...]:

@@ -46,6 +46,9 @@ _SPEC_DOC = """``[model]``: a registered thrust model and its options (each mode
 """
 
 
+_BASE_FIELDS = ("name", "a_c_mm_s2")
+
+
 class ThrustModelSpec(ScenarioModel):
     __doc__ = _SPEC_DOC
 
@@ -99,23 +102,25 @@ class ThrustModelSpec(ScenarioModel):
         return get_model(self.name, a_c=A_C_MM_S2.to_si(self.a_c_mm_s2), **kwargs)
 
 
-def _add_option_fields() -> bool:
-    """Add a field (and its docstring entry) for every declared option not yet in ``[model]``."""
+def _sync_option_fields() -> bool:
+    """Make the option fields of ``[model]`` (and its docstring) those the registered models declare."""
     fields = ThrustModelSpec.model_fields
-    added = False
-    for key, q in model_options().items():
-        if key not in fields:
-            fields[key] = FieldInfo.from_annotated_attribute(q.field() | None, None)
-            added = True
+    wanted = model_options()
+    new = {key: fields[key] for key in _BASE_FIELDS}
+    for key, q in wanted.items():
+        new[key] = fields[key] if key in fields else FieldInfo.from_annotated_attribute(q.field() | None, None)
+    changed = list(new) != list(fields)
+    fields.clear()
+    fields.update(new)
     ThrustModelSpec.__doc__ = _SPEC_DOC + "".join(
-        f"    {key} : float, optional\n        {q.help_text()}\n" for key, q in model_options().items())
-    return added
+        f"    {key} : float, optional\n        {q.help_text()}\n" for key, q in wanted.items())
+    return changed
 
 
 def refresh_model_options() -> None:
-    """Add to ``[model]`` the options of models registered since it was built, and rebuild the
-    scenario models that hold a ``[model]`` table (called by :func:`esail.thrust.register`)."""
-    if not _add_option_fields():
+    """Make ``[model]`` hold the options of the models registered now, and rebuild the scenario
+    models that hold a ``[model]`` table (called by :func:`esail.thrust.register`)."""
+    if not _sync_option_fields():
         return
     ThrustModelSpec.model_rebuild(force=True)
     todo = list(ScenarioModel.__subclasses__())
@@ -150,7 +155,7 @@ class ThrustTableSpec(ScenarioModel):
     signed: bool = False
 
 
-_add_option_fields()
+_sync_option_fields()
 ThrustModelSpec.model_rebuild(force=True)
 
 

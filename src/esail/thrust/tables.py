@@ -23,7 +23,27 @@ __all__ = ["ThrustTable", "tabulate", "optimal_pitch_numeric", "critical_primer_
 
 @dataclass(frozen=True)
 class ThrustTable:
-    """A thrust model sampled over signed pitch angles (SI: radians, dimensionless thrust)."""
+    """A thrust model sampled over signed pitch angles (SI: radians, dimensionless thrust).
+
+    Parameters
+    ----------
+    model : str
+        Name of the model.
+    label : str
+        Its one-line description.
+    params : dict of str to float
+        Its parameters in SI.
+    alpha_n : numpy.ndarray
+        Signed pitch angles [rad].
+    alpha : numpy.ndarray
+        Signed cone angles [rad].
+    gamma : numpy.ndarray
+        Thrust over its Sun-facing value [-].
+    cone_angle_max : float
+        Largest cone angle of the model [rad].
+    pitch_at_cone_max : float
+        Pitch angle of the largest cone angle [rad].
+    """
 
     model: str
     label: str
@@ -52,8 +72,30 @@ class ThrustTable:
 
 
 def tabulate(model: ThrustModel, alpha_n: Any | None = None, num: int = 181, signed: bool = False) -> ThrustTable:
-    """Sample ``model`` at pitch angles ``alpha_n`` [rad] (default: ``num`` points on [0, 90] deg,
-    or on [-90, 90] deg when ``signed``)."""
+    """Sample a thrust model at given or evenly spaced pitch angles.
+
+    Parameters
+    ----------
+    model : ThrustModel
+        The model.
+    alpha_n : array_like, optional
+        Signed pitch angles [rad] in [-pi/2, pi/2]; default ``num`` points on [0, 90] deg, or on
+        [-90, 90] deg when ``signed``.
+    num : int
+        Number of points when ``alpha_n`` is not given, in [2, 100001].
+    signed : bool
+        Sample [-90, 90] deg instead of [0, 90] deg.
+
+    Returns
+    -------
+    ThrustTable
+        The sampled cone angle and gamma.
+
+    Raises
+    ------
+    InputError
+        A value outside its range.
+    """
     if alpha_n is None:
         num = int(check_range("num", num, 2, 100_001))
         alpha_n = np.linspace(-0.5 * math.pi if signed else 0.0, 0.5 * math.pi, num)
@@ -82,6 +124,20 @@ def optimal_pitch_numeric(model: ThrustModel, delta: Any) -> tuple[np.ndarray, n
     Quarta & Mengali (2016), Eq. (25), solved as the paper does: a bounded search by golden
     section and parabolic interpolation (Brent), started from the best point of a coarse grid.
     Used to check the analytical result alpha_n* = delta/2 (QM2016 Eq. 37 with Eq. 35).
+
+    Parameters
+    ----------
+    model : ThrustModel
+        The model.
+    delta : array_like
+        Primer cone angle(s) [rad], in [-pi, pi].
+
+    Returns
+    -------
+    alpha_n_star : numpy.ndarray
+        The maximising pitch angles [rad].
+    h_max : numpy.ndarray
+        The maxima of H'_alpha_n [-].
     """
     deltas = np.atleast_1d(np.asarray(check_range("delta", delta, -math.pi, math.pi, unit="rad"), dtype=float))
     grid = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 361)
@@ -98,7 +154,18 @@ def optimal_pitch_numeric(model: ThrustModel, delta: Any) -> tuple[np.ndarray, n
 
 
 def critical_primer_angle_numeric(model: ThrustModel) -> float:
-    """Primer cone angle [rad] above which max H'_alpha_n < 0 (the delta-tilde of QM2016 Eq. 26)."""
+    """Primer cone angle above which max H'_alpha_n < 0 (the delta-tilde of QM2016 Eq. 26).
+
+    Parameters
+    ----------
+    model : ThrustModel
+        The model.
+
+    Returns
+    -------
+    float
+        The angle [rad], in (pi/2, pi).
+    """
     return float(brentq(lambda d: float(optimal_pitch_numeric(model, d)[1][0]), 0.5 * math.pi, math.pi, xtol=1e-12))
 
 
@@ -108,6 +175,19 @@ class OptimalPitchTable:
 
     ``alpha_n_star`` and ``h_max`` come from the numerical maximisation of H'_alpha_n (Quarta &
     Mengali 2016, Eq. 25, Fig. 6); ``delta_tilde`` is where ``h_max`` changes sign (Eq. 26).
+
+    Parameters
+    ----------
+    model : str
+        Name of the model.
+    delta : numpy.ndarray
+        Primer cone angles [rad].
+    alpha_n_star : numpy.ndarray
+        Optimal pitch angles [rad].
+    h_max : numpy.ndarray
+        Maxima of H'_alpha_n [-].
+    delta_tilde : float
+        Primer cone angle where ``h_max`` changes sign [rad].
     """
 
     model: str
@@ -118,7 +198,20 @@ class OptimalPitchTable:
 
 
 def optimal_pitch_table(model: ThrustModel, num: int = 181) -> OptimalPitchTable:
-    """:func:`optimal_pitch_numeric` over delta in [-180, 180] deg with ``num`` points."""
+    """:func:`optimal_pitch_numeric` over delta in (-180, 180) deg with ``num`` points.
+
+    Parameters
+    ----------
+    model : ThrustModel
+        The model.
+    num : int
+        Number of primer cone angles, in [3, 100001].
+
+    Returns
+    -------
+    OptimalPitchTable
+        The optimal pitch against delta and delta-tilde.
+    """
     num = int(check_range("num", num, 3, 100_001))
     delta = np.linspace(-math.pi, math.pi, num + 2)[1:-1]  # +-180 deg: +-90 deg pitch tie (one attitude)
     x, h = optimal_pitch_numeric(model, delta)
