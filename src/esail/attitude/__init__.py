@@ -21,8 +21,9 @@ Map of the package
   cycle), :func:`simulate_torque_removal` (closed loop with the voltages switching tether by tether).
 * :mod:`.kernels` -- the float kernels (frames, loads, equations of motion written once for heyoka
   and numpy).
-* :mod:`.scenario`, :mod:`.cli`, :mod:`.targets` -- scenario files, ``esail attitude``, sweep targets
-  (imported by esail's plugin hooks).
+* :mod:`.quantities` -- the inputs, each declared once (range, unit, help); :mod:`.scenario`, :mod:`.cli`,
+  :mod:`.targets` -- scenario files, ``esail attitude``, sweep targets (imported by esail's plugin hooks);
+  :mod:`.analysis` -- ``run(spec)`` and ``write_outputs`` of the command.
 
 Example::
 
@@ -33,18 +34,18 @@ Example::
     hist = simulate_attitude(sail, 300.0)                # Figs. 6-7
 """
 
-from .._plugins import lazy_exports
+import lazy_loader
 
-# Names are loaded on first use (PEP 562), so that ``esail.attitude.cli`` and ``.scenario``, which the
+# Names are loaded on first use (SPEC 1), so that ``esail.attitude.cli`` and ``.scenario``, which the
 # ``esail`` command imports at start-up, do not pull in the numerical modules.
-_EXPORTS = {
-    "control": ("LAWS", "ClosedLoopHistory", "PartitionAverage", "RemovalCurves", "RootResult", "TorqueRemoval",
-                "partition_average", "removal_curves", "simulate_torque_removal", "symmetric_clock_angle",
-                "toivanen_janhunen", "torque_balance_root", "torque_removal", "zero_drift_clock_angle"),
-    "dynamics": ("AttitudeHistory", "HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement", "heavy_top_periods",
-                 "linear_periods", "measure_periods", "simulate_attitude"),
-    "loads": ("TetherLoads", "compact_loads", "half_sail_sigma", "tether_azimuths", "tether_loads"),
-    "sail": ("SpinningSail", "from_case"),
-    "shape": ("ShapeIntegrals", "TetherShape"),
-}
-__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
+    "control": ["LAWS", "ClosedLoopHistory", "PartitionAverage", "RemovalCurves", "RootResult", "TorqueRemoval",
+                "TorqueRemovalStatus", "partition_average", "removal_curves", "simulate_torque_removal",
+                "symmetric_clock_angle", "toivanen_janhunen", "torque_balance_root", "torque_removal",
+                "zero_drift_clock_angle"],
+    "dynamics": ["AttitudeHistory", "AttitudeStatus", "HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement",
+                 "SimulationOptions", "heavy_top_periods", "linear_periods", "measure_periods", "simulate_attitude"],
+    "loads": ["TetherLoads", "compact_loads", "half_sail_sigma", "tether_azimuths", "tether_loads"],
+    "sail": ["SpinningSail", "from_case"],
+    "shape": ["ShapeIntegrals", "TetherShape"],
+})

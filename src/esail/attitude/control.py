@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
 from typing import Any
 
 import numpy as np
@@ -38,12 +39,13 @@ import numpy as np
 from ..core.propagate import Event, OdeSystem, Propagator
 from ..errors import InputError, check_choice, check_finite, check_range
 from . import kernels as k
+from .dynamics import SimulationOptions, initial_state
 from .loads import half_sail_sigma, tether_loads
 from .sail import SpinningSail
 from .shape import ShapeIntegrals, TetherShape
 
 __all__ = [
-    "LAWS", "SMALL_PITCH_LIMIT", "TorqueRemoval", "torque_removal", "RootResult", "torque_balance_root",
+    "LAWS", "SMALL_PITCH_LIMIT", "TorqueRemovalStatus", "TorqueRemoval", "torque_removal", "RootResult", "torque_balance_root",
     "toivanen_janhunen", "PartitionAverage", "partition_average", "ClosedLoopHistory", "simulate_torque_removal",
     "symmetric_clock_angle", "law_ratio", "modulated_loads", "zero_drift_clock_angle", "RemovalCurves",
     "removal_curves",
@@ -260,7 +262,14 @@ def modulated_loads(sail: SpinningSail, ints: ShapeIntegrals, r_b: np.ndarray, K
     return f_eq + f_mod, t_eq + t_mod
 
 
-@dataclass(frozen=True, eq=False)
+class TorqueRemovalStatus(IntEnum):
+    """How a closed-loop torque-removal run ended."""
+
+    OK = 0                    #: integrated over the whole span
+    INTEGRATION_FAILED = 1    #: the integrator failed (message from the propagation layer)
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class ClosedLoopHistory:
     """The attitude under two-half-sail voltage modulation (SI). Drift measures over the whole run:
 
@@ -273,7 +282,7 @@ class ClosedLoopHistory:
     """
 
     success: bool
-    status: int
+    status: TorqueRemovalStatus
     message: str
     law: str
     N: int
@@ -316,18 +325,23 @@ class ClosedLoopHistory:
                 "F_equal_mN": np.linalg.norm(self.thrust_equal, axis=1) * 1e3}
 
 
-def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *,
-                            alpha_n: float = math.radians(10.0), delta_n0: float = math.radians(90.0),
-                            law: str = "eq40", shape: TetherShape | None = None, num: int = 2001,
-                            rtol: float = 1e-12, backend: str = "heyoka", label: str = "") -> ClosedLoopHistory:
-    """Integrate the attitude from rest at ``alpha_n`` [rad] (the pitch to hold) under the voltages of
-    ``law`` (:func:`torque_removal`, fixed sigma1, sigma2), the tether-by-tether torque of ``shape``
-    (default the sail's logarithmic arc, exact tip) and the switching of every tether as it crosses
-    the partition plane through k and k x r_hat (located as events; each leg between two crossings
-    is integrated with its own, fixed, high-voltage set). ``duration`` [s], default 20 spin periods.
-    ``delta_n0`` [rad] sets the partition phase at which the modulation starts, which decides the
-    drift the switching ripple leaves (:func:`zero_drift_clock_angle` removes it).
-    """
+@dataclass(frozen=True)
+class _Removal:
+    """The validated set-up of a closed-loop run: pitch to hold, start clock angle, span, the law's
+    voltages and the coefficients of the equations (non-dimensional, see kernels.rhs_closed_loop)."""
+
+    alpha: float
+    delta0: float
+    duration: float
+    rem: TorqueRemoval
+    dr: float
+    ints: ShapeIntegrals
+    coefficients: tuple[float, float, float]    # h_s, a_c, a_z
+
+
+def _removal_setup(sail: SpinningSail, duration: Any, alpha_n: Any, delta_n0: Any, law: str, shape: Any,
+                   num: Any) -> _Removal:
+    """Check the inputs of :func:`simulate_torque_removal` and compute its coefficients."""
     if not isinstance(sail, SpinningSail):
         raise InputError(f"sail = {sail!r}: must be a SpinningSail")
     a = _pitch(alpha_n)
@@ -351,20 +365,19 @@ def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *
     dr = law_ratio(sail, a, law, shp)
     N = sail.N
     chi = sail.sigma * sail.u / (sail.I_t * w0**2)
-    h_s = chi * 0.5 * N * ints.q_m
     g = dr * chi * 2.0 / math.sin(math.pi / N)
-    a_c, a_z = g * ints.q_c, g * ints.q_x
-    prop = Propagator(_CLOSED_LOOP, rtol=rtol, events=[Event("switch", k.ev_partition, terminal=True, direction=-1)],
-                      backend=backend)
-    from .dynamics import initial_state
+    return _Removal(a, d0, duration, rem, dr, ints, (chi * 0.5 * N * ints.q_m, g * ints.q_c, g * ints.q_x))
 
-    y = initial_state("quaternion", a, d0, 0.0, (0.0, 0.0, 1.0))
-    r0 = k.rhat_quat(*y[:4])
-    delta_start = math.atan2(r0[1], r0[0])
-    start_phase = k.partition_phase(delta_start, N)
-    K = delta_start + start_phase
-    tau_end = duration * w0
-    grid = np.linspace(0.0, tau_end, int(num))
+
+def _switching_run(sail: SpinningSail, setup: _Removal, y: np.ndarray, grid: np.ndarray, K: float,
+                   options: SimulationOptions) -> dict[str, Any]:
+    """Integrate leg by leg between partition crossings (located as events), switching the
+    high-voltage set at each; returns the samples, the partition angle at each, counts and outcome."""
+    N, w0 = sail.N, sail.omega
+    h_s, a_c, a_z = setup.coefficients
+    prop = Propagator(_CLOSED_LOOP, rtol=options.rtol, events=[Event("switch", k.ev_partition, terminal=True,
+                                                                       direction=-1)], backend=options.backend)
+    tau_end = grid[-1]
     leg = 2.0 * math.pi / N
     t_cur, ptr, switches, steps = 0.0, 0, 0, 0
     ts, ys, ks = [], [], []
@@ -392,9 +405,69 @@ def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *
         phase = math.remainder(K - delta, 2.0 * math.pi)
         if abs(phase) > 0.5 * leg * (1.0 + 1e-6):   # a crossing missed (cannot happen with events; a guard)
             K = delta + k.partition_phase(delta, N)
-    t = np.concatenate(ts) / w0 if ts else np.zeros(0)
-    yy = np.vstack(ys) if ys else np.zeros((0, 7))
-    kv = np.concatenate(ks) if ks else np.zeros(0)
+    return {"t": np.concatenate(ts) / w0 if ts else np.zeros(0), "y": np.vstack(ys) if ys else np.zeros((0, 7)),
+            "K": np.concatenate(ks) if ks else np.zeros(0), "switches": switches, "steps": steps, "ok": ok,
+            "message": message}
+
+
+def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *,
+                            alpha_n: float = math.radians(10.0), delta_n0: float = math.radians(90.0),
+                            law: str = "eq40", shape: TetherShape | None = None,
+                            **options: Any) -> ClosedLoopHistory:
+    """Integrate the attitude held by two-half-sail voltage modulation, in closed loop (ATT Sec. 4).
+
+    From rest at ``alpha_n`` (the pitch to hold) under the voltages of ``law``
+    (:func:`torque_removal`, fixed sigma1, sigma2), the tether-by-tether torque of ``shape`` and the
+    switching of every tether as it crosses the partition plane through k and k x r_hat (located
+    as events; each leg between two crossings is integrated with its own, fixed, high-voltage set).
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    duration : float or None
+        Simulated time [s]; default 20 spin periods.
+    alpha_n : float
+        Pitch angle to hold [rad], in (0, 90) deg.
+    delta_n0 : float
+        Initial clock angle [rad]: it sets the partition phase at which the modulation starts,
+        which decides the drift the switching ripple leaves (:func:`zero_drift_clock_angle`
+        removes it).
+    law : str
+        ``"eq40"``, ``"exact"`` or ``"averaged"`` (:func:`torque_removal`).
+    shape : TetherShape or None
+        Tether shape of the torque; default the sail's logarithmic arc, exact tip.
+    **options
+        :class:`~esail.attitude.dynamics.SimulationOptions`: ``num`` output points (uniform in
+        time), ``rtol``, ``backend``, ``label``.
+
+    Returns
+    -------
+    ClosedLoopHistory
+        The history and its drift measures; ``success`` False when the integration failed.
+
+    Raises
+    ------
+    InputError
+        When an input is of the wrong type or outside its range.
+    """
+    opts = SimulationOptions(**options)
+    setup = _removal_setup(sail, duration, alpha_n, delta_n0, law, shape, opts.num)
+    w0, N = sail.omega, sail.N
+    y = initial_state("quaternion", setup.alpha, setup.delta0, 0.0, (0.0, 0.0, 1.0))
+    r0 = k.rhat_quat(*y[:4])
+    delta_start = math.atan2(r0[1], r0[0])
+    start_phase = k.partition_phase(delta_start, N)
+    grid = np.linspace(0.0, setup.duration * w0, int(opts.num))
+    run = _switching_run(sail, setup, y, grid, delta_start + start_phase, opts)
+    return _history(sail, setup, run, start_phase, law, opts.label)
+
+
+def _history(sail: SpinningSail, setup: _Removal, run: dict[str, Any], start_phase: float, law: str,
+             label: str) -> ClosedLoopHistory:
+    """The :class:`ClosedLoopHistory` of a switching run: loads, thrust and drift measures."""
+    t, yy, kv = run["t"], run["y"], run["K"]
+    w0, a, ints, dr = sail.omega, setup.alpha, setup.ints, setup.dr
     rot = k.dcm_from_quat(yy[:, :4]) if len(yy) else np.zeros((0, 3, 3))
     r_b = np.swapaxes(rot, -1, -2)[:, :, 2]
     alpha = np.arctan2(np.hypot(r_b[:, 0], r_b[:, 1]), r_b[:, 2])
@@ -404,23 +477,29 @@ def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *
     thrust_eq = np.einsum("nij,nj->ni", rot, f_eq)
     k_i = rot[:, :, 2]
     rates = yy[:, 4:] * w0
-    # drift measures
     azim = np.unwrap(np.arctan2(k_i[:, 1], k_i[:, 0]))
     drift = float(np.polyfit(t, azim, 1)[0]) if len(t) > 2 else math.nan
     fmag, femag = np.linalg.norm(thrust, axis=1), np.linalg.norm(thrust_eq, axis=1)
     pred = _ring_prediction(sail, ints, a, dr, start_phase)
-    warnings = tuple(x for x in (rem.warning, *sail.warnings) if x)
+    rem = setup.rem
+    ok, message = run["ok"], run["message"]
     if ok:
-        message = (f"{duration:.6g} s ({duration / spin_period:.3g} spin periods), {switches} partition crossings, "
-                   f"{steps} steps")
+        spin_period = 2.0 * math.pi / w0
+        message = (f"{setup.duration:.6g} s ({setup.duration / spin_period:.3g} spin periods), {run['switches']} "
+                   f"partition crossings, {run['steps']} steps")
     return ClosedLoopHistory(
-        ok, 0 if ok else 1, message, law, N, w0, a, rem.sigma1_ratio, rem.sigma2_ratio, start_phase, t, alpha, k_i, rates,
-        thrust, thrust_eq, switches, pred["residual_fraction"], float(np.mean(alpha) - a) if len(t) else math.nan,
-        float(np.ptp(alpha)) if len(t) else math.nan, drift,
-        float(np.max(np.abs(fmag / femag - 1.0))) if len(t) else math.nan,
-        float(np.max(np.abs(rates[:, 2] / w0 - 1.0))) if len(t) else math.nan,
-        pred["pitch_offset"], pred["drift_rate"], pred["drift_residual"], pred["drift_ripple"],
-        pred["alpha_equilibrium"], warnings, label)
+        success=ok, status=TorqueRemovalStatus.OK if ok else TorqueRemovalStatus.INTEGRATION_FAILED,
+        message=message, law=law, N=sail.N, omega0=w0, alpha_target=a, sigma1_ratio=rem.sigma1_ratio,
+        sigma2_ratio=rem.sigma2_ratio, start_phase=start_phase, t=t, alpha_n=alpha, k_inertial=k_i, rates=rates,
+        thrust=thrust, thrust_equal=thrust_eq, switches=run["switches"], residual_fraction=pred["residual_fraction"],
+        pitch_offset=float(np.mean(alpha) - a) if len(t) else math.nan,
+        pitch_range=float(np.ptp(alpha)) if len(t) else math.nan, drift_rate=drift,
+        thrust_change=float(np.max(np.abs(fmag / femag - 1.0))) if len(t) else math.nan,
+        spin_change=float(np.max(np.abs(rates[:, 2] / w0 - 1.0))) if len(t) else math.nan,
+        predicted_pitch_offset=pred["pitch_offset"], predicted_drift_rate=pred["drift_rate"],
+        predicted_drift_residual=pred["drift_residual"], predicted_drift_ripple=pred["drift_ripple"],
+        alpha_equilibrium=pred["alpha_equilibrium"], warnings=tuple(x for x in (rem.warning, *sail.warnings) if x),
+        label=label)
 
 
 def zero_drift_clock_angle(N: int, near: float = 0.5 * math.pi) -> float:

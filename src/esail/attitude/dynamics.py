@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +37,7 @@ from .sail import SpinningSail
 from .shape import TetherShape
 
 __all__ = [
-    "AttitudeHistory", "simulate_attitude", "LinearPeriods", "linear_periods", "HeavyTopPeriods",
+    "AttitudeStatus", "SimulationOptions", "AttitudeHistory", "simulate_attitude", "LinearPeriods", "linear_periods", "HeavyTopPeriods",
     "heavy_top_periods", "PeriodMeasurement", "measure_periods", "initial_state", "FORMS", "TORQUE_MODELS",
     "default_duration",
 ]
@@ -43,9 +45,19 @@ __all__ = [
 FORMS = ("quaternion", "euler312")
 TORQUE_MODELS = ("eq10", "shape", "none")   # "none": the torque-free control case (h = 0)
 
-STATUS_OK = 0
-STATUS_INTEGRATION_FAILED = 1
-STATUS_EULER_SINGULARITY = 2
+
+
+class AttitudeStatus(IntEnum):
+    """How an uncontrolled attitude simulation ended."""
+
+    OK = 0                    #: integrated over the whole span
+    INTEGRATION_FAILED = 1    #: the integrator failed (message from the propagation layer)
+    EULER_SINGULARITY = 2     #: the 3-1-2 angle phi came next to its singularity (form "euler312")
+
+
+STATUS_OK = AttitudeStatus.OK
+STATUS_INTEGRATION_FAILED = AttitudeStatus.INTEGRATION_FAILED
+STATUS_EULER_SINGULARITY = AttitudeStatus.EULER_SINGULARITY
 OMEGA0_MAX = 10.0   # rad/s, a guard for the initial transverse rates
 
 _SYSTEMS = {
@@ -55,7 +67,30 @@ _SYSTEMS = {
 _TURNING = {"euler312": k.ev_turning_euler312, "quaternion": k.ev_turning_quaternion}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, kw_only=True)
+class SimulationOptions:
+    """How an attitude simulation is integrated and sampled: the keyword options (``**options``) of
+    :func:`simulate_attitude` and :func:`~esail.attitude.simulate_torque_removal`.
+
+    Parameters
+    ----------
+    num : int
+        Output points, uniform in time, in [2, 2000001].
+    rtol : float
+        Relative tolerance of the propagation layer [-].
+    backend : str
+        Propagation backend, ``"heyoka"`` or ``"scipy"``.
+    label : str
+        A name carried by the result (figure legends).
+    """
+
+    num: int = 2001
+    rtol: float = 1e-12
+    backend: str = "heyoka"
+    label: str = ""
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class AttitudeHistory:
     """A simulated attitude history (SI; angles in rad, rates in rad/s, thrust in N).
 
@@ -73,7 +108,7 @@ class AttitudeHistory:
     """
 
     success: bool
-    status: int
+    status: AttitudeStatus
     message: str
     t: np.ndarray = field(repr=False)
     alpha_n: np.ndarray = field(repr=False)
@@ -174,24 +209,81 @@ def default_duration(sail: SpinningSail) -> float:
     return max(4.0 * lp.precession, 10.0 * 2.0 * math.pi / sail.omega)
 
 
+def _check_start(alpha_n0: Any, delta_n0: Any, psi0: Any, Omega0: Any) -> tuple[float, float, float, np.ndarray]:
+    """The checked initial pitch, clock, psi [rad] and transverse rates [rad/s]."""
+    a0 = float(check_range("alpha_n0", alpha_n0, 0.0, math.pi, unit="rad"))
+    d0 = float(check_finite("delta_n0", delta_n0))
+    p0 = float(check_finite("psi0", psi0))
+    om = np.asarray(check_finite("Omega0", Omega0), dtype=float)
+    if om.shape != (2,):
+        raise InputError(f"Omega0 has shape {om.shape}: give the two transverse rates (Omega_x, Omega_y) [rad/s]")
+    check_range("Omega0", om, -OMEGA0_MAX, OMEGA0_MAX, unit="rad/s")
+    return a0, d0, p0, om
+
+
+def _check_num(num: Any) -> None:
+    if isinstance(num, bool) or not isinstance(num, (int, np.integer)) or not 2 <= num <= 2_000_001:
+        raise InputError(f"num = {num!r}: the number of output points must be an integer in [2, 2000001]")
+
+
+def _outcome(res: Any, duration: float, w0: float) -> tuple[bool, AttitudeStatus, str]:
+    if res.terminal_event == "singularity":
+        return False, STATUS_EULER_SINGULARITY, (
+            f"stopped at t = {res.t_final / w0:.6g} s: the 3-1-2 Euler angle phi reached "
+            f"{math.degrees(math.acos(k.EULER312_COS_PHI_MIN)):.2f} deg, next to the singularity of ATT "
+            "Eqs. (12)-(13); integrate with form = 'quaternion'")
+    if not res.success:
+        return False, STATUS_INTEGRATION_FAILED, f"integration failed: {res.message}"
+    return True, STATUS_OK, f"integrated {duration:.6g} s ({res.n_steps} steps)"
+
+
 def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alpha_n0: float = math.radians(10.0),
                       delta_n0: float = math.radians(90.0), psi0: float = 0.0, Omega0: tuple[float, float] = (0.0, 0.0),
-                      num: int = 2001, form: str = "quaternion", torque: str = "eq10",
-                      shape: TetherShape | None = None, rtol: float = 1e-12, backend: str = "heyoka",
-                      label: str = "") -> AttitudeHistory:
-    """Integrate the uncontrolled attitude motion (ATT Eqs. 11-17) from rest in the transverse axes.
+                      form: str = "quaternion", torque: str = "eq10", shape: TetherShape | None = None,
+                      **options: Any) -> AttitudeHistory:
+    """Integrate the uncontrolled attitude motion (ATT Eqs. 11-17) of a spinning sail.
 
-    ``duration`` [s] (default :func:`default_duration`); initial pitch ``alpha_n0``, clock
-    ``delta_n0`` and 3-1-2 angle ``psi0`` [rad] (the paper gives alpha_n0 = 10 deg, delta_n0 = 90 deg,
-    and not psi0: it only turns the k_x, k_y curves about the Sun line); ``Omega0`` the initial
-    transverse rates [rad/s] (the paper: 0); the spin rate starts at ``sail.omega``.
-    ``torque="eq10"`` is the paper's Eq. (10) with the thrust of Eq. (9); ``"shape"`` uses P and M
-    of ``shape`` (default the sail's logarithmic arc); ``"none"`` removes the torque (h = 0, thrust of
-    Eq. 9): the control case in which the whole angular momentum is an invariant.
-    ``num`` output points, uniform in time.
-    ``rtol``: the propagation layer's tolerance. Never raises for an integration failure: the result
+    The spin rate starts at ``sail.omega``. Never raises for an integration failure: the result
     says ``success=False`` with the reason (status 1: integration failed; 2: Euler singularity).
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    duration : float or None
+        Simulated time [s]; default :func:`default_duration`.
+    alpha_n0 : float
+        Initial pitch angle [rad], in [0, pi] (the paper: 10 deg).
+    delta_n0 : float
+        Initial clock angle [rad] (the paper: 90 deg).
+    psi0 : float
+        Initial 3-1-2 angle psi [rad]; the paper does not give it: it only turns the k_x, k_y
+        curves about the Sun line.
+    Omega0 : tuple of float
+        Initial transverse rates (Omega_x, Omega_y) [rad/s] (the paper: at rest).
+    form : str
+        ``"quaternion"`` (no singularity; default) or ``"euler312"`` (the paper's Euler angles,
+        singular where cos(phi) = 0: the run stops before).
+    torque : str
+        ``"eq10"`` the paper's Eq. (10) with the thrust of Eq. (9); ``"shape"`` P and M of ``shape``;
+        ``"none"`` no torque (h = 0): the control case in which the whole angular momentum is kept.
+    shape : TetherShape or None
+        Tether shape for ``torque="shape"``; default the sail's logarithmic arc.
+    **options
+        :class:`SimulationOptions`: ``num`` output points (uniform in time), ``rtol``, ``backend``,
+        ``label``.
+
+    Returns
+    -------
+    AttitudeHistory
+        The history with its invariants and turning points.
+
+    Raises
+    ------
+    InputError
+        When an input is of the wrong type or outside its range.
     """
+    opts = SimulationOptions(**options)
     if not isinstance(sail, SpinningSail):
         raise InputError(f"sail = {sail!r}: must be a SpinningSail")
     check_choice("form", form, FORMS)
@@ -200,15 +292,8 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     if duration is None:
         duration = default_duration(sail)
     duration = float(check_range("duration", duration, 0.0, 1e9, lo_open=True, unit="s"))
-    a0 = float(check_range("alpha_n0", alpha_n0, 0.0, math.pi, unit="rad"))
-    d0 = float(check_finite("delta_n0", delta_n0))
-    p0 = float(check_finite("psi0", psi0))
-    om = np.asarray(check_finite("Omega0", Omega0), dtype=float)
-    if om.shape != (2,):
-        raise InputError(f"Omega0 has shape {om.shape}: give the two transverse rates (Omega_x, Omega_y) [rad/s]")
-    check_range("Omega0", om, -OMEGA0_MAX, OMEGA0_MAX, unit="rad/s")
-    if isinstance(num, bool) or not isinstance(num, (int, np.integer)) or not 2 <= num <= 2_000_001:
-        raise InputError(f"num = {num!r}: the number of output points must be an integer in [2, 2000001]")
+    a0, d0, p0, om = _check_start(alpha_n0, delta_n0, psi0, Omega0)
+    _check_num(opts.num)
     if form == "euler312" and math.cos(k.euler312_from_pitch_clock(a0, d0)[0]) <= 2 * k.EULER312_COS_PHI_MIN:
         raise InputError(f"alpha_n0 = {a0!r}, delta_n0 = {d0!r}: the 3-1-2 angle phi starts next to its singularity "
                          "(|phi| near 90 deg); use form = 'quaternion'")
@@ -216,33 +301,23 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     events = [Event("alpha_max", _TURNING[form], direction=+1), Event("alpha_min", _TURNING[form], direction=-1)]
     if form == "euler312":
         events.append(Event("singularity", k.ev_euler312_singularity, terminal=True, direction=-1))
-    prop = Propagator(_SYSTEMS[form], rtol=rtol, events=events, backend=backend)
+    prop = Propagator(_SYSTEMS[form], rtol=opts.rtol, events=events, backend=opts.backend)
     tau1 = duration * w0
-    grid = np.linspace(0.0, tau1, int(num))
-    res = prop.propagate(y0, 0.0, tau1, [h, sail.lam], t_eval=grid)
-    warnings = list(sail.warnings)
-    if res.terminal_event == "singularity":
-        success, status = False, STATUS_EULER_SINGULARITY
-        message = (f"stopped at t = {res.t_final / w0:.6g} s: the 3-1-2 Euler angle phi reached "
-                   f"{math.degrees(math.acos(k.EULER312_COS_PHI_MIN)):.2f} deg, next to the singularity of ATT "
-                   "Eqs. (12)-(13); integrate with form = 'quaternion'")
-    elif not res.success:
-        success, status, message = False, STATUS_INTEGRATION_FAILED, f"integration failed: {res.message}"
-    else:
-        success, status, message = True, STATUS_OK, f"integrated {duration:.6g} s ({res.n_steps} steps)"
-    t = res.t / w0
+    res = prop.propagate(y0, 0.0, tau1, [h, sail.lam], t_eval=np.linspace(0.0, tau1, int(opts.num)))
+    success, status, message = _outcome(res, duration, w0)
     y = res.y
     euler, r_b, k_i = _attitude_of(form, y)
     alpha, delta = k.pitch_clock(r_b)
-    rates = y[:, -3:] * w0
-    thrust = _thrust_inertial(sail, k_i, P)
     _, _, k_ev = _attitude_of(form, res.y_events["alpha_max"]) if len(res.t_events["alpha_max"]) else (None, None, np.zeros((0, 3)))
-    L = _inertial_momentum(form, y, sail.lam) * (sail.I_t * w0)
     energy = sail.I_t * w0**2 * (0.5 * (y[:, -3] ** 2 + y[:, -2] ** 2 + (1.0 - sail.lam) * y[:, -1] ** 2)
                                  - h * np.cos(alpha))
-    return AttitudeHistory(success, status, message, t, alpha, delta, euler, rates, k_i, thrust,
-                           res.t_events["alpha_max"] / w0, res.t_events["alpha_min"] / w0, k_ev, form, torque,
-                           h, sail.lam, w0, P, M, res.n_steps, label, tuple(warnings), L, energy, sail.I_t)
+    return AttitudeHistory(
+        success=success, status=status, message=message, t=res.t / w0, alpha_n=alpha, delta_n=delta, euler=euler,
+        rates=y[:, -3:] * w0, k_inertial=k_i, thrust=_thrust_inertial(sail, k_i, P),
+        t_alpha_max=res.t_events["alpha_max"] / w0, t_alpha_min=res.t_events["alpha_min"] / w0, k_at_alpha_max=k_ev,
+        form=form, torque_model=torque, h=h, lam=sail.lam, omega0=w0, P=P, M=M, n_steps=res.n_steps,
+        label=opts.label, warnings=tuple(sail.warnings),
+        angular_momentum=_inertial_momentum(form, y, sail.lam) * (sail.I_t * w0), energy=energy, I_t=sail.I_t)
 
 
 def _inertial_momentum(form: str, y: np.ndarray, lam: float) -> np.ndarray:

@@ -153,10 +153,11 @@ def k_inertial_quat(q: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 
-def _direct_loop_py(x, w, f, fp, zeta, sigma_k, r, u, rho_omega2, force, torque):
+def _direct_loop_py(x, w, f, fp, zeta, sigma_k, r, u, rho_omega2, out):
     """Fused loop over tethers and nodes of :func:`tether_loads_direct` (compiled by numba).
 
-    ``x, w, f, fp`` are (N, n) (rows may be broadcast views); ``force``, ``torque`` (N, 3) are filled.
+    ``x, w, f, fp`` are (N, n) (rows may be broadcast views); ``out`` (2, N, 3) is filled with the
+    force (``out[0]``) and the torque (``out[1]``) of every tether.
     """
     n_t, n_x = x.shape
     for i in range(n_t):
@@ -179,10 +180,10 @@ def _direct_loop_py(x, w, f, fp, zeta, sigma_k, r, u, rho_omega2, force, torque)
             t2 += (dx * ey - dy * ex) * wd
             cf += xj * fj * wd
         su = sigma_k[i] * u
-        force[i, 0], force[i, 1], force[i, 2] = su * f0, su * f1, su * f2
-        torque[i, 0] = su * t0 - rho_omega2 * cf * sz
-        torque[i, 1] = su * t1 + rho_omega2 * cf * cz
-        torque[i, 2] = su * t2
+        out[0, i, 0], out[0, i, 1], out[0, i, 2] = su * f0, su * f1, su * f2
+        out[1, i, 0] = su * t0 - rho_omega2 * cf * sz
+        out[1, i, 1] = su * t1 + rho_omega2 * cf * cz
+        out[1, i, 2] = su * t2
 
 
 _COMPILED: list = []
@@ -224,13 +225,12 @@ def tether_loads_direct(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndar
         for a in (x, w, f, fp))
     loop = _direct_loop() if engine == "compiled" else None
     if loop is not None:
-        force = np.empty((zeta.shape[0], 3))
-        torque = np.empty((zeta.shape[0], 3))
+        out = np.empty((2, zeta.shape[0], 3))
         loop(np.ascontiguousarray(x), np.ascontiguousarray(w), np.ascontiguousarray(f),
                      np.ascontiguousarray(fp), np.ascontiguousarray(zeta[:, 0]),
                      np.ascontiguousarray(np.broadcast_to(np.asarray(sigma_k, dtype=float), zeta.shape[:1])),
-                     np.ascontiguousarray(np.asarray(r_b, dtype=float)), float(u), float(rho_omega2), force, torque)
-        return force, torque
+                     np.ascontiguousarray(np.asarray(r_b, dtype=float)), float(u), float(rho_omega2), out)
+        return out[0], out[1]
     cz, sz = np.cos(zeta), np.sin(zeta)
     # unit tangent and position, each (N, n, 3)
     ds = np.sqrt(1.0 + fp * fp)

@@ -4,6 +4,9 @@
   numerical tether-by-tether root, the cycle-averaged law and Toivanen-Janhunen's Eq. 42).
 * ``attitude-periods`` -- pitch (nutation) and precession periods of the uncontrolled motion, from the
   linearised equations and exactly (heavy-top quadratures), with h of Eq. (17).
+
+The parameters are the quantities of :mod:`.quantities`, with the ranges of the scenario files:
+the pitch of ``attitude-periods`` is the initial pitch, [0, 180] deg, and lambda is in [-1, 1).
 """
 
 from __future__ import annotations
@@ -11,8 +14,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..constants import CM3, DEG, KM, KV, RPH
-from ..sweep.targets import Param, Target, register_target
+from ..sweep.targets import Target, register_target
+from .quantities import INITIAL_QUANTITIES, REMOVAL_QUANTITIES, SAIL_QUANTITIES, TETHERS
 
 __all__ = ["removal_point", "periods_point"]
 
@@ -53,19 +56,14 @@ def periods_point(N: float, L: float, omega: float, alpha_n: float, V: float = 2
     return out
 
 
-_SAIL_PARAMS = {
-    "N": Param("N", 1.0, 4.0, 1e5, "tethers", doc="even number of tethers"),
-    "L_km": Param("L", KM, 0.0, 1000.0, "km", lo_open=True),
-    "omega_rph": Param("omega", RPH, 0.0, 3600.0, "rph", lo_open=True),
-    "V_kv": Param("V", KV, 0.0, 1000.0, "kV", lo_open=True),
-}
+_SAIL_PARAMS = {"N": TETHERS, **{key: SAIL_QUANTITIES[key] for key in ("L_km", "omega_rph", "V_kv")}}
 
 register_target(Target(
     "attitude-removal", removal_point,
     {**_SAIL_PARAMS,
-     "alpha_n_deg": Param("alpha_n", DEG, 0.0, 89.0, "deg"),
-     "n_cm3": Param("n", 1.0 / CM3, 0.0, 1e6, "cm^-3", lo_open=True),
-     "rho_kg_m": Param("rho", 1.0, 0.0, 1.0, "kg/m", lo_open=True)},
+     "alpha_n_deg": REMOVAL_QUANTITIES["alpha_n_deg"],
+     "n_cm3": SAIL_QUANTITIES["n_cm3"],
+     "rho_kg_m": SAIL_QUANTITIES["rho_kg_m"]},
     {"sigma1_ratio_eq40": "-, ATT Eq. (40)", "sigma1_ratio_root": "-, root of the tether-by-tether balance",
      "sigma1_ratio_averaged": "-, torque cancelled on average over the switching cycle",
      "sigma1_ratio_eq42": "-, Toivanen-Janhunen (Eq. 42) scaled to Eq. (40)'s slope",
@@ -78,9 +76,9 @@ register_target(Target(
 register_target(Target(
     "attitude-periods", periods_point,
     {**_SAIL_PARAMS,
-     "alpha_n_deg": Param("alpha_n", DEG, 0.0, 179.0, "deg"),
-     "I_t_kg_m2": Param("I_t", 1.0, 0.0, 1e15, "kg m^2", lo_open=True),
-     "lam": Param("lam", 1.0, -1.0, 0.999999)},
+     "alpha_n_deg": INITIAL_QUANTITIES["alpha_n_deg"],
+     "I_t_kg_m2": SAIL_QUANTITIES["I_t_kg_m2"],
+     "lam": SAIL_QUANTITIES["lam"]},
     {"h": "-, ATT Eq. (17)", "pitch_period_linear": "s", "precession_period_linear": "s",
      "nutation_inertial_period_linear": "s", "pitch_period_exact": "s, heavy-top quadrature",
      "precession_period_exact": "s, heavy-top quadrature", "alpha_n_min": "rad, smallest pitch reached"},
