@@ -33,8 +33,22 @@ _DIST_FIELDS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "lognorma
 
 
 class DistSpec(ScenarioModel):
-    """A random parameter: uniform(low, high), normal(mean, std), lognormal(median, sigma) or
-    gamma(mean, std), in the unit of its key."""
+    """A random parameter of ``[monte_carlo.params]``, in the unit of its key.
+
+    Parameters
+    ----------
+    dist : str
+        ``"uniform"`` (give low, high), ``"normal"`` (mean, std), ``"lognormal"`` (median,
+        sigma) or ``"gamma"`` (mean, std).
+    low, high : float, optional
+        Bounds of a uniform distribution (low < high).
+    mean, std : float, optional
+        Mean and standard deviation (> 0) of a normal or gamma distribution (gamma: mean > 0).
+    median : float, optional
+        Median (> 0) of a lognormal distribution.
+    sigma : float, optional
+        Standard deviation (> 0) of the logarithm of a lognormal distribution [-].
+    """
 
     dist: Literal["uniform", "normal", "lognormal", "gamma"]
     low: float | None = None
@@ -63,16 +77,45 @@ class DistSpec(ScenarioModel):
         return self
 
     def ab(self) -> tuple[float, float]:
+        """The distribution's two parameters, in the order :class:`~esail.sweep.targets.Distribution` takes.
+
+        Returns
+        -------
+        tuple of float
+            (low, high), (mean, std) or (median, sigma).
+        """
         a, b = (getattr(self, k) for k in _DIST_FIELDS[self.dist])
         return float(a), float(b)
 
 
 class MonteCarloSpec(ScenarioModel):
+    """``[monte_carlo]``: how many random points, and the random parameters.
+
+    Parameters
+    ----------
+    samples : int
+        Number of points (with a grid: per grid point), 1 to 10^8.
+    params : dict of str to DistSpec
+        Scenario key -> its distribution.
+    """
+
     samples: Annotated[int, AfterValidator(lambda v: _int_range(v, 1, 100_000_000))]
     params: dict[str, DistSpec] = {}
 
 
 class RunSpec(ScenarioModel):
+    """``[run]``: seed, batching and continuation chain.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the points' random generators, 0 to 2^63 - 1.
+    batch_size : int, optional
+        Points per task; default automatic.
+    chain : str, optional
+        A ``[grid]`` key along which points form continuation chains.
+    """
+
     seed: Annotated[int, AfterValidator(lambda v: _int_range(v, 0, 2**63 - 1))] = 0
     batch_size: Annotated[int, AfterValidator(lambda v: _int_range(v, 1, 10_000_000))] | None = None
     chain: str | None = None
@@ -80,7 +123,23 @@ class RunSpec(ScenarioModel):
 
 @register_scenario("sweep")
 class SweepScenario(ScenarioModel):
-    """A sweep (``esail sweep``): a target, fixed parameters, a grid and/or Monte Carlo samples."""
+    """A sweep (``esail sweep``): a target, fixed parameters, a grid and/or Monte Carlo samples.
+
+    Parameters
+    ----------
+    analysis : str
+        ``"sweep"``.
+    target : str
+        A registered sweep target (:func:`esail.sweep.all_targets`).
+    fixed : dict of str to float or str
+        Target parameters held fixed, scenario key (with its unit) -> value.
+    grid : dict of str to list of float or RangeSpec
+        Swept parameters, scenario key -> values (a cartesian grid, first key slowest).
+    monte_carlo : MonteCarloSpec, optional
+        Random points.
+    run : RunSpec
+        Seed, batching and chain.
+    """
 
     analysis: Literal["sweep"]
     target: str
@@ -138,7 +197,18 @@ class SweepScenario(ScenarioModel):
         return self
 
     def build(self) -> tuple[Any, Any, dict[str, Any]]:
-        """(target, design, fixed SI parameters) ready for :func:`esail.sweep.run_sweep`."""
+        """The target, the design and the fixed SI parameters, ready for :func:`esail.sweep.run_sweep`.
+
+        Returns
+        -------
+        target : Target
+            The registered target.
+        design : Design
+            The points, in SI units.
+        fixed : dict
+            SI argument name -> value of every parameter not swept (the target's defaults
+            included).
+        """
         import numpy as np
 
         from . import grid as make_grid
