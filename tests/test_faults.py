@@ -284,7 +284,7 @@ def test_ctrl_c_during_reproduce_while_its_cluster_runs(tmp_path):
     assert fig["exit_status"] == 130
     assert fig["lines"] == ["esail: interrupted"]
     assert fig["processes_before"] >= 2 and fig["processes_left"] == 0
-    # exit_after_s is printed, not asserted (0.6-1.1 s measured; before, 3.6-4.8 s of graceful close):
+    # exit_after_s is printed, not asserted (0.6-1.1 s measured; the workers are killed, not closed gracefully):
     # a busy machine is slower, and a hang is caught by interrupt()'s 60-s guard (exit status -9)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
