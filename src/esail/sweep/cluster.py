@@ -21,11 +21,11 @@ _CLOSE_TIMEOUT_S = 10.0
 _INTERRUPTED_CLOSE_TIMEOUT_S = 2.0
 
 
-def connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
+def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     """A client of the scheduler at ``scheduler``, or of a new embedded cluster of ``workers``.
 
     Returns ``(client, own)``: ``own`` is the embedded cluster (None for an existing one), to be
-    closed by :func:`close_own`. A bad address raises InputError, a cluster that cannot start
+    closed by :func:`_close_own`. A bad address raises InputError, a cluster that cannot start
     EsailError.
     """
     from dask.distributed import Client, LocalCluster
@@ -50,7 +50,7 @@ def connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
         raise EsailError(f"workers = {n}: the local Dask cluster could not start ({exc}); "
                          f"run again, or use --serial") from None
     except KeyboardInterrupt:  # Ctrl-C while the cluster starts: no handle to close it by
-        quiet_asyncio()  # the nannies' start, cut short, is reported by asyncio when collected
+        _quiet_asyncio()  # the nannies' start, cut short, is reported by asyncio when collected
         _abandon(_unclosed_clusters(), runner)
         raise
     cluster._esail_runner = runner
@@ -105,7 +105,7 @@ def _loop_without_sigint() -> Any:
     return runner
 
 
-def quiet_asyncio() -> None:
+def _quiet_asyncio() -> None:
     """After a Ctrl-C: asyncio's reports of the Dask tasks cut short (never-retrieved
     exceptions, pending gathers) are not shown; the interrupted command says so in one line."""
     import logging
@@ -119,7 +119,7 @@ def _unclosed_clusters() -> list[Any]:
     return [c for c in list(SpecCluster._instances) if c.status.name != "closed"]
 
 
-def close_own(client: Any, own: Any, interrupted: bool = False) -> None:
+def _close_own(client: Any, own: Any, interrupted: bool = False) -> None:
     """Close the embedded cluster and its IO loop.
 
     After a Ctrl-C (``interrupted``) the worker processes are killed first: their tasks' results

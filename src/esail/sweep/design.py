@@ -59,10 +59,10 @@ class Design:
         dict
             Parameter name -> value (a Python scalar, SI units).
         """
-        return {k: py_scalar(v[i]) for k, v in self.params.items()}
+        return {k: _py(v[i]) for k, v in self.params.items()}
 
 
-def py_scalar(x: Any) -> Any:
+def _py(x: Any) -> Any:
     """A numpy scalar as the Python scalar it holds; anything else unchanged."""
     return x.item() if isinstance(x, np.generic) else x
 
@@ -221,7 +221,7 @@ def point_rng(seed: int, i: int) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(i,))))
 
 
-def point_params(design: Design, i: int, row: int | None = None) -> tuple[dict[str, Any], np.random.Generator]:
+def _point_params(design: Design, i: int, row: int | None = None) -> tuple[dict[str, Any], np.random.Generator]:
     """Point i's parameters (swept and sampled) and its generator, after the sampler's draws.
 
     ``row`` is where point i's swept values sit in ``design.params`` (default i; a task's own
@@ -229,11 +229,11 @@ def point_params(design: Design, i: int, row: int | None = None) -> tuple[dict[s
     params = design.point(i if row is None else row)
     rng = point_rng(design.seed if design.seed is not None else 0, i)
     if design.sampler is not None:
-        params.update({k: py_scalar(v) for k, v in dict(design.sampler(rng)).items()})
+        params.update({k: _py(v) for k, v in dict(design.sampler(rng)).items()})
     return params, rng
 
 
-def task_design(design: Design, ids: Sequence[int]) -> Design:
+def _task_design(design: Design, ids: Sequence[int]) -> Design:
     """The part of ``design`` that points ``ids`` need: their swept values only, in that order.
 
     A task carries it by value, so it depends on no data held by a worker that may be killed."""

@@ -9,11 +9,11 @@ import uuid
 from typing import Any, Callable, Mapping
 
 from ..errors import EsailError
-from .design import Design, point_params, task_design
-from .progress import Progress
-from .result import PointResult, SweepStatus, point_record
-from .store import Parts
-from .task import run_task
+from .design import Design, _point_params, _task_design
+from .progress import _Progress
+from .result import PointResult, SweepStatus, _point_record
+from .store import _Parts
+from .task import _run_task
 
 __all__: list[str] = []
 
@@ -49,15 +49,15 @@ class _Watchdog:
                              f"finished so far are saved: re-run the same command to go on)")
 
 
-def run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any],
-                    tasks: list[tuple[tuple[int, ...], bool]], parts: Parts, bar: Progress,
+def _run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any],
+                    tasks: list[tuple[tuple[int, ...], bool]], parts: _Parts, bar: _Progress,
                     own: Any = None) -> None:
     """Run ``tasks`` on ``client``; each task carries its own slice of the design (nothing is
     scattered, so a killed worker takes no shared data with it)."""
     from dask.distributed import as_completed
 
     def submit(ids: tuple[int, ...], chained: bool) -> Any:
-        f = client.submit(run_task, fn, task_design(design, ids), fixed, ids, chained, True, pure=False,
+        f = client.submit(_run_task, fn, _task_design(design, ids), fixed, ids, chained, True, pure=False,
                           key=f"esail-sweep-{ids[0]}-{uuid.uuid4().hex[:8]}")
         pending[f.key] = (ids, chained, tries.get(ids, 0))
         return f
@@ -78,7 +78,7 @@ def run_distributed(client: Any, fn: Callable[..., Any], design: Design, fixed: 
 
 
 def _collect(f: Any, pending: dict, tries: dict, submit: Callable[..., Any], queue: Any, client: Any,
-             design: Design, parts: Parts, bar: Progress) -> None:
+             design: Design, parts: _Parts, bar: _Progress) -> None:
     """Save one finished task's rows, or submit a lost task again (up to ``_RESUBMITS`` times)."""
     ids, chained, tried = pending.pop(f.key)
     try:
@@ -91,7 +91,7 @@ def _collect(f: Any, pending: dict, tries: dict, submit: Callable[..., Any], que
             return
         msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
         lost = PointResult({}, False, SweepStatus.WORKER_LOST, f"task lost: {msg}")
-        rows = [point_record(i, point_params(design, i)[0], lost) for i in ids]
+        rows = [_point_record(i, _point_params(design, i)[0], lost) for i in ids]
         parts.add(rows, save=False)  # in the table, not in the parts: a re-run computes them again
     else:
         parts.add(rows)

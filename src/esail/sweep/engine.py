@@ -10,12 +10,12 @@ from typing import Any, Callable, Iterator, Mapping
 
 from .. import __version__
 from ..errors import InputError, check_range
-from .cluster import SCHEDULER_ENV, close_own, connect, quiet_asyncio
+from .cluster import SCHEDULER_ENV, _close_own, _connect, _quiet_asyncio
 from .design import Design
-from .progress import Progress
+from .progress import _Progress
 from .result import SweepResult, SweepStatus
-from .store import Parts, damaged_note, fingerprint, write_table
-from .task import run_task
+from .store import _Parts, _damaged_note, _fingerprint, _write_table
+from .task import _run_task
 
 __all__ = ["run_sweep"]
 
@@ -86,11 +86,11 @@ def run_sweep(
     out_path = Path(out).expanduser() if out is not None else None
     own = None
     if not serial and client is None:
-        client, own = connect(scheduler, workers)  # before anything is written: a bad address writes nothing
+        client, own = _connect(scheduler, workers)  # before anything is written: a bad address writes nothing
     with _closing(client, own):
-        parts = Parts(out_path, fingerprint(fn, design, fixed), meta, design.n)
+        parts = _Parts(out_path, _fingerprint(fn, design, fixed), meta, design.n)
         n_resumed = len(parts.done)
-        with Progress(design.n, n_resumed, progress) as bar:
+        with _Progress(design.n, n_resumed, progress) as bar:
             _execute(fn, design, fixed, parts, bar, None if serial else client, own, workers, batch_size)
     return _result(parts, design, meta, out_path, n_resumed)
 
@@ -102,12 +102,12 @@ def _closing(client: Any, own: Any) -> Iterator[None]:
     try:
         yield
     except KeyboardInterrupt:
-        quiet_asyncio()  # the pending gathers of a closed client are reported when collected
+        _quiet_asyncio()  # the pending gathers of a closed client are reported when collected
         interrupted = True
         raise
     finally:
         if own is not None:
-            close_own(client, own, interrupted)
+            _close_own(client, own, interrupted)
 
 
 def _checked(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any] | None, workers: int | None,
@@ -128,7 +128,7 @@ def _checked(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any] | 
     return workers, batch_size, fixed
 
 
-def _execute(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], parts: Parts, bar: Progress,
+def _execute(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], parts: _Parts, bar: _Progress,
              client: Any, own: Any, workers: int | None, batch_size: int | None) -> None:
     """Run the points not yet in ``parts``: in this process when ``client`` is None."""
     todo = set(range(design.n)) - parts.done
@@ -140,13 +140,13 @@ def _execute(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], p
         return
     if client is None:
         for ids, chained in tasks:
-            rows = run_task(fn, design, fixed, ids, chained)
+            rows = _run_task(fn, design, fixed, ids, chained)
             parts.add(rows)
             bar.update(rows)
     else:
-        from .distributed import run_distributed
+        from .distributed import _run_distributed
 
-        run_distributed(client, fn, design, fixed, tasks, parts, bar, own)
+        _run_distributed(client, fn, design, fixed, tasks, parts, bar, own)
 
 
 def _tasks(design: Design, todo: set[int], batch_size: int) -> list[tuple[tuple[int, ...], bool]]:
@@ -157,15 +157,15 @@ def _tasks(design: Design, todo: set[int], batch_size: int) -> list[tuple[tuple[
     return [(tuple(ids[j:j + batch_size]), False) for j in range(0, len(ids), batch_size)]
 
 
-def _result(parts: Parts, design: Design, meta: dict[str, Any], out_path: Path | None,
+def _result(parts: _Parts, design: Design, meta: dict[str, Any], out_path: Path | None,
             n_resumed: int) -> SweepResult:
     """The table of the finished sweep (written to ``out_path/table.parquet``) and its summary."""
     table = parts.table(design.n)
     n_failed = int((~table["success"].astype(bool)).sum()) if len(table) else 0
     if out_path is not None:
-        write_table(table, out_path / "table.parquet", {**meta, "n_failed": n_failed})
+        _write_table(table, out_path / "table.parquet", {**meta, "n_failed": n_failed})
     msg = f"{design.n} points, {n_failed} failed" + (f", {n_resumed} resumed from {out_path}" if n_resumed else "")
-    msg += damaged_note(parts.damaged)
+    msg += _damaged_note(parts.damaged)
     return SweepResult(table=table, success=True, status=SweepStatus.OK, message=msg, n_points=design.n,
                        n_failed=n_failed, n_resumed=n_resumed, out=out_path, metadata=meta,
                        damaged_parts=tuple(parts.damaged))

@@ -10,7 +10,7 @@ __all__: list[str] = []
 _PROGRESS_AFTER_S = 2.0
 
 
-class Progress:
+class _Progress:
     """A live bar (done/total, failures, rate, time left), shown once the sweep runs past 2 s."""
 
     def __init__(self, total: int, done: int, enabled: bool) -> None:
@@ -44,7 +44,7 @@ class Progress:
         if self._bar is not None:
             self._bar.stop()
 
-    def __enter__(self) -> "Progress":
+    def __enter__(self) -> "_Progress":
         return self
 
     def __exit__(self, *exc: Any) -> None:

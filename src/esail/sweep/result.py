@@ -9,10 +9,10 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..results import outcome_row
-from .design import py_scalar
+from .design import _py
 
 __all__ = ["SweepStatus", "PointResult", "SweepResult", "STATUS_OK", "STATUS_FAILED", "STATUS_EXCEPTION",
-           "STATUS_WORKER_LOST", "FLAGS"]
+           "STATUS_WORKER_LOST"]
 
 
 class SweepStatus(IntEnum):
@@ -34,7 +34,7 @@ STATUS_EXCEPTION = SweepStatus.EXCEPTION
 STATUS_WORKER_LOST = SweepStatus.WORKER_LOST
 
 #: The columns of a sweep table that say how each point ended (last in the table).
-FLAGS = ("success", "status", "message")
+_FLAGS = ("success", "status", "message")
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ class PointResult:
         return cls(dict(outputs or {}), row["success"], result.status, row["message"], carry)
 
 
-def point_record(point_id: int, params: Mapping[str, Any], result: Any,
+def _point_record(point_id: int, params: Mapping[str, Any], result: Any,
                  outputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The table row of one point: its id, its parameters, its outputs and how it ended.
 
@@ -94,11 +94,11 @@ def point_record(point_id: int, params: Mapping[str, Any], result: Any,
     """
     row = {"point_id": int(point_id), **params}
     for k, v in (outputs or {}).items():
-        if k in row or k in FLAGS:
+        if k in row or k in _FLAGS:
             k = f"out_{k}"
-        row[k] = py_scalar(v)
+        row[k] = _py(v)
     outcome = outcome_row(result)
-    row.update({k: outcome[k] for k in FLAGS})
+    row.update({k: outcome[k] for k in _FLAGS})
     return row
 
 

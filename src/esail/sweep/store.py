@@ -20,12 +20,12 @@ import numpy as np
 from .. import __version__
 from ..errors import EsailError, InputError
 from .design import Design
-from .result import FLAGS
+from .result import _FLAGS
 
 __all__ = ["read_table"]
 
 
-def fingerprint(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any]) -> str:
+def _fingerprint(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any]) -> str:
     """A hash of what makes a sweep: the function, the esail version, the points and ``fixed``."""
     h = hashlib.sha256()
     h.update(f"{fn.__module__}.{fn.__qualname__}|{__version__}|{design.n}|{design.seed}".encode())
@@ -39,7 +39,7 @@ def fingerprint(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any]
     return h.hexdigest()
 
 
-class Parts:
+class _Parts:
     """The incremental store: one Parquet file per finished task under ``out/parts``.
 
     A part that cannot be read back (truncated, garbage, rows that are not this sweep's points)
@@ -116,7 +116,7 @@ class Parts:
 
         table = pd.DataFrame(self.rows)
         if len(table):
-            table = table[[c for c in table.columns if c not in FLAGS] + list(FLAGS)]
+            table = table[[c for c in table.columns if c not in _FLAGS] + list(_FLAGS)]
             table = table.sort_values("point_id").set_index("point_id")
         if len(table) != n:
             raise EsailError(f"sweep table has {len(table)} rows for {n} points")
@@ -130,7 +130,7 @@ def _read_part(part: Path, n: int) -> list[dict[str, Any]] | None:
     try:
         df = pd.read_parquet(part)
         ids = df["point_id"]
-        ok = (ids.dtype.kind in "iu" and len(df) > 0 and set(FLAGS) <= set(df.columns)
+        ok = (ids.dtype.kind in "iu" and len(df) > 0 and set(_FLAGS) <= set(df.columns)
               and bool(((ids >= 0) & (ids < n)).all()) and ids.is_unique)
     except Exception:  # truncated or garbage: anything the Parquet reader refuses
         return None
@@ -142,7 +142,7 @@ def _read_part(part: Path, n: int) -> list[dict[str, Any]] | None:
     return recs
 
 
-def damaged_note(names: Sequence[str], shown: int = 3) -> str:
+def _damaged_note(names: Sequence[str], shown: int = 3) -> str:
     """The part of the summary naming the damaged part files (empty when there are none)."""
     if not names:
         return ""
@@ -150,7 +150,7 @@ def damaged_note(names: Sequence[str], shown: int = 3) -> str:
     return f", {len(names)} damaged part file{'s' if len(names) > 1 else ''} recomputed ({listed})"
 
 
-def write_table(table: Any, path: Path, meta: Mapping[str, Any]) -> None:
+def _write_table(table: Any, path: Path, meta: Mapping[str, Any]) -> None:
     """Write ``table`` to the Parquet file ``path`` (atomically) with ``meta`` as esail metadata."""
     import pyarrow as pa
     import pyarrow.parquet as pq

@@ -12,10 +12,10 @@ from __future__ import annotations
 import inspect
 from typing import Any, Callable, Mapping, Sequence
 
-from .design import Design, point_params
-from .result import PointResult, SweepStatus, point_record
+from .design import Design, _point_params
+from .result import PointResult, SweepStatus, _point_record
 
-__all__ = ["run_task"]
+__all__: list[str] = []
 
 
 def _call(fn: Callable[..., Any], kw: Mapping[str, Any], rng: Any, guess: Any, wants: tuple[bool, bool]) -> PointResult:
@@ -37,7 +37,7 @@ def _call(fn: Callable[..., Any], kw: Mapping[str, Any], rng: Any, guess: Any, w
     return PointResult(dict(out))
 
 
-def run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], ids: Sequence[int],
+def _run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], ids: Sequence[int],
              chained: bool, sliced: bool = False) -> list[dict[str, Any]]:
     """Run points ``ids`` in order (a continuation chain when ``chained``).
 
@@ -54,7 +54,7 @@ def run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], i
     chained : bool
         Whether each point receives the previous successful point's ``carry`` as ``guess``.
     sliced : bool
-        Whether ``design`` is :func:`~esail.sweep.design.task_design` of ``ids`` (row j holds
+        Whether ``design`` is ``esail.sweep.design._task_design`` of ``ids`` (row j holds
         point ``ids[j]``).
 
     Returns
@@ -67,10 +67,10 @@ def run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], i
     rows = []
     carry = None
     for j, i in enumerate(ids):
-        params, rng = point_params(design, i, j if sliced else None)
+        params, rng = _point_params(design, i, j if sliced else None)
         kw = {k: v for k, v in params.items() if k not in design.labels}
         res = _call(fn, {**kw, **fixed}, rng, carry, wants)
         if chained and res.success:
             carry = res.carry
-        rows.append(point_record(i, params, res, res.outputs))
+        rows.append(_point_record(i, params, res, res.outputs))
     return rows
