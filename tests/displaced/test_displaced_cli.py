@@ -1,4 +1,4 @@
-"""esail dnko: design and map from options or a scenario file; one-line errors."""
+"""esail displaced (older name esail dnko): design and map from options or a scenario file; one-line errors."""
 
 import json
 
@@ -44,3 +44,24 @@ def test_bad_requests_one_line(tmp_path, capsys, argv, expected):
     err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
     assert len(err) == 1 and expected in err[0], err
     assert not out.exists()
+
+
+def test_new_and_old_names_give_the_same_result(tmp_path, capsys):
+    text = '[orbit]\nr_au = 1.0\npsi_deg = 80.0\ntype2 = true\n'
+    outputs = []
+    for command, key in (("displaced", "displaced"), ("dnko", "dnko"), ("displaced", "dnko")):
+        s = tmp_path / f"{command}-{key}.toml"
+        s.write_text(f'analysis = "{key}"\n' + text)
+        out = tmp_path / f"out-{command}-{key}"
+        assert main([command, str(s), "--out", str(out)]) == 0
+        outputs.append((out / "result.json").read_text())
+        assert "cone angle = 10.0000 deg" in capsys.readouterr().out
+    assert outputs[0] == outputs[1] == outputs[2]
+
+
+def test_scenario_of_another_analysis_is_refused(tmp_path, capsys):
+    s = tmp_path / "t.toml"
+    s.write_text('analysis = "thrust"\n[model]\nname = "refined"\n')
+    assert main(["displaced", str(s)]) != 0
+    err = capsys.readouterr().err
+    assert 'analysis = \'thrust\': esail displaced needs analysis = "displaced"' in err, err

@@ -1,4 +1,4 @@
-"""h_z = rho^2 dphi/dt along the nonlinear propagations of displaced orbits (issue 14, point 5).
+"""h_z = rho^2 dphi/dt along the nonlinear propagations of displaced orbits.
 
 The thrust of :func:`esail.displaced.nonlinear_growth` lies in the meridian plane, so its torque
 about the orbit axis vanishes and h_z is an integral (docs/design.md, "The Eq. (24) question").

@@ -1,6 +1,7 @@
-"""The thrust-model numbers of REFERENCE.md, computed from the polynomial (not typed in).
+"""The thrust-model numbers of the papers and of docs/papers-notes.md, computed from the polynomial
+(not typed in).
 
-Tolerances are set by the digits REFERENCE.md prints.
+Tolerances are set by the digits printed there.
 """
 
 import math
@@ -26,7 +27,7 @@ def test_quarta2016_gamma_at_90deg():
 
 
 def test_quarta2016_eqs29_30_circle_coefficients():
-    # REFERENCE: d = 0.7478, R = 0.2522 (MT prints 0.7477 / 0.2523, rounded the other way)
+    # docs/papers-notes.md: d = 0.7478, R = 0.2522 (MT prints 0.7477 / 0.2523, rounded the other way)
     assert circle.d == pytest.approx(0.7478, abs=5e-5)
     assert circle.R == pytest.approx(0.2522, abs=5e-5)
     assert circle.d + circle.R == pytest.approx(1.0, abs=1e-15)
@@ -42,7 +43,7 @@ def test_quarta2016_eq42_alpha_max_equals_circle_maximum():
 
 
 def test_yamaguchi_cone_maximum():
-    # REFERENCE: 19.76 deg at alpha_n = 54.84 deg, gamma = 0.704 there
+    # 19.76 deg at alpha_n = 54.84 deg, gamma = 0.704 there (the polynomial of MT Table 1)
     assert refined.cone_angle_max / DEG == pytest.approx(19.76, abs=0.005)
     assert refined.pitch_at_cone_max / DEG == pytest.approx(54.84, abs=0.005)
     assert refined.gamma(refined.pitch_at_cone_max) == pytest.approx(0.704, abs=5e-4)
@@ -54,7 +55,7 @@ def test_yamaguchi_values_at_45deg():
 
 
 def test_polynomial_edge_near_90deg():
-    # REFERENCE: alpha(90 deg) = -0.13 deg, zero crossing at 89.88 deg; esail clips to 0 there.
+    # docs/papers-notes.md: alpha(90 deg) = -0.13 deg, zero crossing at 89.88 deg; esail clips to 0 there.
     assert RefinedModel.cone_angle_raw(90 * DEG) / DEG == pytest.approx(-0.13, abs=0.005)
     assert RefinedModel.cone_zero_crossing() / DEG == pytest.approx(89.88, abs=0.005)
     x = np.linspace(89.88, 90.0, 7) * DEG

@@ -93,6 +93,7 @@ class DisplacedMapSpec(ScenarioModel):
         return self
 
 
+@register_scenario("dnko")  # the older name: a file keeps its own word in messages
 @register_scenario("displaced")
 class DisplacedScenario(ScenarioModel):
     """Displaced non-Keplerian orbits (``esail displaced``): design one orbit and/or map a region.
@@ -109,7 +110,7 @@ class DisplacedScenario(ScenarioModel):
         The region to map.
     """
 
-    analysis: Literal["displaced"]
+    analysis: Literal["displaced", "dnko"]
     model: ThrustModelSpec = ThrustModelSpec(name="refined")
     orbit: DisplacedOrbitSpec | None = None
     map: DisplacedMapSpec | None = None
