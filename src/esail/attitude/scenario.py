@@ -17,12 +17,17 @@ Keys carry their units. Example (examples/attitude.toml)::
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, model_validator
 
-from ..constants import CM3, DEG, HOUR, KM, KV, RPH
-from ..scenario import ScenarioModel, ranged, register_scenario
+from ..constants import DEG, HOUR
+from ..scenario import ScenarioModel, register_scenario
+from .quantities import (CONTROL_QUANTITIES as _C, INITIAL_QUANTITIES as _I, REMOVAL_QUANTITIES, RUN_QUANTITIES,
+                         SAIL_QUANTITIES)
+
+_S = SAIL_QUANTITIES
 
 __all__ = ["AttitudeSailSpec", "AttitudeInitialSpec", "AttitudeRunSpec", "AttitudeControlSpec",
            "AttitudeRemovalSpec", "AttitudeScenario"]
@@ -54,15 +59,15 @@ class AttitudeSailSpec(ScenarioModel):
 
     case: str | None = None
     N: Annotated[int, AfterValidator(_even_tethers)] | None = None
-    L_km: ranged(0.0, 1000.0, "km", lo_open=True) | None = None
-    omega_rph: ranged(0.0, 3600.0, "rph", lo_open=True) | None = None
-    V_kv: ranged(0.0, 1000.0, "kV", lo_open=True) | None = None
-    I_t_kg_m2: ranged(0.0, 1e15, "kg m^2", lo_open=True) | None = None
-    lam: ranged(-1.0, 1.0, hi_open=True) | None = None
-    rho_kg_m: ranged(0.0, 1.0, "kg/m", lo_open=True) | None = None
-    n_cm3: ranged(0.0, 1e6, "cm^-3", lo_open=True) | None = None
-    u_km_s: ranged(0.0, 1e4, "km/s", lo_open=True) | None = None
-    V_w_kv: ranged(0.0, 1000.0, "kV") | None = None
+    L_km: _S["L_km"].field() | None = None
+    omega_rph: _S["omega_rph"].field() | None = None
+    V_kv: _S["V_kv"].field() | None = None
+    I_t_kg_m2: _S["I_t_kg_m2"].field() | None = None
+    lam: _S["lam"].field() | None = None
+    rho_kg_m: _S["rho_kg_m"].field() | None = None
+    n_cm3: _S["n_cm3"].field() | None = None
+    u_km_s: _S["u_km_s"].field() | None = None
+    V_w_kv: _S["V_w_kv"].field() | None = None
 
     @model_validator(mode="after")
     def _complete(self) -> "AttitudeSailSpec":
@@ -87,41 +92,41 @@ class AttitudeSailSpec(ScenarioModel):
         if self.case is not None:
             p = get_case(self.case, kind="attitude").params
             kw = {"N": p["N"], "L": p["L"], "omega": p["omega"], "V": p["V"], "I_t": p["I_t"], "lam": p["lam"]}
-        for key, name, f in (("N", "N", 1), ("L_km", "L", KM), ("omega_rph", "omega", RPH), ("V_kv", "V", KV),
-                             ("I_t_kg_m2", "I_t", 1.0), ("lam", "lam", 1.0), ("rho_kg_m", "rho", 1.0),
-                             ("n_cm3", "n", 1.0 / CM3), ("u_km_s", "u", KM), ("V_w_kv", "V_w", KV)):
+        if self.N is not None:
+            kw["N"] = self.N
+        for key, q in SAIL_QUANTITIES.items():
             value = getattr(self, key)
             if value is not None:
-                kw[name] = value if key == "N" else value * f
+                kw[q.si_name] = q.to_si(value)
         return SpinningSail(**kw)
 
 
 class AttitudeInitialSpec(ScenarioModel):
     """``[initial]``: the attitude at t = 0 (the paper: 10 deg, 90 deg, at rest; psi is not given)."""
 
-    alpha_n_deg: ranged(0.0, 180.0, "deg") = 10.0
-    delta_n_deg: ranged(-360.0, 360.0, "deg") = 90.0
-    psi_deg: ranged(-360.0, 360.0, "deg") = 0.0
-    Omega_x_deg_s: ranged(-500.0, 500.0, "deg/s") = 0.0
-    Omega_y_deg_s: ranged(-500.0, 500.0, "deg/s") = 0.0
+    alpha_n_deg: _I["alpha_n_deg"].field() = 10.0
+    delta_n_deg: _I["delta_n_deg"].field() = 90.0
+    psi_deg: _I["psi_deg"].field() = 0.0
+    Omega_x_deg_s: _I["Omega_x_deg_s"].field() = 0.0
+    Omega_y_deg_s: _I["Omega_y_deg_s"].field() = 0.0
 
 
 class AttitudeRunSpec(ScenarioModel):
     """``[run]``: the uncontrolled simulation."""
 
-    duration_h: ranged(0.0, 1e5, "h", lo_open=True) | None = None
+    duration_h: RUN_QUANTITIES["duration_h"].field() | None = None
     num: _int_in(2, 2_000_001) = 2001
     form: Literal["quaternion", "euler312"] = "quaternion"
     torque: Literal["eq10", "shape"] = "eq10"
-    rtol: ranged(1e-15, 1e-6, lo_open=False) = 1e-12
+    rtol: RUN_QUANTITIES["rtol"].field() = 1e-12
 
 
 class AttitudeControlSpec(ScenarioModel):
     """``[control]``: hold the pitch angle by two-half-sail voltage modulation (closed loop)."""
 
     law: Literal["eq40", "exact", "averaged"] = "eq40"
-    alpha_n_deg: ranged(0.0, 90.0, "deg", lo_open=True, hi_open=True) | None = None
-    duration_h: ranged(0.0, 1e4, "h", lo_open=True) | None = None
+    alpha_n_deg: _C["alpha_n_deg"].field() | None = None
+    duration_h: _C["duration_h"].field() | None = None
     start: Literal["clock", "zero-drift"] = "clock"
     num: _int_in(2, 2_000_001) = 2001
 
@@ -129,7 +134,7 @@ class AttitudeControlSpec(ScenarioModel):
 class AttitudeRemovalSpec(ScenarioModel):
     """``[removal]``: the table of sigma1/sigma against pitch angle (Fig. 9 for this sail)."""
 
-    alpha_max_deg: ranged(0.0, 89.0, "deg", lo_open=True) = 10.0
+    alpha_max_deg: REMOVAL_QUANTITIES["alpha_max_deg"].field() = 10.0
     num: _int_in(2, 10_001) = 21
 
 
@@ -144,11 +149,46 @@ class AttitudeScenario(ScenarioModel):
     control: AttitudeControlSpec | None = None
     removal: AttitudeRemovalSpec = AttitudeRemovalSpec()
 
+    @model_validator(mode="after")
+    def _pitch_to_hold(self) -> "AttitudeScenario":
+        if self.control is not None:
+            a_hold = self.hold_pitch()
+            if not 0.0 < a_hold < 0.5 * math.pi:
+                raise ValueError(f"control.alpha_n_deg = {a_hold / DEG:g}: the pitch angle to hold must be in (0, 90) deg")
+        return self
+
     def initial_si(self) -> dict[str, Any]:
+        """The initial attitude in SI: the keyword arguments of :func:`~esail.attitude.simulate_attitude`.
+
+        Returns
+        -------
+        dict
+            ``alpha_n0``, ``delta_n0``, ``psi0`` [rad] and ``Omega0`` (two rates) [rad/s].
+        """
         i = self.initial
         return {"alpha_n0": i.alpha_n_deg * DEG, "delta_n0": i.delta_n_deg * DEG, "psi0": i.psi_deg * DEG,
                 "Omega0": (i.Omega_x_deg_s * DEG, i.Omega_y_deg_s * DEG)}
 
     def duration(self) -> float | None:
+        """The span of the free motion.
+
+        Returns
+        -------
+        float or None
+            ``run.duration_h`` in s; None for the default (four precession periods).
+        """
         return None if self.run.duration_h is None else self.run.duration_h * HOUR
+
+    def hold_pitch(self) -> float:
+        """The pitch angle the closed loop holds: ``control.alpha_n_deg``, else the initial pitch.
+
+        Returns
+        -------
+        float
+            The pitch angle [rad].
+        """
+        c = self.control
+        if c is not None and c.alpha_n_deg is not None:
+            return c.alpha_n_deg * DEG
+        return self.initial.alpha_n_deg * DEG
 
