@@ -36,9 +36,6 @@ class OrbitStatus(IntEnum):
     CONE = 2        #: the required cone angle exceeds the model's maximum
 
 
-STATUS_FEASIBLE = OrbitStatus.FEASIBLE
-STATUS_SUNWARD = OrbitStatus.SUNWARD
-STATUS_CONE = OrbitStatus.CONE
 # 1 - w cos^2 psi = 0 exactly is the Keplerian orbit (psi = 0, w = 1): no thrust needed, feasible
 RADIAL_TOL = 1e-15
 W_MAX = 1.0e6               # largest (omega/omega_tilde)^2 accepted (a rate 1000 times the Keplerian one)
@@ -105,7 +102,7 @@ class PitchBranch:
     a_c: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class DisplacedOrbit:
     """A designed circular displaced orbit (DNKO Sec. 2.1); ``success`` False when infeasible.
 
@@ -258,13 +255,13 @@ def design_orbit(r: float, psi: float, *, omega: float | None = None, period: fl
     alpha, f, radial = (float(x) for x in k.required_thrust(np.asarray(psi), np.asarray(w)))
     common = dict(model=model.name, r=r, psi=psi, omega=om, w=w, alpha=alpha, f=f)
     if radial < -RADIAL_TOL:
-        return DisplacedOrbit(False, OrbitStatus.SUNWARD,
-                              f"infeasible: (omega/omega_tilde)^2 cos^2(psi) = {w * math.cos(psi) ** 2:.4g} >= 1, "
+        return DisplacedOrbit(success=False, status=OrbitStatus.SUNWARD,
+                              message=f"infeasible: (omega/omega_tilde)^2 cos^2(psi) = {w * math.cos(psi) ** 2:.4g} >= 1, "
                               "the thrust would need a component towards the Sun (a_c < 0 in DNKO Eq. 10)", **common)
     a_max = model.cone_angle_max
     if alpha > a_max + 1e-12:
-        return DisplacedOrbit(False, OrbitStatus.CONE,
-                              f"infeasible: the required cone angle {math.degrees(alpha):.3f} deg exceeds the "
+        return DisplacedOrbit(success=False, status=OrbitStatus.CONE,
+                              message=f"infeasible: the required cone angle {math.degrees(alpha):.3f} deg exceeds the "
                               f"{model.name} model's maximum {math.degrees(a_max):.3f} deg", **common)
     lo, hi = model.pitch_angles(min(alpha, a_max))
     pitches = [(1, lo)] + ([(2, hi)] if branches_of(model) == 2 else [])
@@ -276,7 +273,8 @@ def design_orbit(r: float, psi: float, *, omega: float | None = None, period: fl
         gam = float(model.gamma(an))
         a_c = g_mu * (r / AU) ** model.exponent / gam
         out.append(PitchBranch(n, float(an), gam, a_c))
-    return DisplacedOrbit(True, OrbitStatus.FEASIBLE, "feasible", branches=tuple(out), **common)
+    return DisplacedOrbit(success=True, status=OrbitStatus.FEASIBLE, message="feasible", branches=tuple(out),
+                          **common)
 
 
 def type2_orbit(r: float, psi: float, model: ThrustModel | None = None) -> DisplacedOrbit:

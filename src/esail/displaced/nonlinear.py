@@ -30,7 +30,7 @@ class GrowthStatus(IntEnum):
     PROPAGATION_FAILED = 3   #: the integrator stopped before the end
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class NonlinearGrowth:
     """Growth of a small perturbation in the full 3-D motion, with the linear predictions.
 
@@ -159,9 +159,11 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     check_range("perturbation", perturbation, 0.0, 1e-3, lo_open=True)
     alpha, f, radial = (float(v) for v in k.required_thrust(np.asarray(psi), np.asarray(w)))
     g_paper, g_corr = linear_growth(psi, w, "paper"), linear_growth(psi, w, "corrected")
+    linear = dict(psi=psi, w=w, growth_paper=g_paper, growth_corrected=g_corr)
     if radial < -RADIAL_TOL:
-        return NonlinearGrowth(False, GrowthStatus.INFEASIBLE, "infeasible orbit (thrust towards the Sun)", psi, w,
-                               math.nan, g_paper, g_corr, np.zeros(0), np.zeros(0))
+        return NonlinearGrowth(success=False, status=GrowthStatus.INFEASIBLE,
+                               message="infeasible orbit (thrust towards the Sun)", growth=math.nan,
+                               t=np.zeros(0), deviation=np.zeros(0), **linear)
     rho0, z0, om = math.cos(psi), math.sin(psi), math.sqrt(w)
     g_est = max(g_paper, g_corr, 0.05)
     T = duration if duration is not None else min(max(25.0 / g_est, 60.0), 400.0)
@@ -174,12 +176,14 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     t = np.linspace(0.0, T, 4001)
     res = prop.propagate(y0, 0.0, T, [f, math.cos(alpha), math.sin(alpha)], t_eval=t)
     if not res.success:
-        return NonlinearGrowth(False, GrowthStatus.PROPAGATION_FAILED, f"propagation failed: {res.message}", psi, w,
-                               math.nan, g_paper, g_corr, res.t, np.zeros(0))
+        return NonlinearGrowth(success=False, status=GrowthStatus.PROPAGATION_FAILED,
+                               message=f"propagation failed: {res.message}", growth=math.nan, t=res.t,
+                               deviation=np.zeros(0), **linear)
     rho = np.hypot(res.y[:, 0], res.y[:, 1])
     dev = np.hypot(rho - rho0, res.y[:, 2] - z0)
     growth = _fit_growth(res.t, dev, d0)
-    return NonlinearGrowth(True, GrowthStatus.OK, "ok", psi, w, growth, g_paper, g_corr, res.t, dev, hz_drift(res.y))
+    return NonlinearGrowth(success=True, status=GrowthStatus.OK, message="ok", growth=growth, t=res.t, deviation=dev,
+                           hz_drift=hz_drift(res.y), **linear)
 
 
 def _fit_growth(t: np.ndarray, dev: np.ndarray, d0: float) -> float:
