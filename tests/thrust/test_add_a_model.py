@@ -1,8 +1,8 @@
 """The checklist "Add a thrust model" (docs/extending.md) on a minimal example model.
 
 The model is defined here, with one option of its own, and registered with ``register``; it then
-works through ``get_model``, the scenario ``[model]`` table and ``esail thrust``, with nothing else
-edited. The registry is restored afterwards.
+works through ``get_model``, the scenario ``[model]`` table, ``esail thrust`` and the ``thrust``
+sweep target, with nothing else edited. The registry is restored afterwards.
 """
 
 import csv
@@ -92,6 +92,21 @@ def test_command(example_model, tmp_path, capsys):
     assert len(rows) == 1 + 7 and float(rows[-1][1]) == pytest.approx(15.0)
     assert main(["thrust", "--list-models"]) == 0
     assert "tilt-example" in capsys.readouterr().out
+
+
+def test_sweep_target(example_model):
+    from esail.sweep import run_sweep
+
+    spec = parse_scenario({"analysis": "sweep", "target": "thrust",
+                           "fixed": {"model": "tilt-example", "tilt_deg": 12.0},
+                           "grid": {"alpha_n_deg": [5.0, 45.0]}}, "test")
+    target, design, fixed = spec.build()
+    assert fixed["tilt"] == pytest.approx(np.radians(12))
+    table = run_sweep(target.fn, design, fixed=fixed, workers=1, progress=False).table
+    assert list(np.degrees(table["alpha"])) == pytest.approx([5.0, 12.0])
+    with pytest.raises(ScenarioError, match=r"fixed.tilt_deg = 31.0: outside the valid range \[0, 30\] deg"):
+        parse_scenario({"analysis": "sweep", "target": "thrust", "fixed": {"model": "tilt-example", "tilt_deg": 31.0},
+                        "grid": {"alpha_n_deg": [5.0]}}, "test")
 
 
 def test_registry_restored():
