@@ -74,7 +74,10 @@ def test_old_command_and_scenario_names_still_work(alias: str, name: str) -> Non
     assert alias in get_analysis(name).aliases
     with pytest.raises(InputError) as excinfo:  # the alias reaches the analysis's own model
         parse_scenario({"analysis": alias, "no_such_key": 1}, "test")
-    assert "no_such_key" in str(excinfo.value), str(excinfo.value)
+    assert "valid values are" not in str(excinfo.value), str(excinfo.value)
+    with pytest.raises(InputError) as excinfo:  # an unknown name does not
+        parse_scenario({"analysis": alias + "x"}, "test")
+    assert "unknown; valid values are" in str(excinfo.value) and repr(name) in str(excinfo.value)
 
 
 def _exporters() -> dict[int, tuple[object, list[str]]]:
