@@ -1,7 +1,10 @@
-"""Scenario files of the AEP analysis (``analysis = "aep"``): deterministic and Monte Carlo cases.
+"""Scenario files of the equilibria analysis (``analysis = "equilibria"``; the older name ``"aep"``
+is accepted): deterministic runs, random-wind runs and Monte Carlo cases.
+
+Every number field is made from its declaration in :mod:`.quantities` (one range per quantity).
 
 ```toml
-analysis = "aep"
+analysis = "equilibria"
 [aep]
 a_c0_mm_s2 = 0.3               # or rho_sun0 = 0.980521 (Sun distance over 1 au)
 [control]
@@ -33,10 +36,12 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, model_validator
 
 from ..constants import DAY, DEG, ECC_EARTH_MOON_BARYCENTRE, KM, KV, MASS_RATIO_SUN_EARTH_MOON, MM_S2, NPA, YEAR
-from ..scenario import ScenarioModel, ranged, register_scenario
+from ..scenario import ScenarioModel, register_scenario
+from .quantities import (AEP_QUANTITIES as _A, CONTROL_QUANTITIES as _K, PERTURBATION_QUANTITIES as _D,
+                         PRESSURE_QUANTITIES as _P, RANDOM_WIND_QUANTITIES as _W, SIMULATION_QUANTITIES as _S)
 
 __all__ = ["AepSpec", "ControlSpec", "SimulationSpec", "PerturbationSpec", "PressureSpec", "RandomWindSpec",
-           "MonteCarloRunSpec", "AepScenario", "AepPlan"]
+           "MonteCarloRunSpec", "EquilibriaScenario", "EquilibriaPlan"]
 
 
 def _int_range(lo: int, hi: int) -> Any:
@@ -52,9 +57,9 @@ class AepSpec(ScenarioModel):
     """``[aep]``: the equilibrium point, by its characteristic acceleration (up to 10 mm/s^2, an AEP
     at 0.36 au) or its Sun distance (from 0.3 au to the natural L1 point)."""
 
-    a_c0_mm_s2: ranged(0.0, 10.0, "mm/s^2", lo_open=True) | None = None
-    rho_sun0: ranged(0.3, 1.0, hi_open=True) | None = None
-    mass_ratio: ranged(0.0, 0.5, lo_open=True) = MASS_RATIO_SUN_EARTH_MOON
+    a_c0_mm_s2: _A["a_c0_mm_s2"].field() | None = None
+    rho_sun0: _A["rho_sun0"].field() | None = None
+    mass_ratio: _A["mass_ratio"].field() = MASS_RATIO_SUN_EARTH_MOON
 
     @model_validator(mode="after")
     def _one(self) -> "AepSpec":
@@ -73,21 +78,21 @@ class AepSpec(ScenarioModel):
 class ControlSpec(ScenarioModel):
     """``[control]``: feedback gains of AEP Eq. (22), canonical units, >= 0."""
 
-    k1: ranged(0.0, 1000.0) = 5.0
-    k2: ranged(0.0, 1000.0) = 0.0
+    k1: _K["k1"].field() = 5.0
+    k2: _K["k2"].field() = 0.0
 
 
 class SimulationSpec(ScenarioModel):
     """``[simulation]``: length of the run and the dynamical model."""
 
-    duration_years: ranged(0.0, 1000.0, "years", lo_open=True) = 50.0
-    model: Literal["circular", "elliptic"] = "circular"
-    eccentricity: ranged(0.0, 0.9) = ECC_EARTH_MOON_BARYCENTRE
-    f0_deg: ranged(-3600.0, 3600.0, "deg") = 0.0
+    duration_years: _S["duration_years"].field() = 50.0
+    model: Literal[_S["model"].choices] = "circular"
+    eccentricity: _S["eccentricity"].field() = ECC_EARTH_MOON_BARYCENTRE
+    f0_deg: _S["f0_deg"].field() = 0.0
     feedforward: bool = False
     spatial: bool | None = None
-    sample_days: ranged(0.0, 3650.0, "days", lo_open=True) | None = None
-    lost_distance_km: ranged(0.0, 7.5e7, "km", lo_open=True) | None = None
+    sample_days: _S["sample_days"].field() | None = None
+    lost_distance_km: _S["lost_distance_km"].field() | None = None
 
     @model_validator(mode="after")
     def _elliptic_only(self) -> "SimulationSpec":
@@ -99,25 +104,25 @@ class SimulationSpec(ScenarioModel):
 class PerturbationSpec(ScenarioModel):
     """``[perturbation]``: insertion error along the synodic axes (AEP Eq. 28 by default)."""
 
-    dx_km: ranged(-1e6, 1e6, "km") = 1000.0
-    dy_km: ranged(-1e6, 1e6, "km") = 1000.0
-    dz_km: ranged(-1e6, 1e6, "km") = 0.0
-    dvx_m_s: ranged(-1e4, 1e4, "m/s") = 1.0
-    dvy_m_s: ranged(-1e4, 1e4, "m/s") = 1.0
-    dvz_m_s: ranged(-1e4, 1e4, "m/s") = 0.0
+    dx_km: _D["dx_km"].field() = 1000.0
+    dy_km: _D["dy_km"].field() = 1000.0
+    dz_km: _D["dz_km"].field() = 0.0
+    dvx_m_s: _D["dvx_m_s"].field() = 1.0
+    dvy_m_s: _D["dvy_m_s"].field() = 1.0
+    dvz_m_s: _D["dvz_m_s"].field() = 0.0
 
 
 class PressureSpec(ScenarioModel):
     """``[random_wind.pressure]``: the pressure model (esail.solarwind.pressure_model)."""
 
-    model: Literal["empirical", "sequence", "lognormal", "gamma", "samples", "tabulated"] = "empirical"
-    convention: Literal["omni", "protons"] = "omni"
-    median_npa: ranged(0.0, 1000.0, "nPa", lo_open=True) | None = None
-    sigma: ranged(0.0, 5.0, lo_open=True) | None = None
-    mean_npa: ranged(0.0, 1000.0, "nPa", lo_open=True) | None = None
-    std_npa: ranged(0.0, 1000.0, "nPa", lo_open=True) | None = None
+    model: Literal[_P["model"].choices] = "empirical"
+    convention: Literal[_P["convention"].choices] = "omni"
+    median_npa: _P["median_npa"].field() | None = None
+    sigma: _P["sigma"].field() | None = None
+    mean_npa: _P["mean_npa"].field() | None = None
+    std_npa: _P["std_npa"].field() | None = None
     path: str | None = None
-    scale: ranged(0.0, 100.0, lo_open=True) = 1.0
+    scale: _P["scale"].field() = 1.0
 
     @model_validator(mode="after")
     def _fit(self) -> "PressureSpec":
@@ -132,7 +137,18 @@ class PressureSpec(ScenarioModel):
         return self
 
     def options(self, base: str | None = None) -> dict[str, Any]:
-        """Options of :func:`esail.solarwind.pressure_model` (SI); a relative path is taken from ``base``."""
+        """Options of :func:`esail.solarwind.pressure_model` (SI).
+
+        Parameters
+        ----------
+        base : str, optional
+            Directory against which a relative ``path`` is taken.
+
+        Returns
+        -------
+        dict
+            convention, median, sigma, mean, std [Pa], path and scale.
+        """
         from pathlib import Path
 
         path = None
@@ -149,11 +165,11 @@ class PressureSpec(ScenarioModel):
 class RandomWindSpec(ScenarioModel):
     """``[random_wind]``: leg-wise voltage law under a random pressure (AEP Eqs. 24-27)."""
 
-    V0_kv: ranged(0.0, 1000.0, "kV", lo_open=True) = 25.0
-    V_max_kv: ranged(0.0, 1000.0, "kV", lo_open=True) = 80.0
-    p_mean_npa: ranged(0.0, 1000.0, "nPa", lo_open=True) = 2.0
-    leg_days: ranged(0.0, 36525.0, "days", lo_open=True) = 1.0   # and at most 1e6 legs in a run
-    cap: Literal["total", "feedforward"] = "total"
+    V0_kv: _W["V0_kv"].field() = 25.0
+    V_max_kv: _W["V_max_kv"].field() = 80.0
+    p_mean_npa: _W["p_mean_npa"].field() = 2.0
+    leg_days: _W["leg_days"].field() = 1.0   # and at most 1e6 legs in a run
+    cap: Literal[_W["cap"].choices] = "total"
     pressure: PressureSpec = PressureSpec()
 
     @model_validator(mode="after")
@@ -172,8 +188,46 @@ class MonteCarloRunSpec(ScenarioModel):
 
 
 @dataclass(frozen=True)
-class AepPlan:
-    """What a scenario asks for, in SI objects (see :meth:`AepScenario.plan`)."""
+class EquilibriaPlan:
+    """What a scenario asks for, in SI objects (see :meth:`EquilibriaScenario.plan`).
+
+    Parameters
+    ----------
+    aep : Aep
+        The equilibrium point.
+    feedback : Feedback
+        The gains.
+    perturbation : Perturbation
+        The insertion error.
+    duration : float
+        Length of a run [s].
+    elliptic : bool
+        The elliptic problem.
+    eccentricity : float
+        Its eccentricity [-].
+    f0 : float
+        Its initial true anomaly [rad].
+    feedforward : bool
+        Its feedforward of the pulsating AEP.
+    spatial : bool or None
+        3-D motion (None: from the perturbation).
+    sample_interval : float or None
+        Time between samples [s].
+    lost_distance : float or None
+        Radius of the neighbourhood [m].
+    law : VoltageLaw or None
+        The voltage law of a random-wind run (None: constant wind).
+    leg : float or None
+        Leg length [s].
+    pressure : str or None
+        The pressure model's name.
+    pressure_options : dict or None
+        Its options (SI).
+    runs : int or None
+        Monte Carlo runs (None: one run).
+    seed : int or None
+        The Monte Carlo's seed.
+    """
 
     aep: Any
     feedback: Any
@@ -195,14 +249,15 @@ class AepPlan:
 
     @property
     def kind(self) -> str:
+        """``"montecarlo"``, ``"random"`` (one random-wind run) or ``"deterministic"``."""
         return "montecarlo" if self.runs is not None else ("random" if self.law is not None else "deterministic")
 
 
-@register_scenario("aep")
-class AepScenario(ScenarioModel):
-    """An L1-type AEP analysis (``esail aep``): a deterministic run, a random-wind run or a Monte Carlo."""
+@register_scenario("equilibria")
+class EquilibriaScenario(ScenarioModel):
+    """An L1-type AEP analysis (``esail equilibria``): a deterministic run, a random-wind run or a Monte Carlo."""
 
-    analysis: Literal["aep"]
+    analysis: Literal["equilibria"]
     aep: AepSpec
     control: ControlSpec = ControlSpec()
     simulation: SimulationSpec = SimulationSpec()
@@ -211,15 +266,26 @@ class AepScenario(ScenarioModel):
     monte_carlo: MonteCarloRunSpec | None = None
 
     @model_validator(mode="after")
-    def _consistent(self) -> "AepScenario":
+    def _consistent(self) -> "EquilibriaScenario":
         if self.monte_carlo is not None and self.random_wind is None:
             raise ValueError("[monte_carlo] needs [random_wind] (a Monte Carlo over the pressure)")
         if self.random_wind is not None and self.simulation.model != "circular":
             raise ValueError("[random_wind] is implemented for simulation.model = \"circular\" only")
         return self
 
-    def plan(self, base: str | None = None) -> AepPlan:
-        """The SI objects (``base``: directory for relative file paths)."""
+    def plan(self, base: str | None = None) -> EquilibriaPlan:
+        """The SI objects of the scenario.
+
+        Parameters
+        ----------
+        base : str, optional
+            Directory against which a relative pressure-file path is taken.
+
+        Returns
+        -------
+        EquilibriaPlan
+            The equilibrium point, gains, perturbation and run settings.
+        """
         from .control import Feedback, Perturbation, VoltageLaw
         from .design import aep_at_distance, aep_for_acceleration
 
@@ -236,7 +302,7 @@ class AepScenario(ScenarioModel):
                       pressure=w.pressure.model, pressure_options=w.pressure.options(base))
         if self.monte_carlo is not None:
             kw.update(runs=self.monte_carlo.runs, seed=self.monte_carlo.seed)
-        return AepPlan(aep, Feedback(self.control.k1, self.control.k2), pert, s.duration_years * YEAR,
+        return EquilibriaPlan(aep, Feedback(self.control.k1, self.control.k2), pert, s.duration_years * YEAR,
                        s.model == "elliptic", s.eccentricity, s.f0_deg * DEG, s.feedforward, s.spatial,
                        None if s.sample_days is None else s.sample_days * DAY,
                        None if s.lost_distance_km is None else s.lost_distance_km * KM, **kw)
