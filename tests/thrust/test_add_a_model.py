@@ -17,6 +17,7 @@ from esail.params import Quantity
 from esail.scenario import ScenarioError, parse_scenario
 from esail.thrust import REGISTRY, ThrustModel, get_model, model_names, register
 from esail.thrust.models import check_option
+from esail.thrust.cli import sync_model_options
 from esail.thrust.scenario import refresh_model_options
 
 TILT_DEG = Quantity("tilt", np.pi / 180, 0.0, 30.0, "deg", key="tilt_deg", doc="Example model: constant cone angle")
@@ -58,6 +59,7 @@ def example_model():
     yield TiltModel
     REGISTRY.pop(TiltModel.name)
     refresh_model_options()
+    sync_model_options()
 
 
 def test_get_model(example_model):
@@ -92,6 +94,12 @@ def test_command(example_model, tmp_path, capsys):
     assert len(rows) == 1 + 7 and float(rows[-1][1]) == pytest.approx(15.0)
     assert main(["thrust", "--list-models"]) == 0
     assert "tilt-example" in capsys.readouterr().out
+    assert main(["thrust", "--model", "tilt-example", "--tilt-deg", "12", "--num", "7", "--out", str(out)]) == 0
+    assert "largest cone angle 12.000 deg" in capsys.readouterr().out
+    assert main(["thrust", "--model", "tilt-example", "--tilt-deg", "35", "--out", str(tmp_path / "never")]) != 0
+    assert "model.tilt_deg = 35.0: outside the valid range [0, 30] deg" in capsys.readouterr().err
+    assert main(["thrust", "--help"]) == 0
+    assert "--tilt-deg" in capsys.readouterr().out
 
 
 def test_sweep_target(example_model):
@@ -109,7 +117,9 @@ def test_sweep_target(example_model):
                         "grid": {"alpha_n_deg": [5.0]}}, "test")
 
 
-def test_registry_restored():
+def test_registry_restored(capsys):
     assert "tilt-example" not in model_names()
+    assert main(["thrust", "--help"]) == 0
+    assert "--tilt-deg" not in capsys.readouterr().out
     with pytest.raises(ScenarioError, match="unknown key"):
         parse_scenario({"analysis": "thrust", "model": {"name": "refined", "tilt_deg": 4.0}}, "test")

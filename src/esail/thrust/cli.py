@@ -1,37 +1,51 @@
 """``esail thrust``: tabulate and plot a thrust model (parse, run, write, print).
 
 Registered into the ``esail`` command by :mod:`esail.cli` (module attribute ``command``). The
-model options are made from the ``OPTIONS`` the registered models declare; module-level imports
-stay light (the models' module holds no numerical import beyond numpy).
+model options (inserted before ``--num``) are made from the ``OPTIONS`` the registered models
+declare; module-level imports stay light (the models' module imports no more than numpy).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import click
 
 from ..params import A_C_MM_S2
+from .scenario import model_options
 
 #: Flags kept under their earlier spelling (the option of key ``P`` is ``--shape-p``).
 FLAGS = {"P": ("--shape-p",)}
 TABLE_KEYS = ("num", "signed")
+_MODEL_KEYS: set[str] = set()
 
 
-def _model_options(fn: Callable) -> Callable:
-    """Add one option per declared model option (:func:`esail.thrust.scenario.model_options`)."""
-    from .scenario import model_options
+def _model_option_params() -> list[click.Option]:
+    """One click option per declared model option (:func:`esail.thrust.scenario.model_options`)."""
+    def holder() -> None:
+        pass
 
-    for key, q in reversed(list(model_options().items())):
-        fn = q.option(*FLAGS.get(key, ()))(fn)
-    return fn
+    for key, q in model_options().items():
+        q.option(*FLAGS.get(key, ()))(holder)
+    return list(holder.__click_params__)  # type: ignore[attr-defined]
+
+
+def sync_model_options() -> None:
+    """Make the command's model options those the registered models declare now (called by
+    :func:`esail.thrust.register`, so a model registered later gets its options too)."""
+    keys = set(model_options())
+    kept = [p for p in command.params if not (p.name in _MODEL_KEYS and p.name not in keys)]
+    have = {p.name for p in kept}
+    new = [p for p in _model_option_params() if p.name not in have]
+    at = next(i for i, p in enumerate(kept) if p.name == "num")
+    command.params[:] = kept[:at] + new + kept[at:]
+    _MODEL_KEYS.clear()
+    _MODEL_KEYS.update(keys)
 
 
 def _from_case(params: dict[str, Any]) -> dict[str, Any]:
     """The ``[model]`` keys of a thrust case (its SI parameters in the keys' units)."""
-    from .scenario import model_options
-
     params = dict(params)
     model = {"name": params.pop("model"), "a_c_mm_s2": A_C_MM_S2.from_si(params.pop("a_c"))}
     for key, q in model_options().items():
@@ -46,7 +60,6 @@ def _from_case(params: dict[str, Any]) -> dict[str, Any]:
 @click.option("--model", "name", help="Thrust model name (see --list-models); default refined.")
 @click.option("--case", help="A named thrust preset (see `esail cases --kind thrust`).")
 @A_C_MM_S2.option()
-@_model_options
 @click.option("--num", type=int, help="Number of pitch angles [-], [2, 100001]; default 181.")
 @click.option("--signed/--unsigned", default=None, help="Pitch angles on [-90, 90] deg instead of [0, 90] deg.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-thrust"), show_default=True,
@@ -81,3 +94,6 @@ def command(scenario: Path | None, name: str | None, case: str | None, out: Path
     click.echo(f"{result.model!r}")
     click.echo(f"largest cone angle {table.cone_angle_max / DEG:.3f} deg at pitch {table.pitch_at_cone_max / DEG:.3f} deg")
     click.echo(f"wrote {out}/{', '.join(OUTPUTS)}")
+
+
+sync_model_options()

@@ -79,11 +79,13 @@ def register(model_cls: type["ThrustModel"]) -> type["ThrustModel"]:
         ``model_cls``, unchanged.
     """
     REGISTRY[model_cls.name] = model_cls
-    # the scenario module, once loaded, adds the model's options to ``[model]``; while it is still
-    # importing this module it has no attributes yet and builds ``[model]`` itself afterwards
-    refresh = getattr(sys.modules.get("esail.thrust.scenario"), "refresh_model_options", None)
-    if refresh is not None:
-        refresh()
+    # the scenario and command modules, once loaded, add the model's options to ``[model]`` and to
+    # ``esail thrust``; a module still importing this one has no attributes yet and reads the
+    # registry itself when it has
+    for module, hook in (("esail.thrust.scenario", "refresh_model_options"), ("esail.thrust.cli", "sync_model_options")):
+        refresh = getattr(sys.modules.get(module), hook, None)
+        if refresh is not None:
+            refresh()
     return model_cls
 
 
@@ -166,6 +168,8 @@ class ThrustModel(ABC):
     source: ClassVar[str]
     #: The constructor's options besides ``a_c``, one quantity each (``si_name`` = argument name).
     OPTIONS: ClassVar[tuple[Quantity, ...]] = ()
+    #: The key of its minimum-time control law in ``esail.transfer.hamiltonian.LAWS`` (None: none).
+    control_law: ClassVar[str | None] = None
 
     def __init__(self, a_c: float) -> None:
         self.a_c = check_range("a_c", a_c, 0.0, A_C_MAX, lo_open=True, unit="m/s^2")
@@ -371,6 +375,7 @@ class ClassicalModel(ThrustModel):
     """
 
     name = "classical"
+    control_law = "classical"
     label = "classical, alpha = alpha_n/2 <= alpha_max (MT Eqs. 2-3)"
     source = "Quarta & Mengali (2016), Eqs. (2)-(3)"
     OPTIONS = (ALPHA_MAX_DEG, EXPONENT)
@@ -410,6 +415,7 @@ class RefinedModel(ThrustModel):
     """
 
     name = "refined"
+    control_law = "refined"
     label = "refined polynomial, Yamaguchi-Yamakawa (MT Eq. 7)"
     source = "Quarta & Mengali (2016), Table 1, Eqs. (4)-(10)"
 
@@ -451,6 +457,7 @@ class CircleModel(ThrustModel):
     """
 
     name = "circle"
+    control_law = "circle"
     label = "refined, analytical circle form (MT Eqs. 29-35)"
     source = "Quarta & Mengali (2016), Eqs. (29)-(35)"
     OPTIONS = (GAMMA_90,)
