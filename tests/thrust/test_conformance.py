@@ -161,3 +161,28 @@ def test_unknown_model_lists_the_valid_names():
 def test_every_model_documents_itself():
     for cls in REGISTRY.values():
         assert cls.__doc__ and cls.label and cls.source
+
+
+def test_options_are_the_constructor_arguments_with_one_range():
+    """``OPTIONS`` names every constructor option, and the model accepts exactly the declared range
+    (the scenario field and the command's option use the same quantity)."""
+    import inspect
+
+    from esail.thrust.scenario import ThrustModelSpec
+
+    for name, cls in REGISTRY.items():
+        args = [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "a_c")]
+        assert sorted(q.si_name for q in cls.OPTIONS) == sorted(args), name
+        for q in cls.OPTIONS:
+            assert q.key in ThrustModelSpec.model_fields, (name, q.key)
+            for value, ok in ((q.lo, not q.lo_open), (q.hi, not q.hi_open)):
+                inside = q.lo + 0.5 * (q.hi - q.lo)
+                get_model(name, a_c=1e-3, **{q.si_name: q.to_si(inside)})
+                if ok:
+                    get_model(name, a_c=1e-3, **{q.si_name: q.to_si(value)})
+                else:
+                    with pytest.raises(InputError, match=q.si_name):
+                        get_model(name, a_c=1e-3, **{q.si_name: q.to_si(value)})
+            for beyond in (q.lo - 1e-6 * (q.hi - q.lo), q.hi + 1e-6 * (q.hi - q.lo)):
+                with pytest.raises(InputError, match=q.si_name):
+                    get_model(name, a_c=1e-3, **{q.si_name: q.to_si(beyond)})
