@@ -84,21 +84,20 @@ class PointResult:
         return cls(dict(outputs or {}), row["success"], result.status, row["message"], carry)
 
 
-def _point_record(point_id: int, params: Mapping[str, Any], result: Any,
-                 outputs: Mapping[str, Any] | None = None) -> dict[str, Any]:
+def _point_record(point_id: int, params: Mapping[str, Any], result: PointResult) -> dict[str, Any]:
     """The table row of one point: its id, its parameters, its outputs and how it ended.
 
-    ``result`` is anything with ``success``, ``status`` and ``message``
-    (:class:`esail.results.Outcome`); an output named like a parameter or a flag column is
-    recorded as ``out_<name>``.
+    The flag columns are those of :func:`esail.results.outcome_row` but the status name (the
+    table keeps the integer), read here directly: this runs once per point, where the sweep's
+    overhead per point is counted in microseconds. An output named like a parameter or a flag
+    column is recorded as ``out_<name>``.
     """
     row = {"point_id": int(point_id), **params}
-    for k, v in (outputs or {}).items():
+    for k, v in result.outputs.items():
         if k in row or k in _FLAGS:
             k = f"out_{k}"
         row[k] = _py(v)
-    outcome = outcome_row(result)
-    row.update({k: outcome[k] for k in _FLAGS})
+    row.update(success=bool(result.success), status=int(result.status), message=str(result.message))
     return row
 
 

@@ -72,5 +72,5 @@ def _run_task(fn: Callable[..., Any], design: Design, fixed: Mapping[str, Any], 
         res = _call(fn, {**kw, **fixed}, rng, carry, wants)
         if chained and res.success:
             carry = res.carry
-        rows.append(_point_record(i, params, res, res.outputs))
+        rows.append(_point_record(i, params, res))
     return rows
