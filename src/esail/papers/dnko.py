@@ -122,7 +122,7 @@ def families(ctx: PartContext) -> None:
 def stability(ctx: PartContext) -> None:
     from scipy.optimize import brentq
 
-    from ..core import displaced as k
+    from ..displaced import kernels as k
     from ..displaced import critical_elevation, default_model, growth_comparison, stability_map
     from ..plotting.displaced import plot_admissible, plot_growth_comparison, plot_stability_map
 
