@@ -48,8 +48,8 @@ import lazy_loader
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
     "design": ["Aep", "aep_at_distance", "aep_for_acceleration", "lightness_number", "natural_l1_distance"],
     "linear": ["state_matrix", "control_matrix", "gain_matrix", "closed_loop_matrix", "closed_loop_eigenvalues",
-               "unstable_eigenvalue", "out_of_plane_frequency", "critical_gain", "CriticalGain", "EigenvalueCurves",
-               "eigenvalue_curves"],
+               "unstable_eigenvalue", "out_of_plane_frequency", "critical_gain", "CriticalGainStatus", "CriticalGain",
+               "EigenvalueCurves", "eigenvalue_curves"],
     "control": ["Feedback", "VoltageLaw", "Perturbation", "PAPER_PERTURBATION"],
     "dynamics": ["jacobi_constant", "jacobi_drift", "synodic_scales"],
     "closed_loop": ["ClosedLoopStatus", "RunOptions", "ClosedLoopResult", "RandomWindResult", "simulate",

@@ -112,16 +112,68 @@ class RunSetup:
 # --- results ------------------------------------------------------------------------------------------
 @dataclass(frozen=True, eq=False, kw_only=True)
 class ClosedLoopResult:
-    """One closed-loop run. Arrays are at the sample times ``t``; extrema from the continuous solution.
+    """One closed-loop run: arrays at the sample times ``t``, extrema from the continuous solution.
 
-    ``offset`` [m] is the position relative to the AEP along the synodic axes (elliptic problem: the
-    pulsating offset times r(f), i.e. a physical length); ``distance`` = |offset| [m]; ``beta`` the
-    lightness number applied, ``beta_nominal`` its nominal (feedforward) value; ``max_beta_variation``
-    = max |beta - beta0| / beta0 with beta0 of Eq. (12), including any feedforward part.
-    ``jacobi_drift`` = max |C(t) - C(0)| / |C(0)| over the samples (:func:`~esail.equilibria.dynamics.jacobi_drift`)
-    where the Jacobi constant is an integral: the circular problem without feedback (k1 = k2 = 0,
-    constant beta0); NaN otherwise (the feedback does work on the sail; the elliptic problem has
-    no such integral).
+    Parameters
+    ----------
+    success : bool
+        Whether the run held the AEP for its whole duration.
+    status : ClosedLoopStatus
+        OK, LOST or FAILED.
+    message : str
+        What happened.
+    aep : Aep
+        The equilibrium point.
+    feedback : Feedback
+        The gains.
+    model : str
+        ``"circular"`` or ``"elliptic"``.
+    eccentricity : float
+        Eccentricity of the elliptic problem [-] (0 for the circular one).
+    f0 : float
+        True anomaly of the Earth+Moon at t = 0 [rad] (elliptic problem).
+    feedforward : bool
+        Elliptic problem: the nominal beta0 / r(f) (the pulsating AEP) added.
+    spatial : bool
+        3-D motion.
+    duration : float
+        Requested length [s].
+    t : numpy.ndarray
+        Sample times [s].
+    offset : numpy.ndarray
+        (m, 3) position relative to the AEP along the synodic axes [m] (elliptic problem: the
+        pulsating offset times r(f), a physical length).
+    distance : numpy.ndarray
+        |offset| [m].
+    beta : numpy.ndarray
+        Lightness number applied [-].
+    beta_nominal : numpy.ndarray
+        Its nominal (feedforward) value [-].
+    max_distance : float
+        Largest distance of the continuous solution [m].
+    t_max_distance : float
+        When [s].
+    mean_distance : float
+        Time mean of the distance over [0, t_end] [m].
+    max_beta_variation : float
+        max |beta - beta0| / beta0 with beta0 of Eq. (12), any feedforward part included [-].
+    t_end : float
+        End of the run [s] (the duration, or where it stopped).
+    t_lost : float
+        When the run left the neighbourhood [s] (NaN if it did not).
+    lost_distance : float
+        Radius of the neighbourhood [m].
+    n_steps : int
+        Integrator steps.
+    s_nd : numpy.ndarray
+        Independent variable at the samples (canonical time, or f).
+    y_nd : numpy.ndarray
+        (m, n_state) canonical states.
+    jacobi_drift : float
+        max |C(t) - C(0)| / |C(0)| over the samples (:func:`~esail.equilibria.dynamics.jacobi_drift`)
+        where the Jacobi constant is an integral: the circular problem without feedback (k1 = k2 = 0,
+        constant beta0); NaN otherwise (the feedback does work on the sail; the elliptic problem has
+        no such integral) [-].
     """
 
     success: bool
@@ -153,8 +205,18 @@ class ClosedLoopResult:
     jacobi_drift: float = math.nan                # -, see the class docstring
 
     def last_time_above(self, d: float) -> float:
-        """The last sample time [s] at which the distance exceeds ``d`` [m], refined linearly to the
-        crossing (nan if never above, 0 if above only at the start)."""
+        """The last sample time at which the distance exceeds ``d``, refined linearly to the crossing.
+
+        Parameters
+        ----------
+        d : float
+            A distance [m], > 0.
+
+        Returns
+        -------
+        float
+            The time [s]; NaN if never above, 0 if above only at the start.
+        """
         d = float(check_range("d", d, 0.0, lo_open=True, unit="m"))
         above = np.nonzero(self.distance > d)[0]
         if not len(above):
@@ -166,7 +228,18 @@ class ClosedLoopResult:
         return float(self.t[i] + (self.t[i + 1] - self.t[i]) * (d0 - d) / (d0 - d1))
 
     def distance_at(self, t: Any) -> Any:
-        """Distance [m] at time(s) ``t`` [s], interpolated linearly between samples."""
+        """Distance at time(s) ``t``, interpolated linearly between samples.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times [s] in [0, t_end].
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The distance [m].
+        """
         t = check_range("t", t, 0.0, self.t_end, unit="s")
         return np.interp(t, self.t, self.distance)
 
@@ -175,11 +248,93 @@ class ClosedLoopResult:
 class RandomWindResult(ClosedLoopResult):
     """A run under leg-wise random pressures (Eqs. 24-27), with the voltage history.
 
-    ``pressures`` [Pa] and ``leg_voltage`` [V] (the feedforward voltage of Eq. 26) per leg;
-    ``voltage`` [V] at the samples is the total, V_opt beta / beta0 (feedback included);
-    ``saturated`` marks the legs with V_opt > V_max. ``voltage_mean``, ``voltage_std`` and
-    ``voltage_low`` are statistics of the leg voltages (each leg weighted by its length) over the
-    legs flown; ``voltage_peak`` is the largest total voltage at the samples."""
+    Parameters
+    ----------
+    success : bool
+        Whether the run held the AEP for its whole duration.
+    status : ClosedLoopStatus
+        OK, LOST or FAILED.
+    message : str
+        What happened.
+    aep : Aep
+        The equilibrium point.
+    feedback : Feedback
+        The gains.
+    model : str
+        ``"circular"`` or ``"elliptic"``.
+    eccentricity : float
+        Eccentricity of the elliptic problem [-] (0 for the circular one).
+    f0 : float
+        True anomaly of the Earth+Moon at t = 0 [rad] (elliptic problem).
+    feedforward : bool
+        Elliptic problem: the nominal beta0 / r(f) (the pulsating AEP) added.
+    spatial : bool
+        3-D motion.
+    duration : float
+        Requested length [s].
+    t : numpy.ndarray
+        Sample times [s].
+    offset : numpy.ndarray
+        (m, 3) position relative to the AEP along the synodic axes [m] (elliptic problem: the
+        pulsating offset times r(f), a physical length).
+    distance : numpy.ndarray
+        |offset| [m].
+    beta : numpy.ndarray
+        Lightness number applied [-].
+    beta_nominal : numpy.ndarray
+        Its nominal (feedforward) value [-].
+    max_distance : float
+        Largest distance of the continuous solution [m].
+    t_max_distance : float
+        When [s].
+    mean_distance : float
+        Time mean of the distance over [0, t_end] [m].
+    max_beta_variation : float
+        max |beta - beta0| / beta0 with beta0 of Eq. (12), any feedforward part included [-].
+    t_end : float
+        End of the run [s] (the duration, or where it stopped).
+    t_lost : float
+        When the run left the neighbourhood [s] (NaN if it did not).
+    lost_distance : float
+        Radius of the neighbourhood [m].
+    n_steps : int
+        Integrator steps.
+    s_nd : numpy.ndarray
+        Independent variable at the samples (canonical time, or f).
+    y_nd : numpy.ndarray
+        (m, n_state) canonical states.
+    jacobi_drift : float
+        max |C(t) - C(0)| / |C(0)| over the samples (:func:`~esail.equilibria.dynamics.jacobi_drift`)
+        where the Jacobi constant is an integral: the circular problem without feedback (k1 = k2 = 0,
+        constant beta0); NaN otherwise (the feedback does work on the sail; the elliptic problem has
+        no such integral) [-].
+    law : VoltageLaw
+        The voltage law.
+    leg : float
+        Leg length [s].
+    pressures : numpy.ndarray
+        Pressure of each leg [Pa].
+    leg_voltage : numpy.ndarray
+        Feedforward voltage of each leg, min(V_opt, V_max) (Eq. 26) [V].
+    saturated : numpy.ndarray
+        Legs with V_opt > V_max (bool).
+    voltage : numpy.ndarray
+        Total voltage at the samples, V_opt beta / beta0 (feedback included) [V].
+    saturated_fraction : float
+        Saturated legs over the legs flown [-].
+    voltage_mean : float
+        Mean leg voltage over the legs flown (each leg weighted by its length) [V].
+    voltage_std : float
+        Its standard deviation [V].
+    voltage_peak : float
+        Largest total voltage at the samples [V].
+    voltage_low : float
+        Smallest leg voltage [V].
+    n_legs_integrated : int
+        Legs integrated after merging equal parameter rows.
+    merged : bool
+        Whether legs were merged.
+    """
 
     law: VoltageLaw = field(default_factory=VoltageLaw)
     leg: float = DAY                              # s
@@ -396,7 +551,23 @@ def _constant_wind_result(aep: Aep, feedback: Feedback, run: RunSetup, res: Any,
 # --- the elliptic problem's unknown start -----------------------------------------------------------
 @dataclass(frozen=True)
 class AnomalyScan:
-    """Elliptic-problem runs against the initial true anomaly f0 (not given by the paper)."""
+    """Elliptic-problem runs against the initial true anomaly f0 (not given by the paper).
+
+    Parameters
+    ----------
+    f0 : numpy.ndarray
+        (n_f0,) initial true anomalies [rad].
+    labels : tuple of str
+        One per feedback.
+    max_distance : numpy.ndarray
+        (n_feedback, n_f0) largest distances [m] (NaN where the run failed).
+    max_beta_variation : numpy.ndarray
+        (n_feedback, n_f0) max |beta - beta0| / beta0 [-].
+    feedforward : bool
+        The feedforward of the pulsating AEP.
+    eccentricity : float
+        Eccentricity [-].
+    """
 
     f0: np.ndarray                    # rad, (n_f0,)
     labels: tuple[str, ...]           # one per feedback
@@ -408,7 +579,35 @@ class AnomalyScan:
 
 def anomaly_scan(aep: Aep, feedbacks: Any, f0: Any, duration: float = 50.0 * YEAR, *, feedforward: bool = False,
                  eccentricity: float = ECC_EARTH_MOON_BARYCENTRE, sample_interval: float | None = None) -> AnomalyScan:
-    """:func:`simulate` (elliptic) for each feedback and each initial true anomaly ``f0`` [rad]."""
+    """:func:`simulate` (elliptic) for each feedback and each initial true anomaly.
+
+    Parameters
+    ----------
+    aep : Aep
+        The equilibrium point.
+    feedbacks : iterable of Feedback
+        The gains (at least one).
+    f0 : array_like
+        Initial true anomalies [rad].
+    duration : float
+        Length of each run [s].
+    feedforward : bool
+        Add the nominal beta0 / r(f).
+    eccentricity : float
+        Eccentricity [-].
+    sample_interval : float, optional
+        Time between samples [s].
+
+    Returns
+    -------
+    AnomalyScan
+        The largest distance and beta variation of each run.
+
+    Raises
+    ------
+    InputError
+        When no feedback is given or an input is outside its range.
+    """
     f0 = np.atleast_1d(np.asarray(check_finite("f0", f0), dtype=float))
     fbs = list(feedbacks)
     if not fbs:

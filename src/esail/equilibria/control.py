@@ -29,7 +29,15 @@ CAP_MODES = ("total", "feedforward")
 
 @dataclass(frozen=True)
 class Feedback:
-    """delta beta = -k1 (x - x0) - k2 x_dot in canonical units (AEP Eqs. 21-22); k2 = 0 is P control."""
+    """delta beta = -k1 (x - x0) - k2 x_dot in canonical units (AEP Eqs. 21-22); k2 = 0 is P control.
+
+    Parameters
+    ----------
+    k1 : float
+        Proportional gain [-, canonical units], in [0, 1000].
+    k2 : float
+        Derivative gain [-, canonical units], in [0, 1000].
+    """
 
     k1: float = 5.0
     k2: float = 0.0
@@ -41,6 +49,7 @@ class Feedback:
 
     @property
     def kind(self) -> str:
+        """``"PD"`` when the derivative gain is used, else ``"P"``."""
         return "PD" if self.k2 > 0 else "P"
 
 
@@ -48,8 +57,16 @@ class Feedback:
 class VoltageLaw:
     """Leg-wise grid voltage under a random pressure (AEP Eqs. 24-27).
 
-    ``V0`` [V] nominal voltage (gives beta0 at ``p_mean``), ``V_max`` [V] the largest allowed,
-    ``p_mean`` [Pa] the mean pressure of Eq. (24), ``cap`` "total" or "feedforward" (module doc).
+    Parameters
+    ----------
+    V0 : float
+        Nominal voltage [V] (gives beta0 at ``p_mean``), in (0, 1e6].
+    V_max : float
+        Largest allowed voltage [V], in [V0, 1e6].
+    p_mean : float
+        Mean pressure of Eq. (24) [Pa], in (0, 1e-6].
+    cap : str
+        ``"total"`` or ``"feedforward"``: what V_max caps (module docstring).
     """
 
     V0: float = 25.0 * KV
@@ -95,8 +112,15 @@ class VoltageLaw:
 
 @dataclass(frozen=True)
 class Perturbation:
-    """Insertion error [m, m/s] in the synodic frame: position (dx, dy, dz), velocity (dvx, dvy, dvz).
-    The default is AEP Eq. (28): 1000 km and 1 m/s along x and y."""
+    """Insertion error in the synodic frame. The default is AEP Eq. (28): 1000 km and 1 m/s along x and y.
+
+    Parameters
+    ----------
+    position : tuple of float
+        (dx, dy, dz) [m].
+    velocity : tuple of float
+        (dvx, dvy, dvz) [m/s].
+    """
 
     position: tuple[float, float, float] = (1000.0 * KM, 1000.0 * KM, 0.0)
     velocity: tuple[float, float, float] = (1.0, 1.0, 0.0)
@@ -110,6 +134,7 @@ class Perturbation:
 
     @property
     def out_of_plane(self) -> bool:
+        """Whether the error has z components (then the motion is 3-D)."""
         return self.position[2] != 0.0 or self.velocity[2] != 0.0
 
     @property

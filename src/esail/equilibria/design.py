@@ -25,10 +25,28 @@ def _check_mass_ratio(mass_ratio: Any) -> float:
 
 
 def lightness_number(rho_sun0: Any, mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON) -> Any:
-    """beta0 of an L1-type AEP at ``rho_sun0`` (Sun distance over 1 au, in [0.001, 1)), AEP Eq. (12).
+    """beta0 of an L1-type AEP at Sun distance ``rho_sun0`` (AEP Eq. 12).
 
     Positive between the Sun and the natural L1 point, zero at L1, negative beyond (a thrust
-    towards the Sun would be needed there)."""
+    towards the Sun would be needed there).
+
+    Parameters
+    ----------
+    rho_sun0 : float or array_like
+        Sun-AEP distance over 1 au [-], in [0.001, 1).
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-], in (0, 0.5].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The lightness number beta0 [-], of the shape of ``rho_sun0``.
+
+    Raises
+    ------
+    InputError
+        When an input is outside its range.
+    """
     r = np.asarray(check_range("rho_sun0", rho_sun0, 1e-3, 1.0, hi_open=True))
     mu = _check_mass_ratio(mass_ratio)
     out = 1.0 / r - mu * r / (1.0 - mu) * (r / mu - 1.0 + 1.0 / (1.0 - r) ** 2)
@@ -37,7 +55,18 @@ def lightness_number(rho_sun0: Any, mass_ratio: float = MASS_RATIO_SUN_EARTH_MOO
 
 @lru_cache(maxsize=16)
 def natural_l1_distance(mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON) -> float:
-    """Sun distance (over 1 au) of the natural L1 point: the zero of Eq. (12) in (0, 1)."""
+    """Sun distance (over 1 au) of the natural L1 point: the zero of Eq. (12) in (0, 1).
+
+    Parameters
+    ----------
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-], in (0, 0.5].
+
+    Returns
+    -------
+    float
+        rho_L1 [-].
+    """
     from scipy.optimize import brentq
 
     mu = _check_mass_ratio(mass_ratio)
@@ -48,7 +77,17 @@ def natural_l1_distance(mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON) -> float:
 
 @dataclass(frozen=True)
 class Aep:
-    """An L1-type AEP (AEP Eqs. 3-12). Use :func:`aep_at_distance` or :func:`aep_for_acceleration`."""
+    """An L1-type AEP (AEP Eqs. 3-12). Use :func:`aep_at_distance` or :func:`aep_for_acceleration`.
+
+    Parameters
+    ----------
+    rho_sun0 : float
+        Sun-AEP distance over l = 1 au [-].
+    mass_ratio : float
+        mu = m_(E+M) / (m_sun + m_(E+M)) [-].
+    beta0 : float
+        Lightness number of Eq. (12) [-].
+    """
 
     rho_sun0: float          # -, Sun-AEP distance over l = 1 au
     mass_ratio: float        # -, mu = m_(E+M) / (m_sun + m_(E+M))
@@ -88,8 +127,28 @@ RHO_MIN = 0.01   # au: two solar radii; nothing nearer the Sun is an AEP worth c
 
 
 def aep_at_distance(rho_sun0: float, mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON) -> Aep:
-    """The AEP at Sun distance ``rho_sun0`` (over 1 au), in [0.01, rho_L1): an E-sail pushes away
-    from the Sun only, so it cannot hold a point between L1 and the Earth, where beta0 < 0."""
+    """The AEP at Sun distance ``rho_sun0`` (over 1 au).
+
+    An E-sail pushes away from the Sun only, so it cannot hold a point between L1 and the Earth,
+    where beta0 < 0.
+
+    Parameters
+    ----------
+    rho_sun0 : float
+        Sun-AEP distance over 1 au [-], in [0.01, rho_L1).
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-], in (0, 0.5].
+
+    Returns
+    -------
+    Aep
+        The equilibrium point.
+
+    Raises
+    ------
+    InputError
+        When ``rho_sun0`` is not a number below the natural L1 point (or below 0.01).
+    """
     rho = check_finite("rho_sun0", rho_sun0)
     if np.ndim(rho) != 0:
         raise InputError(f"rho_sun0 = {rho_sun0!r}: must be a number")
@@ -105,7 +164,25 @@ def aep_at_distance(rho_sun0: float, mass_ratio: float = MASS_RATIO_SUN_EARTH_MO
 
 
 def aep_for_acceleration(a_c0: float, mass_ratio: float = MASS_RATIO_SUN_EARTH_MOON) -> Aep:
-    """The AEP held by a characteristic acceleration ``a_c0`` [m/s^2]: the inverse of Eq. (12)."""
+    """The AEP held by a characteristic acceleration ``a_c0``: the inverse of Eq. (12).
+
+    Parameters
+    ----------
+    a_c0 : float
+        Characteristic acceleration [m/s^2], positive, at most that of an AEP at 0.01 au.
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-], in (0, 0.5].
+
+    Returns
+    -------
+    Aep
+        The equilibrium point.
+
+    Raises
+    ------
+    InputError
+        When an input is outside its range.
+    """
     from scipy.optimize import brentq
 
     mu = _check_mass_ratio(mass_ratio)

@@ -27,8 +27,20 @@ __all__ = ["propagator", "synodic_scales", "jacobi_constant", "jacobi_drift", "p
 
 
 def synodic_scales(mass_ratio: float) -> Scales:
-    """Canonical units of the Sun-[Earth+Moon] problem: 1 au and G (m_sun + m_earth) =
-    GM_sun / (1 - mu), so one time unit is 1/(2 pi) of a sidereal year (58.13 days)."""
+    """Canonical units of the Sun-[Earth+Moon] problem: 1 au and G (m_sun + m_earth) = GM_sun / (1 - mu).
+
+    One time unit is then 1/(2 pi) of a sidereal year (58.13 days).
+
+    Parameters
+    ----------
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-].
+
+    Returns
+    -------
+    Scales
+        The canonical units.
+    """
     return Scales(length=AU, gm=GM_SUN / (1.0 - mass_ratio))
 
 
@@ -36,8 +48,26 @@ _LOCAL = threading.local()
 
 
 def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str = "heyoka") -> Propagator:
-    """A Propagator for the system, kept per thread and reused (building one costs ~2 ms from the
-    compiled-code cache; a Monte Carlo run costs less than that)."""
+    """A Propagator for the system, kept per thread and reused.
+
+    Building one costs ~2 ms from the compiled-code cache; a Monte Carlo run costs less than that.
+
+    Parameters
+    ----------
+    elliptic : bool
+        The elliptic problem (independent variable f) instead of the circular one.
+    spatial : bool
+        3-D state.
+    rtol : float
+        Relative tolerance [-].
+    backend : str
+        ``"heyoka"`` or ``"scipy"``.
+
+    Returns
+    -------
+    Propagator
+        The propagator with the events of :func:`~esail.equilibria.kernels.events_for`.
+    """
     cache = getattr(_LOCAL, "cache", None)
     if cache is None:
         cache = _LOCAL.cache = {}
@@ -50,9 +80,25 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
 
 
 def jacobi_constant(y: Any, beta: float, mass_ratio: float) -> Any:
-    """C = 2 U - v^2 of the circular problem with a constant-beta Sun-facing E-sail, whose thrust
-    has the potential beta (1 - mu) ln rho_s: U = (x^2 + y^2)/2 + (1 - mu)/rho_s + mu/rho_e +
-    beta (1 - mu) ln rho_s. ``y``: canonical states (..., 4) planar or (..., 6) spatial."""
+    """C = 2 U - v^2 of the circular problem with a constant-beta Sun-facing E-sail.
+
+    The thrust has the potential beta (1 - mu) ln rho_s: U = (x^2 + y^2)/2 + (1 - mu)/rho_s +
+    mu/rho_e + beta (1 - mu) ln rho_s.
+
+    Parameters
+    ----------
+    y : array_like
+        Canonical states, (..., 4) planar or (..., 6) spatial.
+    beta : float
+        The constant lightness number [-].
+    mass_ratio : float
+        mu [-].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        C at each state [canonical units].
+    """
     y = np.asarray(y, dtype=float)
     if y.shape[-1] == 4:
         x, yy, vx, vy = np.moveaxis(y, -1, 0)
@@ -94,12 +140,38 @@ def jacobi_drift(y: Any, beta: float, mass_ratio: float) -> float:
 
 
 def pulsating_distance_factor(f: Any, ecc: float) -> Any:
-    """r(f) / a = (1 - e^2) / (1 + e cos f): pulsating lengths times this are lengths in au."""
+    """r(f) / a = (1 - e^2) / (1 + e cos f): pulsating lengths times this are lengths in au.
+
+    Parameters
+    ----------
+    f : float or array_like
+        True anomaly [rad].
+    ecc : float
+        Eccentricity [-].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        r(f) / a [-].
+    """
     return (1.0 - ecc * ecc) / (1.0 + ecc * np.cos(f))
 
 
 def true_to_mean_anomaly(f: Any, ecc: float) -> Any:
-    """Mean anomaly M(f), continuous across revolutions (f and M advance 2 pi together)."""
+    """Mean anomaly M(f), continuous across revolutions (f and M advance 2 pi together).
+
+    Parameters
+    ----------
+    f : float or array_like
+        True anomaly [rad].
+    ecc : float
+        Eccentricity [-], in [0, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        M [rad].
+    """
     f = np.asarray(f, dtype=float)
     k = np.round(f / (2 * math.pi))
     fr = f - 2 * math.pi * k                         # in [-pi, pi]
@@ -108,7 +180,20 @@ def true_to_mean_anomaly(f: Any, ecc: float) -> Any:
 
 
 def mean_to_true_anomaly(M: Any, ecc: float) -> Any:
-    """True anomaly f(M), continuous (Newton on Kepler's equation E - e sin E = M)."""
+    """True anomaly f(M), continuous (Newton on Kepler's equation E - e sin E = M).
+
+    Parameters
+    ----------
+    M : float or array_like
+        Mean anomaly [rad].
+    ecc : float
+        Eccentricity [-], in [0, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        f [rad].
+    """
     M = np.asarray(M, dtype=float)
     k = np.round(M / (2 * math.pi))
     Mr = M - 2 * math.pi * k

@@ -20,10 +20,30 @@ def hermite_max(t: np.ndarray, f: np.ndarray, fl: np.ndarray, fr: np.ndarray | N
                 fdl: np.ndarray | None = None, fdr: np.ndarray | None = None) -> tuple[float, float]:
     """Maximum of the piecewise cubic Hermite interpolant through samples (t, f, f').
 
-    With only ``(t, f, fl)``, ``fl`` is the derivative at every sample; for quantities that jump
-    at leg edges give per-interval end values: ``f`` and ``fl`` (n-1,) at the left ends,
-    ``fr``, ``fdr`` at the right ends (``fdl`` is then the left derivative). Returns (maximum,
-    time of the maximum)."""
+    With only ``(t, f, fl)``, ``fl`` is the derivative at every sample; for quantities that jump at
+    leg edges give per-interval end values: ``f`` and ``fl`` (n-1,) at the left ends, ``fr``, ``fdr``
+    at the right ends (``fdl`` is then the left derivative).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (n,) sample times.
+    f : numpy.ndarray
+        Values: (n,) at the samples, or (n-1,) at the left ends of the intervals.
+    fl : numpy.ndarray
+        Derivatives at the samples (n,), or at the left ends (n-1,).
+    fr : numpy.ndarray, optional
+        (n-1,) values at the right ends.
+    fdl : numpy.ndarray, optional
+        (n-1,) derivatives at the left ends.
+    fdr : numpy.ndarray, optional
+        (n-1,) derivatives at the right ends.
+
+    Returns
+    -------
+    tuple of float
+        (maximum, time of the maximum).
+    """
     t = np.asarray(t, dtype=float)
     if fr is None:
         f0, f1, d0, d1 = f[:-1], f[1:], fl[:-1], fl[1:]
@@ -64,7 +84,22 @@ def hermite_max(t: np.ndarray, f: np.ndarray, fl: np.ndarray, fr: np.ndarray | N
 
 
 def hermite_integral(t: np.ndarray, f: np.ndarray, fd: np.ndarray) -> float:
-    """Integral of the piecewise cubic Hermite interpolant: sum h (f0 + f1)/2 + h^2 (f0' - f1')/12."""
+    """Integral of the piecewise cubic Hermite interpolant: sum h (f0 + f1)/2 + h^2 (f0' - f1')/12.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (n,) sample times.
+    f : numpy.ndarray
+        (n,) values.
+    fd : numpy.ndarray
+        (n,) derivatives.
+
+    Returns
+    -------
+    float
+        The integral over [t[0], t[-1]].
+    """
     h = np.diff(t)
     return float(np.sum(0.5 * h * (f[:-1] + f[1:]) + h * h * (fd[:-1] - fd[1:]) / 12.0))
 
@@ -76,9 +111,25 @@ _GL_B = np.array([2 * _GL_S**3 - 3 * _GL_S**2 + 1, _GL_S**3 - 2 * _GL_S**2 + _GL
 
 
 def hermite_sqrt_integral(t: np.ndarray, f2: np.ndarray, fd2: np.ndarray) -> float:
-    """Integral of sqrt(H) where H is the piecewise cubic Hermite interpolant of a squared quantity
-    (f2 = f^2, fd2 its derivative), by 8-point Gauss-Legendre on each interval. Interpolating the
-    square keeps a close pass (f ~ sqrt(d^2 + v^2 t^2), a cusp in f) smooth."""
+    """Integral of sqrt(H), H the piecewise cubic Hermite interpolant of a squared quantity.
+
+    By 8-point Gauss-Legendre on each interval. Interpolating the square keeps a close pass
+    (f ~ sqrt(d^2 + v^2 t^2), a cusp in f) smooth.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (n,) sample times.
+    f2 : numpy.ndarray
+        (n,) the squared quantity f^2.
+    fd2 : numpy.ndarray
+        (n,) its derivative.
+
+    Returns
+    -------
+    float
+        The integral of f over [t[0], t[-1]].
+    """
     h = np.diff(t)
     H = (np.outer(f2[:-1], _GL_B[0]) + np.outer(h * fd2[:-1], _GL_B[1]) + np.outer(f2[1:], _GL_B[2])
          + np.outer(h * fd2[1:], _GL_B[3]))

@@ -118,19 +118,54 @@ def _state_names(spatial: bool) -> tuple[str, ...]:
 
 
 def circular_system(spatial: bool = False) -> OdeSystem:
-    """The controlled circular problem (planar: x, y, vx, vy; spatial: x, y, z, vx, vy, vz)."""
+    """The controlled circular problem, written once for heyoka and numpy.
+
+    Parameters
+    ----------
+    spatial : bool
+        3-D (x, y, z, vx, vy, vz) instead of planar (x, y, vx, vy).
+
+    Returns
+    -------
+    OdeSystem
+        The system, with the parameters :data:`CIRCULAR_PARS`.
+    """
     return OdeSystem(f"aep_cr3bp_{'3d' if spatial else '2d'}", _state_names(spatial), CIRCULAR_PARS,
                      _circular_rhs(spatial))
 
 
 def elliptic_system(spatial: bool = False) -> OdeSystem:
-    """The controlled elliptic problem in the pulsating frame; the independent variable is f."""
+    """The controlled elliptic problem in the pulsating frame; the independent variable is f.
+
+    Parameters
+    ----------
+    spatial : bool
+        3-D instead of planar.
+
+    Returns
+    -------
+    OdeSystem
+        The system, with the parameters :data:`ELLIPTIC_PARS`.
+    """
     return OdeSystem(f"aep_er3bp_{'3d' if spatial else '2d'}", _state_names(spatial), ELLIPTIC_PARS,
                      _elliptic_rhs(spatial))
 
 
 def events_for(elliptic: bool, spatial: bool) -> list[Event]:
-    """The events compiled with a system (see the module docstring)."""
+    """The events compiled with a system (see the module docstring).
+
+    Parameters
+    ----------
+    elliptic : bool
+        The elliptic problem (only ``lost``) or the circular one (``lost`` and ``merge``).
+    spatial : bool
+        3-D state.
+
+    Returns
+    -------
+    list of Event
+        The terminal events.
+    """
     iz = 2 if spatial else None
 
     def d2(y, p):
@@ -158,8 +193,26 @@ def events_for(elliptic: bool, spatial: bool) -> list[Event]:
 
 
 def evaluate_rhs(elliptic: bool, spatial: bool, s: np.ndarray, y: np.ndarray, pars: np.ndarray) -> np.ndarray:
-    """Numeric right-hand side at many states: ``y`` (m, n_state), ``s`` (m,) independent variable,
-    ``pars`` (m, n_par) or (n_par,). Returns (m, n_state)."""
+    """The right-hand side evaluated by numpy at many states.
+
+    Parameters
+    ----------
+    elliptic : bool
+        The elliptic problem.
+    spatial : bool
+        3-D state.
+    s : numpy.ndarray
+        (m,) independent variable (canonical time or f).
+    y : numpy.ndarray
+        (m, n_state) canonical states.
+    pars : array_like
+        (m, n_par) or (n_par,) parameters.
+
+    Returns
+    -------
+    numpy.ndarray
+        (m, n_state) derivatives.
+    """
     rhs = _elliptic_rhs(spatial) if elliptic else _circular_rhs(spatial)
     pars = np.broadcast_to(np.asarray(pars, dtype=float), (len(y), np.shape(pars)[-1]))
     with np.errstate(all="ignore"):

@@ -82,7 +82,25 @@ def _aep(rho_sun0: float | None, a_c0: float | None, mass_ratio: float) -> Aep:
 
 
 def n_legs_for(duration: float, leg: float) -> int:
-    """Legs of a run: duration / leg rounded up (the last leg then overruns the duration slightly)."""
+    """Legs of a run: duration / leg rounded up (the last leg then overruns the duration slightly).
+
+    Parameters
+    ----------
+    duration : float
+        Length of the run [s], in (0, 1000 years].
+    leg : float
+        Length of a leg [s], in (0, duration].
+
+    Returns
+    -------
+    int
+        The number of legs, at least 1.
+
+    Raises
+    ------
+    InputError
+        When an input is outside its range or the run would have more than 10^6 legs.
+    """
     duration = float(check_range("duration", duration, 0.0, 1000 * YEAR, lo_open=True, unit="s"))
     leg = float(check_range("leg", leg, 0.0, duration, lo_open=True, unit="s"))
     n = duration / leg
@@ -324,11 +342,49 @@ class MonteCarloOptions:
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class MonteCarloResult:
-    """N random-wind runs: the per-run ``table`` (pandas, one row per run, SI) and statistics.
+    """N random-wind runs: the per-run ``table`` and its statistics.
 
-    ``mean_distance`` is the mean over runs of each run's time-mean distance; ``mean_max_distance``
-    the mean over runs of each run's largest distance; ``global_max_distance`` the largest of all.
-    ``saturated_fraction`` counts the legs of all runs."""
+    Parameters
+    ----------
+    success : bool
+        No run failed (runs that lost the point are results).
+    status : MonteCarloStatus
+        OK, LOST (some runs lost the point) or FAILED.
+    message : str
+        What happened.
+    table : pandas.DataFrame
+        One row per run (SI), the outputs of :data:`OUTPUTS` and the status columns.
+    runs : int
+        Number of runs.
+    seed : int
+        The seed.
+    pressure : str
+        Description of the pressure model.
+    model : PressureModel
+        The pressure model.
+    settings : mapping
+        The SI settings of every run (for :func:`monte_carlo_run`).
+    mean_distance : float
+        Mean over runs of each run's time-mean distance [m].
+    mean_max_distance : float
+        Mean over runs of each run's largest distance [m].
+    global_max_distance : float
+        The largest distance of all runs [m].
+    max_distance_percentiles : mapping
+        {50: m, 90: m, 99: m} of the runs' largest distances.
+    saturated_fraction : float
+        Saturated legs over the legs of all runs [-].
+    n_lost : int
+        Runs that lost the point.
+    max_beta_variation : float
+        Largest max |beta - beta0| / beta0 of the runs [-].
+    voltage_mean : float
+        Mean of the runs' mean leg voltages [V].
+    voltage_peak : float
+        Largest total voltage of all runs [V].
+    elapsed : float
+        Wall time of the sweep [s].
+    """
 
     success: bool
     status: MonteCarloStatus
@@ -476,9 +532,33 @@ def run_monte_carlo(aep: Aep | None = None, feedback: Feedback = Feedback(5.0, 0
 
 def monte_carlo_run(i: int, result: MonteCarloResult | None = None, *, seed: int | None = None,
                     pressure: Any = None, **settings: Any) -> RandomWindResult:
-    """Re-run run ``i`` of a Monte Carlo in this process, with its full history: the same
-    generator (``point_rng(seed, i)``), hence the same pressures and trajectory. Give the
-    ``result`` of :func:`run_monte_carlo` or the same ``seed``, ``pressure`` and SI settings."""
+    """Re-run run ``i`` of a Monte Carlo in this process, with its full history.
+
+    The same generator (``point_rng(seed, i)``), hence the same pressures and trajectory.
+
+    Parameters
+    ----------
+    i : int
+        Index of the run, >= 0.
+    result : MonteCarloResult, optional
+        The Monte Carlo; or give ``seed``, ``pressure`` and the settings.
+    seed : int, optional
+        Its seed (without ``result``).
+    pressure : str or PressureModel, optional
+        Its pressure model (without ``result``).
+    **settings
+        Its SI settings, fields of :class:`RandomWindSettings` (without ``result``).
+
+    Returns
+    -------
+    RandomWindResult
+        The run.
+
+    Raises
+    ------
+    InputError
+        When ``i`` is not a valid index or neither ``result`` nor ``seed`` and ``pressure`` is given.
+    """
     if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or i < 0:
         raise InputError(f"i = {i!r}: a run index >= 0")
     if result is not None:

@@ -55,7 +55,17 @@ def _int_range(lo: int, hi: int) -> Any:
 
 class AepSpec(ScenarioModel):
     """``[aep]``: the equilibrium point, by its characteristic acceleration (up to 10 mm/s^2, an AEP
-    at 0.36 au) or its Sun distance (from 0.3 au to the natural L1 point)."""
+    at 0.36 au) or its Sun distance (from 0.3 au to the natural L1 point); give exactly one.
+
+    Parameters
+    ----------
+    a_c0_mm_s2 : float or None
+        Characteristic acceleration of the AEP (Eq. 12) [mm/s^2], (0, 10].
+    rho_sun0 : float or None
+        Sun-AEP distance over 1 au [-], [0.3, 1) and below the natural L1 point.
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-], (0, 0.5].
+    """
 
     a_c0_mm_s2: _A["a_c0_mm_s2"].field() | None = None
     rho_sun0: _A["rho_sun0"].field() | None = None
@@ -76,14 +86,43 @@ class AepSpec(ScenarioModel):
 
 
 class ControlSpec(ScenarioModel):
-    """``[control]``: feedback gains of AEP Eq. (22), canonical units, >= 0."""
+    """``[control]``: feedback gains of AEP Eq. (22), canonical units.
+
+    Parameters
+    ----------
+    k1 : float
+        Proportional gain [-], [0, 1000].
+    k2 : float
+        Derivative gain [-], [0, 1000]; 0 is P control.
+    """
 
     k1: _K["k1"].field() = 5.0
     k2: _K["k2"].field() = 0.0
 
 
 class SimulationSpec(ScenarioModel):
-    """``[simulation]``: length of the run and the dynamical model."""
+    """``[simulation]``: length of the run and the dynamical model.
+
+    Parameters
+    ----------
+    duration_years : float
+        Length of a run [years], (0, 1000].
+    model : str
+        ``"circular"`` or ``"elliptic"`` (the pulsating frame).
+    eccentricity : float
+        Elliptic model: eccentricity of the Earth+Moon orbit [-], [0, 0.9].
+    f0_deg : float
+        Elliptic model: initial true anomaly [deg], [-3600, 3600].
+    feedforward : bool
+        Elliptic model only: add the nominal beta0 / r(f) of the pulsating AEP.
+    spatial : bool or None
+        3-D motion; None: when the perturbation has out-of-plane parts.
+    sample_days : float or None
+        Time between samples [days], (0, 3650]; None: one day.
+    lost_distance_km : float or None
+        Radius of the neighbourhood of the AEP [km], (0, 7.5e+07]; None: a quarter of the
+        Earth-AEP distance.
+    """
 
     duration_years: _S["duration_years"].field() = 50.0
     model: Literal[_S["model"].choices] = "circular"
@@ -102,7 +141,15 @@ class SimulationSpec(ScenarioModel):
 
 
 class PerturbationSpec(ScenarioModel):
-    """``[perturbation]``: insertion error along the synodic axes (AEP Eq. 28 by default)."""
+    """``[perturbation]``: insertion error along the synodic axes (AEP Eq. 28 by default).
+
+    Parameters
+    ----------
+    dx_km, dy_km, dz_km : float
+        Position error [km], each in [-1e+06, 1e+06].
+    dvx_m_s, dvy_m_s, dvz_m_s : float
+        Velocity error [m/s], each in [-10000, 10000].
+    """
 
     dx_km: _D["dx_km"].field() = 1000.0
     dy_km: _D["dy_km"].field() = 1000.0
@@ -113,7 +160,27 @@ class PerturbationSpec(ScenarioModel):
 
 
 class PressureSpec(ScenarioModel):
-    """``[random_wind.pressure]``: the pressure model (esail.solarwind.pressure_model)."""
+    """``[random_wind.pressure]``: the pressure model (:func:`esail.solarwind.pressure_model`).
+
+    Parameters
+    ----------
+    model : str
+        empirical, sequence, lognormal, gamma, samples or tabulated.
+    convention : str
+        ``"omni"`` or ``"protons"``.
+    median_npa : float or None
+        Lognormal model: median pressure [nPa], (0, 1000].
+    sigma : float or None
+        Lognormal model: sigma of ln p [-], (0, 5].
+    mean_npa : float or None
+        Gamma model: mean pressure [nPa], (0, 1000].
+    std_npa : float or None
+        Gamma model: standard deviation [nPa], (0, 1000].
+    path : str or None
+        File of the samples / tabulated models (pressures in nPa), relative to the scenario file.
+    scale : float
+        Factor on the drawn pressures [-], (0, 100].
+    """
 
     model: Literal[_P["model"].choices] = "empirical"
     convention: Literal[_P["convention"].choices] = "omni"
@@ -163,7 +230,23 @@ class PressureSpec(ScenarioModel):
 
 
 class RandomWindSpec(ScenarioModel):
-    """``[random_wind]``: leg-wise voltage law under a random pressure (AEP Eqs. 24-27)."""
+    """``[random_wind]``: leg-wise voltage law under a random pressure (AEP Eqs. 24-27).
+
+    Parameters
+    ----------
+    V0_kv : float
+        Nominal grid voltage [kV], (0, 1000].
+    V_max_kv : float
+        Largest grid voltage [kV], (0, 1000] and at least V0_kv.
+    p_mean_npa : float
+        Mean pressure of Eq. (24) [nPa], (0, 1000].
+    leg_days : float
+        Leg length [days], (0, 36525], at most 1e6 legs in a run.
+    cap : str
+        What V_max caps: ``"total"`` or ``"feedforward"``.
+    pressure : PressureSpec
+        The pressure model.
+    """
 
     V0_kv: _W["V0_kv"].field() = 25.0
     V_max_kv: _W["V_max_kv"].field() = 80.0
@@ -181,7 +264,15 @@ class RandomWindSpec(ScenarioModel):
 
 
 class MonteCarloRunSpec(ScenarioModel):
-    """``[monte_carlo]``: number of runs and seed (run i uses the i-th child of SeedSequence(seed))."""
+    """``[monte_carlo]``: number of runs and seed (run i uses the i-th child of SeedSequence(seed)).
+
+    Parameters
+    ----------
+    runs : int
+        Number of runs [-], [1, 100000000].
+    seed : int
+        Seed [-], [0, 2^63 - 1].
+    """
 
     runs: _int_range(1, 100_000_000) = 100
     seed: _int_range(0, 2**63 - 1) = 0
@@ -255,7 +346,25 @@ class EquilibriaPlan:
 
 @register_scenario("equilibria")
 class EquilibriaScenario(ScenarioModel):
-    """An L1-type AEP analysis (``esail equilibria``): a deterministic run, a random-wind run or a Monte Carlo."""
+    """An L1-type AEP analysis (``esail equilibria``): a deterministic run, a random-wind run or a Monte Carlo.
+
+    Parameters
+    ----------
+    analysis : str
+        ``"equilibria"`` (a file may say ``"aep"``).
+    aep : AepSpec
+        The equilibrium point.
+    control : ControlSpec
+        The gains.
+    simulation : SimulationSpec
+        Length and model of a run.
+    perturbation : PerturbationSpec
+        The insertion error.
+    random_wind : RandomWindSpec or None
+        A random solar wind (None: constant wind).
+    monte_carlo : MonteCarloRunSpec or None
+        A Monte Carlo over the pressure (needs ``random_wind``).
+    """
 
     analysis: Literal["equilibria"]
     aep: AepSpec

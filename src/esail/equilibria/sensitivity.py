@@ -27,13 +27,49 @@ __all__ = ["SensitivityRow", "SensitivityStudy", "tail_sensitivity", "PressureTa
 
 
 def lognormal_family(mean: float, sigmas: Sequence[float]) -> list[LognormalPressure]:
-    """Lognormal models with mean ``mean`` [Pa] and log-spreads ``sigmas`` (median = mean e^(-sigma^2/2))."""
+    """Lognormal models with mean ``mean`` and log-spreads ``sigmas`` (median = mean e^(-sigma^2/2)).
+
+    Parameters
+    ----------
+    mean : float
+        Mean pressure [Pa], > 0.
+    sigmas : sequence of float
+        sigma of ln p of each model [-].
+
+    Returns
+    -------
+    list of LognormalPressure
+        One model per sigma.
+    """
     mean = float(check_range("mean", mean, 0.0, lo_open=True, unit="Pa"))
     return [LognormalPressure(mean * math.exp(-0.5 * s * s), s) for s in sigmas]
 
 
 @dataclass(frozen=True)
 class SensitivityRow:
+    """One pressure model of a :class:`SensitivityStudy`.
+
+    Parameters
+    ----------
+    label : str
+        The model's name.
+    p_below_saturation : float
+        Model probability of p < p_sat [-].
+    tail_depth : float
+        Model E[1 - sqrt(p/p_sat) | p < p_sat] [-]: the mean thrust shortfall of a saturated leg.
+    saturated_fraction : float
+        Saturated legs of all legs of the Monte Carlo [-].
+    mean_distance : float
+        Mean of the runs' time-mean distances [m].
+    mean_max_distance : float
+        Mean of the runs' largest distances [m].
+    global_max_distance : float
+        Largest distance of all runs [m].
+    n_lost : int
+        Runs that lost the point.
+    result : MonteCarloResult
+        The Monte Carlo.
+    """
     label: str
     p_below_saturation: float     # -, model probability of p < p_sat
     tail_depth: float             # -, model E[1 - sqrt(p/p_sat) | p < p_sat]: the mean thrust shortfall of a saturated leg
@@ -47,7 +83,19 @@ class SensitivityRow:
 
 @dataclass(frozen=True)
 class SensitivityStudy:
-    """One row per pressure model; the same runs, seed and settings for all."""
+    """One row per pressure model; the same runs, seed and settings for all.
+
+    Parameters
+    ----------
+    rows : tuple of SensitivityRow
+        The models.
+    saturation_pressure : float
+        p_sat of the voltage law [Pa].
+    runs : int
+        Runs per model.
+    seed : int
+        The seed of every Monte Carlo.
+    """
 
     rows: tuple[SensitivityRow, ...]
     saturation_pressure: float    # Pa
@@ -67,8 +115,33 @@ def _tail(model: PressureModel, p_sat: float, rng: np.random.Generator, n: int =
 
 def tail_sensitivity(models: Sequence[PressureModel], labels: Sequence[str] | None = None, *, law: VoltageLaw = VoltageLaw(),
                      runs: int = 100, seed: int = 0, **options: Any) -> SensitivityStudy:
-    """The Monte Carlo of :func:`run_monte_carlo` (``options``: aep, feedback, duration, leg,
-    workers, ...) once per model, with the same ``runs`` and ``seed``."""
+    """The Monte Carlo of :func:`run_monte_carlo` once per model, with the same ``runs`` and ``seed``.
+
+    Parameters
+    ----------
+    models : sequence of PressureModel
+        The pressure models (at least one).
+    labels : sequence of str, optional
+        Their names; default each model's description.
+    law : VoltageLaw
+        The voltage law (its saturation pressure sets the tail).
+    runs : int
+        Runs per model.
+    seed : int
+        Seed of every Monte Carlo.
+    **options
+        Further arguments of :func:`run_monte_carlo` (aep, feedback, duration, leg, workers, ...).
+
+    Returns
+    -------
+    SensitivityStudy
+        One row per model.
+
+    Raises
+    ------
+    InputError
+        When no model is given or the labels do not match the models.
+    """
     if not len(models):
         raise InputError("models = []: give at least one pressure model")
     labels = list(labels) if labels is not None else [m.describe() for m in models]
@@ -86,7 +159,21 @@ def tail_sensitivity(models: Sequence[PressureModel], labels: Sequence[str] | No
 
 @dataclass(frozen=True)
 class PressureTail:
-    """CDFs of pressure models on a pressure grid (for the lower-tail figure)."""
+    """CDFs of pressure models on a pressure grid (for the lower-tail figure).
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        The pressure grid [Pa].
+    cdf : numpy.ndarray
+        (n_models, n_p) CDF values [-].
+    labels : tuple of str
+        The models' names.
+    saturation_pressure : float
+        p_sat [Pa].
+    data : numpy.ndarray or None
+        Measured pressures [Pa], sorted (their empirical CDF is drawn as steps).
+    """
 
     p: np.ndarray                 # Pa
     cdf: np.ndarray               # (n_models, n_p)
@@ -97,7 +184,26 @@ class PressureTail:
 
 def pressure_tail(models: Sequence[PressureModel], labels: Sequence[str], p: Any, saturation_pressure: float,
                   data: Any = None) -> PressureTail:
-    """Tabulate ``model.cdf(p)`` for each model (``p`` [Pa])."""
+    """Tabulate ``model.cdf(p)`` for each model.
+
+    Parameters
+    ----------
+    models : sequence of PressureModel
+        The models.
+    labels : sequence of str
+        Their names.
+    p : array_like
+        Pressures [Pa], > 0.
+    saturation_pressure : float
+        p_sat [Pa].
+    data : array_like, optional
+        Measured pressures [Pa].
+
+    Returns
+    -------
+    PressureTail
+        The table.
+    """
     p = np.asarray(check_range("p", p, 0.0, lo_open=True, unit="Pa"), dtype=float)
     cdf = np.array([np.asarray(m.cdf(p), dtype=float) for m in models])
     return PressureTail(p, cdf, tuple(labels), float(saturation_pressure),
