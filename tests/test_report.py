@@ -46,9 +46,9 @@ def test_every_paper_is_registered():
                                       (0.842, "+84 %"), (0.0243, "+2.4 %"), (1.6e-16, "+1.6e-14 %"),
                                       (float("nan"), "")])
 def test_relative_differences_are_shown_as_percentages(rel, text):
-    from esail.papers.report import _fmt_percent
+    from esail.papers.report import percent_text
 
-    assert _fmt_percent(rel) == text
+    assert percent_text(rel) == text
 
 
 def test_a_table_row_must_fill_the_columns():

@@ -75,13 +75,15 @@ def _print_summary(report: Any) -> None:
     from rich.markup import escape
     from rich.table import Table
 
+    from .papers.report import percent_text
+
     table = Table(title="Published numbers recomputed", show_lines=False)
-    for col in ("paper", "ref", "quantity", "published", "esail", "verdict"):
+    for col in ("paper", "ref", "quantity", "published", "esail", "difference", "verdict"):
         table.add_column(col)
     colors = {"match": "green", "explained": "yellow", "MISMATCH": "bold red"}
     for n in report.numbers:
         table.add_row(n.paper, escape(n.ref), escape(n.quantity), escape(f"{n.published} {n.unit}".strip()),
-                      f"{n.computed:.6g}",
+                      f"{n.computed:.6g}", percent_text(n.rel_diff),
                       f"[{colors[n.verdict]}]{n.verdict}[/]")
     console = Console()
     console.print(table)

@@ -17,8 +17,8 @@ from typing import Callable, Sequence
 from .. import __version__
 from .base import PAPERS, FigureItem, Invariant, Number, Paper, PartResult, TableItem
 
-__all__ = ["PaperResult", "Report", "run_report", "write_report", "NUMBER_COLUMNS", "INVARIANT_COLUMNS",
-           "NOTES_PAGE", "NOTES_URL"]
+__all__ = ["PaperResult", "Report", "run_report", "write_report", "percent_text", "NUMBER_COLUMNS",
+           "INVARIANT_COLUMNS", "NOTES_PAGE", "NOTES_URL"]
 
 NUMBER_COLUMNS = ("paper", "ref", "quantity", "unit", "published", "computed", "rel_diff",
                   "verdict", "reason", "invariant", "drift")
@@ -191,8 +191,20 @@ def _esc(text: str) -> str:
     return html.escape(text)
 
 
-def _fmt_percent(x: float) -> str:
-    """A relative difference as a signed percentage with two significant digits ("" for NaN)."""
+def percent_text(x: float) -> str:
+    """A relative difference as a signed percentage with two significant digits.
+
+    Parameters
+    ----------
+    x : float
+        The relative difference [-] (0.008 for 0.8 %).
+
+    Returns
+    -------
+    str
+        E.g. "+0.80 %", "-0.023 %", "+84 %", "0 %"; below 0.001 % in exponent form ("+1.6e-14 %");
+        "" for NaN.
+    """
     if math.isnan(x):
         return ""
     p = 100.0 * x
@@ -281,7 +293,7 @@ def _numbers_table(numbers: list[Number]) -> str:
         rows.append(
             "<tr>" + "".join(f"<td>{_esc(r[c])}</td>" for c in ("ref", "quantity", "unit"))
             + f"<td class='num'>{_esc(n.published)}</td><td class='num'>{_esc(r['computed'])}</td>"
-            + f"<td class='num'>{_esc(_fmt_percent(n.rel_diff))}</td>"
+            + f"<td class='num'>{_esc(percent_text(n.rel_diff))}</td>"
             + f"<td class='{n.verdict}'>{n.verdict}</td><td>{_esc(drift)}</td><td>{_esc(n.reason)}</td></tr>"
         )
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
