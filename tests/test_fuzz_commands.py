@@ -20,7 +20,8 @@ from esail.cli import cli, main
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
 SKIP = {"reproduce"}
-COMMANDS = sorted(name for name in cli.commands if name not in SKIP)
+# hidden commands are the older names of analyses: the same command objects, fuzzed once under their name
+COMMANDS = sorted(name for name in cli.commands if name not in SKIP and not cli.commands[name].hidden)
 # options that would make a run long on purpose, replaced by a fixed cheap value
 CHEAP = {"--workers": "1", "--runs": "2", "--samples": "2", "--num": "5"}
 # ESAIL_FUZZ_SCALE multiplies the example count (the slow run, tests/test_fuzz_scale.py).
@@ -135,7 +136,9 @@ def test_scenario_of_another_analysis_is_refused(name, tmp_path, capsys):
     """``esail thrust examples/dnko.toml`` (no options) was an AssertionError traceback at scale 2.5
     (example 151 of ``test_fuzz_command[thrust]``): thrust did not check the file's analysis. Every
     command given an example of another analysis now refuses it in one line naming both."""
-    others = [p for p in EXAMPLES if _analysis(p) != name]
+    from esail.cli_common import analysis_of
+
+    others = [p for p in EXAMPLES if analysis_of(_analysis(p)) != name]
     assert others
     for path in others:
         out = tmp_path / "out"

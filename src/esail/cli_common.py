@@ -16,7 +16,7 @@ from typing import Any, Callable, Mapping
 
 from .errors import InputError
 
-__all__ = ["scenario_data", "scenario_spec", "needs_analysis"]
+__all__ = ["scenario_data", "scenario_spec", "needs_analysis", "analysis_of", "analysis_as_written"]
 
 
 def needs_analysis(path: Path | str, found: Any, command: str, name: str) -> InputError:
@@ -78,15 +78,15 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
     InputError
         When the file cannot be read or validated, is of another analysis, or the case is unknown.
     """
-    from .registry import canonical_name
     from .scenario import load_scenario
 
+    command = command or _invoked_as() or analysis
     data: dict[str, Any] = {"analysis": analysis}
     source = "command line"
     if scenario is not None:
         loaded = load_scenario(scenario)
-        if canonical_name(loaded.analysis) != analysis:
-            raise needs_analysis(scenario, loaded.analysis, command or analysis, analysis)
+        if analysis_of(loaded.analysis) != analysis:
+            raise needs_analysis(scenario, analysis_as_written(scenario, loaded.analysis), command, analysis)
         data = loaded.model_dump(exclude_none=True)
         data["analysis"] = analysis
         source = str(scenario)
@@ -94,7 +94,7 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
         from .cases import get_case
 
         if from_case is None:
-            raise InputError(f"case = {case!r}: esail {command or analysis} has no named cases")
+            raise InputError(f"case = {case!r}: esail {command} has no named cases")
         params = dict(get_case(case, kind=analysis).params)
         into = case_table or (table if isinstance(table, str) else None)
         values = from_case(params)
@@ -110,6 +110,60 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
         data.setdefault(where, {})[key] = value
         source = "command line"
     return data, source
+
+
+def analysis_of(name: str) -> str:
+    """The analysis name of an ``analysis =`` value.
+
+    Parameters
+    ----------
+    name : str
+        The value: an analysis name, an older alias (read as its analysis), or another kind
+        (``sweep``), returned as it is.
+
+    Returns
+    -------
+    str
+        The registered name, or ``name`` itself.
+    """
+    from .registry import canonical_name
+
+    try:
+        return canonical_name(name)
+    except InputError:
+        return name
+
+
+def analysis_as_written(path: Path, loaded: str) -> str:
+    """The ``analysis`` value as the file writes it, so that a message quotes the file's own word.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The scenario file (already validated).
+    loaded : str
+        The value the validated model holds (an alias is read as the current name).
+
+    Returns
+    -------
+    str
+        The value written in the file (an alias stays an alias), or ``loaded``.
+    """
+    import tomllib
+
+    try:
+        word = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("analysis", loaded)
+    except (OSError, ValueError):
+        return loaded
+    return word if isinstance(word, str) else loaded
+
+
+def _invoked_as() -> str | None:
+    """The name the command was called by (``aep`` for the alias), when run from the command line."""
+    import click
+
+    ctx = click.get_current_context(silent=True)
+    return None if ctx is None else ctx.info_name
 
 
 def scenario_spec(analysis: str, scenario: Path | None, case: str | None, options: Mapping[str, Any],

@@ -28,14 +28,16 @@ def command(scenario: Path, scheduler: str | None, workers: int | None, serial: 
             batch_size: int | None, out: Path, quiet: bool) -> None:
     """Run a parameter sweep or Monte Carlo described by SCENARIO.toml (analysis = "sweep")."""
     from ..io import OutputError, atomic_write, check_output_dir
-    from ..scenario import ScenarioError, load_scenario
+    from ..scenario import load_scenario
     from .scenario import SweepScenario
     from .engine import run_sweep
 
     check_output_dir(out)
     spec = load_scenario(scenario)
     if not isinstance(spec, SweepScenario):
-        raise ScenarioError(f"{scenario}: analysis = {spec.analysis!r}: esail sweep needs analysis = \"sweep\"")
+        from ..cli_common import analysis_as_written, needs_analysis
+
+        raise needs_analysis(scenario, analysis_as_written(scenario, spec.analysis), "sweep", "sweep")
     if seed is not None:
         spec = spec.model_copy(update={"run": spec.run.model_copy(update={"seed": seed})})
     target, design, fixed = spec.build()
