@@ -77,7 +77,11 @@ def _scenarios(path: Path) -> None:
              "packages), so it is always the set of keys the code accepts. Every key carries its unit; "
              "unknown keys are errors. Ranges are checked when the file is loaded.", ""]
     seen = set()
+    listed = set()
     for kind, model in sc.SCENARIO_TYPES.items():
+        if model in listed:  # an older name of an analysis registered beside its name
+            continue
+        listed.add(model)
         schema = model.model_json_schema()
         defs = schema.get("$defs", {})
         lines += [f"## `analysis = \"{kind}\"`", "", (model.__doc__ or "").strip(), ""]
