@@ -35,14 +35,18 @@ __all__ = ["HeyokaBackend"]
 
 _DIR = {1: "positive", -1: "negative", 0: "any"}
 _HY_OK: tuple = ()
+_NF_STATE: Any = None       # heyoka.taylor_outcome.err_nf_state, looked up once
+_STEP_LIMIT: Any = None     # heyoka.taylor_outcome.step_limit
 _NEW_RESULT = object.__new__
 _NO_POINTS = np.zeros(0)
 _NO_POINTS.flags.writeable = False
 
 
 def _hy_ok_outcomes(h) -> tuple:
-    """heyoka's outcomes of a run that reached its end time (looked up once)."""
-    global _HY_OK
+    """heyoka's outcomes of a run that reached its end time (looked up once, with the two
+    failure outcomes the loop tells apart)."""
+    global _HY_OK, _NF_STATE, _STEP_LIMIT
+    _NF_STATE, _STEP_LIMIT = h.taylor_outcome.err_nf_state, h.taylor_outcome.step_limit
     _HY_OK = (h.taylor_outcome.time_limit, h.taylor_outcome.success)
     return _HY_OK
 
@@ -247,9 +251,8 @@ class HeyokaBackend(Backend):
         tuple of (float, numpy.ndarray)
             The final time and state (the last good ones after a degenerate step).
         """
-        h = hy()
         if not _HY_OK:
-            _hy_ok_outcomes(h)
+            _hy_ok_outcomes(hy())
         ta = self.ta
         ta.time = t0
         ta.state[:] = y0
@@ -309,16 +312,15 @@ class HeyokaBackend(Backend):
     def _outcome(self, run: Run, out: tuple, co: _TaylorRecorder | None,
                  t_cur: float) -> bool | None:
         """Handle one call's outcome: True leg done, False stop, None continue (an event)."""
-        h = hy()
         ta = self.ta
         outcome, n_steps = out[0], out[3]
         run.n_steps += int(n_steps)
         if co is not None:
-            seg = co.segment(t_cur, drop_last=outcome == h.taylor_outcome.err_nf_state)
+            seg = co.segment(t_cur, drop_last=outcome == _NF_STATE)
             if seg is not None:
                 run.segments.append((seg.times[0], seg.times[-1], seg))
         if not (math.isfinite(ta.time) and np.isfinite(ta.state).all()) \
-                and outcome != h.taylor_outcome.err_nf_state:
+                and outcome != _NF_STATE:
             return run.fail(STATUS_NONFINITE, f"non-finite time or state in a step after "
                             f"t = {t_cur!r} (a Taylor recurrence degenerated: see "
                             "Ops.powi)")
@@ -329,13 +331,13 @@ class HeyokaBackend(Backend):
             te, ye = float(ta.time), ta.state.copy()
             hits = [run.record_event(k, te, ye) for k in self._members[-code - 1]]
             return False if any(hits) else None
-        if outcome == h.taylor_outcome.err_nf_state:
+        if outcome == _NF_STATE:
             where = (f"near t = {float(ta.time)!r}" if math.isfinite(ta.time)
                      else f"in a step after t = {t_cur!r}")
             return run.fail(STATUS_NONFINITE, f"non-finite state detected {where} (the "
                             "solution blew up or hit a singularity, or a Taylor recurrence "
                             "degenerated: see Ops.powi)")
-        if outcome == h.taylor_outcome.step_limit:
+        if outcome == _STEP_LIMIT:
             stalled = " (no progress: zero step sizes)" if ta.time == t_cur else ""
             return run.fail(STATUS_STEP_LIMIT, f"step limit max_steps = {self.max_steps} "
                             f"reached at t = {float(ta.time)!r}{stalled}")
