@@ -58,7 +58,18 @@ _CLOSED_LOOP = OdeSystem("att_closed_loop", k.QUAT_STATES, k.CLOSED_LOOP_PARS, k
 
 
 def symmetric_clock_angle(N: int) -> float:
-    """delta_n = 3 pi/2 - pi/N: the partition plane midway between two tethers (ATT Eq. 33)."""
+    """delta_n = 3 pi/2 - pi/N: the partition plane midway between two tethers (ATT Eq. 33).
+
+    Parameters
+    ----------
+    N : int
+        Number of tethers.
+
+    Returns
+    -------
+    float
+        The clock angle [rad].
+    """
     return 1.5 * math.pi - math.pi / N
 
 
@@ -74,8 +85,26 @@ def _small_pitch_warning(alpha_n: float) -> str:
 
 
 def law_ratio(sail: SpinningSail, alpha_n: Any, law: str = "eq40", shape: TetherShape | None = None) -> Any:
-    """Delta/sigma = 1 - sigma1/sigma of a law at pitch ``alpha_n`` [rad] (see :func:`torque_removal`);
-    vectorised over ``alpha_n``, no input checks (a kernel of :func:`torque_removal`)."""
+    """Delta/sigma = 1 - sigma1/sigma of a law at pitch ``alpha_n`` (see :func:`torque_removal`).
+
+    Vectorised over ``alpha_n``, no input checks (a kernel of :func:`torque_removal`).
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float or numpy.ndarray
+        Pitch angle [rad].
+    law : str
+        ``"eq40"``, ``"exact"`` or ``"averaged"``.
+    shape : TetherShape or None
+        Tether shape; default the sail's logarithmic arc, exact tip.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Delta/sigma [-].
+    """
     check_choice("law", law, LAWS)
     t = np.tan(alpha_n) if np.ndim(alpha_n) else math.tan(alpha_n)
     N = sail.N
@@ -94,7 +123,29 @@ def _eq40_coefficient(sail: SpinningSail) -> float:
 
 @dataclass(frozen=True)
 class TorqueRemoval:
-    """Two-half-sail voltages that remove the torque at pitch ``alpha_n`` (ATT Eq. 40 and variants)."""
+    """Two-half-sail voltages that remove the torque at pitch ``alpha_n`` (ATT Eq. 40 and variants).
+
+    Parameters
+    ----------
+    success : bool
+        False when sigma1 < 0 (no voltage removes the torque).
+    message : str
+        What happened.
+    law : str
+        The law.
+    alpha_n : float
+        Pitch angle [rad].
+    sigma1_ratio : float
+        sigma1 / sigma [-].
+    sigma2_ratio : float
+        sigma2 / sigma = 2 - sigma1/sigma [-].
+    V1 : float
+        Voltage of the half-sail without the transverse thrust [V].
+    V2 : float
+        Voltage of the other half-sail [V].
+    warning : str
+        Above 10 deg of pitch: Sec. 4 assumes small angles.
+    """
 
     success: bool
     message: str
@@ -109,13 +160,33 @@ class TorqueRemoval:
 
 def torque_removal(sail: SpinningSail, alpha_n: float, law: str = "eq40",
                    shape: TetherShape | None = None) -> TorqueRemoval:
-    """sigma1/sigma, sigma2/sigma and the voltages V1, V2 [V] that hold the sail at ``alpha_n`` [rad].
+    """sigma1/sigma, sigma2/sigma and the voltages V1, V2 that hold the sail at ``alpha_n``.
 
-    ``law``: ``"eq40"`` ATT Eq. (40); ``"exact"`` Eq. (24) at the instant of Eq. (33) with the exact
-    integrals of ``shape`` (default the sail's logarithmic arc, exact tip); ``"averaged"`` the torque
-    averaged over the partition cycle cancelled (factor pi/4 for N sin(pi/N)/4). alpha_n in
-    [0, 90) deg; above 10 deg the result carries a warning. sigma1 < 0 (no voltage can do it) is a
-    result with ``success=False``.
+    A pitch angle above 10 deg carries a warning; sigma1 < 0 (no voltage can do it) is a result
+    with ``success=False``.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float
+        Pitch angle [rad], in [0, 90) deg.
+    law : str
+        ``"eq40"`` ATT Eq. (40); ``"exact"`` Eq. (24) at the instant of Eq. (33) with the exact
+        integrals of ``shape``; ``"averaged"`` the torque averaged over the partition cycle
+        cancelled (factor pi/4 for N sin(pi/N)/4).
+    shape : TetherShape or None
+        Tether shape; default the sail's logarithmic arc, exact tip.
+
+    Returns
+    -------
+    TorqueRemoval
+        The ratios and voltages.
+
+    Raises
+    ------
+    InputError
+        When ``sail`` is not a SpinningSail or ``alpha_n`` is outside its range.
     """
     if not isinstance(sail, SpinningSail):
         raise InputError(f"sail = {sail!r}: must be a SpinningSail")
@@ -133,7 +204,27 @@ def torque_removal(sail: SpinningSail, alpha_n: float, law: str = "eq40",
 
 @dataclass(frozen=True, eq=False)
 class RootResult:
-    """sigma1/sigma from the numerical root of the tether-by-tether torque balance."""
+    """sigma1/sigma from the numerical root of the tether-by-tether torque balance.
+
+    Parameters
+    ----------
+    success : bool
+        Whether a root was found in [0, 1].
+    message : str
+        What happened.
+    alpha_n : float
+        Pitch angle [rad].
+    delta_n : float
+        Clock angle of the balance [rad].
+    sigma1_ratio : float
+        The root sigma1 / sigma [-].
+    residual_torque : numpy.ndarray
+        (3,) torque at the root in T_B [N m].
+    uncontrolled_torque : float
+        |T| with equal voltages [N m].
+    warning : str
+        Above 10 deg of pitch.
+    """
 
     success: bool
     message: str
@@ -147,11 +238,27 @@ class RootResult:
 
 def torque_balance_root(sail: SpinningSail, alpha_n: float, shape: TetherShape | None = None,
                         delta_n: float | None = None) -> RootResult:
-    """Solve E = 0 (ATT Eq. 24) for sigma1, sigma2 = 2 sigma - sigma1, with the tether-by-tether torque
-    integrated along every tether (Eqs. 43-51, ``method="direct"``) at ``delta_n`` (default Eq. 33).
+    """Solve E = 0 (ATT Eq. 24) for sigma1, sigma2 = 2 sigma - sigma1, with the tether-by-tether torque.
 
+    The torque is integrated along every tether (Eqs. 43-51, ``method="direct"``) at ``delta_n``.
     The residual torque at the root is returned: F (Eq. 25) and G (Eq. 26) vanish with it at the
     instant of Eq. (33), as the paper states.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float
+        Pitch angle [rad], in [0, 90) deg.
+    shape : TetherShape or None
+        Tether shape; default the sail's logarithmic arc, exact tip.
+    delta_n : float or None
+        Clock angle [rad]; default that of Eq. (33).
+
+    Returns
+    -------
+    RootResult
+        The root; ``success`` False when the balance does not change sign in [0, 1].
     """
     from scipy.optimize import brentq
 
@@ -183,9 +290,23 @@ def torque_balance_root(sail: SpinningSail, alpha_n: float, shape: TetherShape |
 
 
 def toivanen_janhunen(sail: SpinningSail, alpha_n: Any) -> np.ndarray:
-    """sigma1/sigma of Toivanen & Janhunen's law (ATT Eq. 42), (sigma1 - sigma) proportional to
-    -sin(alpha_n)(1 + sin(alpha_n)), with the constant of proportionality (not given by ATT) set so
-    that its small-angle slope equals Eq. (40)'s."""
+    """sigma1/sigma of Toivanen & Janhunen's law (ATT Eq. 42).
+
+    (sigma1 - sigma) proportional to -sin(alpha_n)(1 + sin(alpha_n)), with the constant of
+    proportionality (not given by ATT) set so that its small-angle slope equals Eq. (40)'s.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float or array_like
+        Pitch angle [rad], in [0, 90) deg.
+
+    Returns
+    -------
+    numpy.ndarray
+        sigma1/sigma [-].
+    """
     a = np.asarray(check_range("alpha_n", alpha_n, 0.0, 0.5 * math.pi, hi_open=True, unit="rad"), dtype=float)
     kappa = _eq40_coefficient(sail)
     return 1.0 - kappa * np.sin(a) * (1.0 + np.sin(a))
@@ -193,7 +314,25 @@ def toivanen_janhunen(sail: SpinningSail, alpha_n: Any) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class PartitionAverage:
-    """The tether-by-tether torque under a law, averaged over the partition cycle, at pitch alpha_n."""
+    """The tether-by-tether torque under a law, averaged over the partition cycle, at pitch alpha_n.
+
+    Parameters
+    ----------
+    alpha_n : float
+        Pitch angle [rad].
+    sigma1_ratio : float
+        sigma1 / sigma of the law [-].
+    residual_fraction : float
+        Mean torque along k x r_hat over the uncontrolled one (0: removed) [-].
+    predicted_fraction : float
+        The closed form 1 - (Delta/sigma) / (Delta/sigma of "averaged") [-].
+    ripple_fraction : float
+        Largest instantaneous torque over the uncontrolled one [-].
+    phases : numpy.ndarray
+        Partition phases phi_s [rad].
+    torque_e : numpy.ndarray
+        (n, 3) torque in (e1, e2, k) [N m].
+    """
 
     alpha_n: float
     sigma1_ratio: float
@@ -206,9 +345,34 @@ class PartitionAverage:
 
 def partition_average(sail: SpinningSail, alpha_n: float, sigma1_ratio: float, shape: TetherShape | None = None,
                       n_phase: int = 16) -> PartitionAverage:
-    """Average over the partition phase phi_s in (-pi/N, pi/N) (Gauss-Legendre, ``n_phase`` nodes) of the
-    tether-by-tether torque (direct quadrature) with the voltages of ``sigma1_ratio``; the torque is
-    resolved on e1 = r_hat's projection on the sail plane (unit), e2 = k x e1, k."""
+    """Average of the tether-by-tether torque over the partition phase phi_s in (-pi/N, pi/N).
+
+    Gauss-Legendre on ``n_phase`` nodes, the torque by direct quadrature with the voltages of
+    ``sigma1_ratio``, resolved on e1 = r_hat's projection on the sail plane (unit), e2 = k x e1, k.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float
+        Pitch angle [rad], in (0, 90) deg.
+    sigma1_ratio : float
+        sigma1 / sigma [-], in [0, 2].
+    shape : TetherShape or None
+        Tether shape; default the sail's logarithmic arc, exact tip.
+    n_phase : int
+        Nodes of the average.
+
+    Returns
+    -------
+    PartitionAverage
+        The averaged torque.
+
+    Raises
+    ------
+    InputError
+        When ``alpha_n`` is 0 (no torque to remove) or an input is outside its range.
+    """
     a = _pitch(alpha_n)
     if a == 0.0:
         raise InputError("alpha_n = 0: a Sun-facing sail has no torque to remove")
@@ -242,11 +406,29 @@ def partition_average(sail: SpinningSail, alpha_n: float, sigma1_ratio: float, s
 
 def modulated_loads(sail: SpinningSail, ints: ShapeIntegrals, r_b: np.ndarray, K: np.ndarray,
                     delta_ratio: float) -> tuple[np.ndarray, np.ndarray]:
-    """Total (F, T) in T_B, (n, 3), of identical tethers at sigma +- Delta (high set fixed by the partition
-    angle K, see :func:`esail.attitude.kernels.rhs_closed_loop`), for Sun lines ``r_b`` (n, 3).
+    """Total (F, T) in T_B of identical tethers at sigma +- Delta, for many Sun lines.
 
+    The high set is fixed by the partition angle K (see :func:`esail.attitude.kernels.rhs_closed_loop`).
     Closed form of the tether-by-tether sum (docs/attitude.md), checked against the quadrature in
-    the tests; ``delta_ratio`` = Delta/sigma.
+    the tests.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    ints : ShapeIntegrals
+        Its tether's shape integrals.
+    r_b : numpy.ndarray
+        (n, 3) Sun lines in T_B.
+    K : numpy.ndarray
+        (n,) partition angles [rad].
+    delta_ratio : float
+        Delta/sigma [-].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        F (n, 3) [N] and T (n, 3) [N m].
     """
     r = np.atleast_2d(r_b)
     K = np.broadcast_to(np.asarray(K, dtype=float), r.shape[:1])
@@ -271,14 +453,71 @@ class TorqueRemovalStatus(IntEnum):
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class ClosedLoopHistory:
-    """The attitude under two-half-sail voltage modulation (SI). Drift measures over the whole run:
+    """The attitude under two-half-sail voltage modulation (SI), with drift measures over the whole run.
 
-    ``pitch_offset`` mean(alpha_n) - alpha_n* [rad]; ``pitch_range`` peak-to-peak of alpha_n [rad];
-    ``drift_rate`` mean rate of the azimuth of k about the Sun line [rad/s] (the transverse thrust
-    turns with it); ``thrust_change`` max | |F| / |F_equal| - 1 |, F_equal the thrust of the same
-    attitude with equal voltages; ``spin_change`` max |omega/omega0 - 1|. Predictions from the
-    partition-cycle average (``residual_fraction``) and a linear model of the motion about the
-    equilibrium cone (docs/attitude.md): ``predicted_pitch_offset``, ``predicted_drift_rate``.
+    Predictions come from the partition-cycle average (``residual_fraction``) and a linear model of
+    the motion about the equilibrium cone (docs/attitude.md).
+
+    Parameters
+    ----------
+    success : bool
+        Whether the span was integrated.
+    status : TorqueRemovalStatus
+        OK or INTEGRATION_FAILED.
+    message : str
+        What happened.
+    law : str
+        The voltage law.
+    N : int
+        Number of tethers.
+    omega0 : float
+        Initial spin rate [rad/s].
+    alpha_target : float
+        The pitch to hold, alpha_n* [rad].
+    sigma1_ratio, sigma2_ratio : float
+        The law's sigma1 / sigma and sigma2 / sigma [-].
+    start_phase : float
+        Partition phase at t = 0 [rad], in [-pi/N, pi/N).
+    t : numpy.ndarray
+        (n,) sample times [s].
+    alpha_n : numpy.ndarray
+        (n,) pitch angle [rad].
+    k_inertial : numpy.ndarray
+        (n, 3) spin axis in T_I.
+    rates : numpy.ndarray
+        (n, 3) body rates [rad/s].
+    thrust : numpy.ndarray
+        (n, 3) thrust in T_I [N].
+    thrust_equal : numpy.ndarray
+        (n, 3) thrust of the same attitude with equal voltages [N].
+    switches : int
+        Partition crossings.
+    residual_fraction : float
+        Cycle-averaged residual torque fraction of the law [-].
+    pitch_offset : float
+        mean(alpha_n) - alpha_n* [rad].
+    pitch_range : float
+        Peak-to-peak of alpha_n [rad].
+    drift_rate : float
+        Mean rate of the azimuth of k about the Sun line [rad/s] (the transverse thrust turns with it).
+    thrust_change : float
+        max | |F| / |F_equal| - 1 | [-].
+    spin_change : float
+        max |omega/omega0 - 1| [-].
+    predicted_pitch_offset : float
+        Predicted mean pitch offset [rad].
+    predicted_drift_rate : float
+        Predicted azimuth drift [rad/s].
+    predicted_drift_residual : float
+        Its part due to the cycle-averaged residual torque [rad/s].
+    predicted_drift_ripple : float
+        Its part due to the switching ripple and the start phase [rad/s].
+    alpha_equilibrium : float
+        Pitch of the equilibrium cone of the averaged torque [rad].
+    warnings : tuple of str
+        The law's and the sail's warnings.
+    label : str
+        A name (figures).
     """
 
     success: bool
@@ -503,8 +742,23 @@ def _history(sail: SpinningSail, setup: _Removal, run: dict[str, Any], start_pha
 
 
 def zero_drift_clock_angle(N: int, near: float = 0.5 * math.pi) -> float:
-    """Clock angle delta_n0 [rad] nearest ``near`` at which starting the modulation from rest gives no
-    switching-ripple drift: partition phase -arccos((N/pi) sin(pi/N)) ~ -pi/(sqrt(3) N) (docs/attitude.md)."""
+    """Clock angle delta_n0 nearest ``near`` at which starting the modulation from rest leaves no drift.
+
+    The partition phase -arccos((N/pi) sin(pi/N)) ~ -pi/(sqrt(3) N) gives no switching-ripple drift
+    (docs/attitude.md).
+
+    Parameters
+    ----------
+    N : int
+        Number of tethers.
+    near : float
+        The clock angle to start near [rad].
+
+    Returns
+    -------
+    float
+        delta_n0 [rad].
+    """
     phase = -math.acos(N / math.pi * math.sin(math.pi / N))
     base = 0.5 * math.pi - math.pi / N - phase
     period = 2.0 * math.pi / N
@@ -550,8 +804,23 @@ def _ring_prediction(sail: SpinningSail, ints: ShapeIntegrals, alpha: float, dr:
 
 @dataclass(frozen=True, eq=False)
 class RemovalCurves:
-    """sigma1/sigma against pitch angle for several sails (ATT Fig. 9): Eq. (40), Eq. (42) scaled, and the
-    numerical root of the tether-by-tether balance at the pitch angles ``alpha_root``."""
+    """sigma1/sigma against pitch angle for several sails (ATT Fig. 9).
+
+    Parameters
+    ----------
+    alpha_n : numpy.ndarray
+        (m,) pitch angles [rad].
+    labels : tuple of str
+        The sails' names.
+    eq40 : numpy.ndarray
+        (n_sails, m) sigma1/sigma of Eq. (40) [-].
+    toivanen : numpy.ndarray
+        (n_sails, m) Eq. (42) scaled [-].
+    alpha_root : numpy.ndarray
+        (p,) pitch angles of the numerical root [rad].
+    root : numpy.ndarray
+        (n_sails, p) sigma1/sigma of the tether-by-tether balance [-].
+    """
 
     alpha_n: np.ndarray = field(repr=False)       # (m,) rad
     labels: tuple[str, ...]
@@ -569,7 +838,22 @@ class RemovalCurves:
 
 
 def removal_curves(sails: dict[str, SpinningSail], alpha_n: Any, alpha_root: Any = ()) -> RemovalCurves:
-    """:class:`RemovalCurves` for named sails over pitch angles ``alpha_n`` [rad] (ATT Fig. 9)."""
+    """:class:`RemovalCurves` for named sails over pitch angles (ATT Fig. 9).
+
+    Parameters
+    ----------
+    sails : dict of str to SpinningSail
+        Named sails.
+    alpha_n : array_like
+        Pitch angles [rad], in [0, 90) deg.
+    alpha_root : array_like
+        Pitch angles at which the tether-by-tether root is solved [rad].
+
+    Returns
+    -------
+    RemovalCurves
+        The curves.
+    """
     a = np.asarray(check_range("alpha_n", alpha_n, 0.0, 0.5 * math.pi, hi_open=True, unit="rad"), dtype=float)
     ar = np.atleast_1d(np.asarray(check_range("alpha_root", alpha_root, 0.0, 0.5 * math.pi, hi_open=True,
                                               unit="rad"), dtype=float)) if len(np.atleast_1d(alpha_root)) else np.zeros(0)

@@ -94,17 +94,65 @@ class SimulationOptions:
 class AttitudeHistory:
     """A simulated attitude history (SI; angles in rad, rates in rad/s, thrust in N).
 
-    ``euler`` (n, 3): (psi, phi, theta) of the 3-1-2 sequence, psi unwrapped; ``rates`` (n, 3):
-    (Omega_x, Omega_y, omega) in T_B; ``k_inertial`` (n, 3): (k_x, k_y, k_z) in T_I;
-    ``thrust`` (n, 3): (F_x, F_y, F_z) in T_I; ``t_alpha_max`` / ``t_alpha_min``: times of the
-    pitch-angle maxima and minima (turning points, located as events).
-
-    Invariants, from the output samples: ``angular_momentum`` (n, 3) [N m s] in T_I and ``energy``
-    (n,) [J] = (1/2)(I_t (Omega_x^2 + Omega_y^2) + I_z omega^2) - C cos(alpha_n), C = h I_t omega0^2
-    (the torque of Eq. 10 derives from -C cos alpha_n). The torque C k x r_hat is normal to the Sun
+    The torque C k x r_hat (C = h I_t omega0^2; it derives from -C cos alpha_n) is normal to the Sun
     line and to the spin axis, so the energy, the momentum about the Sun line
     (``sun_line_momentum_drift``) and omega (``spin_drift``) are kept in every run; the whole vector
     (``angular_momentum_drift``) only in the torque-free case (``torque="none"``).
+
+    Parameters
+    ----------
+    success : bool
+        Whether the span was integrated.
+    status : AttitudeStatus
+        OK, INTEGRATION_FAILED or EULER_SINGULARITY.
+    message : str
+        What happened.
+    t : numpy.ndarray
+        (n,) sample times [s].
+    alpha_n : numpy.ndarray
+        (n,) pitch angle [rad].
+    delta_n : numpy.ndarray
+        (n,) clock angle [rad].
+    euler : numpy.ndarray
+        (n, 3) (psi, phi, theta) of the 3-1-2 sequence [rad], psi unwrapped.
+    rates : numpy.ndarray
+        (n, 3) (Omega_x, Omega_y, omega) in T_B [rad/s].
+    k_inertial : numpy.ndarray
+        (n, 3) the spin axis (k_x, k_y, k_z) in T_I.
+    thrust : numpy.ndarray
+        (n, 3) (F_x, F_y, F_z) in T_I [N].
+    t_alpha_max : numpy.ndarray
+        Times of the pitch-angle maxima (turning points, located as events) [s].
+    t_alpha_min : numpy.ndarray
+        Times of the minima [s].
+    k_at_alpha_max : numpy.ndarray
+        (m, 3) the spin axis in T_I at the maxima.
+    form : str
+        ``"quaternion"`` or ``"euler312"``.
+    torque_model : str
+        ``"eq10"``, ``"shape"`` or ``"none"``.
+    h : float
+        h of Eq. (17) [-].
+    lam : float
+        lambda [-].
+    omega0 : float
+        Initial spin rate [rad/s].
+    P : float
+        Thrust shape coefficient [-].
+    M : float
+        Torque shape coefficient [-].
+    n_steps : int
+        Integrator steps.
+    label : str
+        A name (figures).
+    warnings : tuple of str
+        The sail's warnings.
+    angular_momentum : numpy.ndarray
+        (n, 3) angular momentum in T_I [N m s].
+    energy : numpy.ndarray
+        (n,) (1/2)(I_t (Omega_x^2 + Omega_y^2) + I_z omega^2) - C cos(alpha_n) [J].
+    I_t : float
+        The sail's transverse inertia [kg m^2].
     """
 
     success: bool
@@ -195,7 +243,26 @@ def _coefficients(sail: SpinningSail, torque: str, shape: TetherShape | None) ->
 
 def initial_state(form: str, alpha_n0: float, delta_n0: float, psi0: float, rates_nd: tuple[float, float, float]
                   ) -> np.ndarray:
-    """Initial state vector of ``form`` for pitch/clock/psi [rad] and non-dimensional body rates."""
+    """Initial state vector of ``form`` for pitch, clock and psi angles and non-dimensional body rates.
+
+    Parameters
+    ----------
+    form : str
+        ``"quaternion"`` or ``"euler312"``.
+    alpha_n0 : float
+        Pitch angle [rad].
+    delta_n0 : float
+        Clock angle [rad].
+    psi0 : float
+        3-1-2 angle psi [rad].
+    rates_nd : tuple of float
+        Body rates over omega0 [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        The state (6 Euler or 7 quaternion components).
+    """
     phi, theta = k.euler312_from_pitch_clock(alpha_n0, delta_n0)
     if form == "euler312":
         return np.array([phi, theta, psi0, *rates_nd])
@@ -204,7 +271,18 @@ def initial_state(form: str, alpha_n0: float, delta_n0: float, psi0: float, rate
 
 
 def default_duration(sail: SpinningSail) -> float:
-    """Default span [s]: four precession periods of the linearised motion (at least ten spin periods)."""
+    """Default span: four precession periods of the linearised motion (at least ten spin periods).
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+
+    Returns
+    -------
+    float
+        The span [s].
+    """
     lp = linear_periods(sail.h, sail.lam, sail.omega)
     return max(4.0 * lp.precession, 10.0 * 2.0 * math.pi / sail.omega)
 
@@ -364,13 +442,24 @@ def _thrust_inertial(sail: SpinningSail, k_i: np.ndarray, P: float) -> np.ndarra
 
 @dataclass(frozen=True)
 class LinearPeriods:
-    """Modes of the equations linearised about the Sun-facing attitude [s].
+    """Modes of the equations linearised about the Sun-facing attitude.
 
     With z = phi + i theta the linearised Eqs. (11)-(15) give, in T_I, k_x + i k_y a sum of two
     circular modes at the angular rates Omega_+- = (omega/2)[(1 - lam) +- sqrt((1 - lam)^2 + 4h)]:
-    a fast nutation (``nutation_inertial`` = 2 pi / Omega_+) and a slow retrograde precession
-    (``precession`` = 2 pi / |Omega_-|). The pitch angle oscillates at their difference
-    (``pitch`` = 2 pi / (omega sqrt((1 - lam)^2 + 4h))).
+    a fast nutation and a slow retrograde precession; the pitch angle oscillates at their difference.
+
+    Parameters
+    ----------
+    pitch : float
+        2 pi / (omega sqrt((1 - lam)^2 + 4h)) [s].
+    nutation_inertial : float
+        2 pi / Omega_+ [s].
+    precession : float
+        2 pi / |Omega_-| [s].
+    omega_plus : float
+        Omega_+ [rad/s].
+    omega_minus : float
+        Omega_- [rad/s].
     """
 
     pitch: float
@@ -381,7 +470,22 @@ class LinearPeriods:
 
 
 def linear_periods(h: float, lam: float, omega: float) -> LinearPeriods:
-    """:class:`LinearPeriods` for h, lambda of ATT Eq. (17) and spin rate omega [rad/s]."""
+    """:class:`LinearPeriods` for h, lambda of ATT Eq. (17) and the spin rate.
+
+    Parameters
+    ----------
+    h : float
+        h of Eq. (17) [-].
+    lam : float
+        lambda [-].
+    omega : float
+        Spin rate [rad/s].
+
+    Returns
+    -------
+    LinearPeriods
+        The two modes and the pitch period.
+    """
     h = float(check_range("h", h, 0.0, lo_open=True))
     lam = float(check_range("lam", lam, -1.0, 1.0, hi_open=True))
     omega = float(check_range("omega", omega, 0.0, lo_open=True, unit="rad/s"))
@@ -393,7 +497,19 @@ def linear_periods(h: float, lam: float, omega: float) -> LinearPeriods:
 
 @dataclass(frozen=True)
 class HeavyTopPeriods:
-    """Exact nutation period [s] and mean precession [rad per nutation period, s] from rest at alpha_n0."""
+    """Exact nutation period and mean precession from rest at alpha_n0.
+
+    Parameters
+    ----------
+    nutation : float
+        Nutation (pitch) period [s].
+    precession_per_nutation : float
+        Change of the azimuth of k about r_hat over one nutation period [rad].
+    precession : float
+        2 pi / |mean precession rate| [s].
+    alpha_min : float
+        Smallest pitch angle reached [rad].
+    """
 
     nutation: float            # period of alpha_n(t)
     precession_per_nutation: float   # change of the azimuth of k about r_hat over one nutation period
@@ -402,13 +518,29 @@ class HeavyTopPeriods:
 
 
 def heavy_top_periods(h: float, lam: float, omega: float, alpha_n0: float) -> HeavyTopPeriods:
-    """Exact periods of the motion of ATT Eqs. (11)-(17) started at rest at ``alpha_n0`` [rad].
+    """Exact periods of the motion of ATT Eqs. (11)-(17) started at rest at ``alpha_n0``.
 
     The torque C (k x r_hat) derives from V = -C cos(alpha_n); with u = cos(alpha_n), tau = omega t
     and conserved energy and angular momentum about r_hat, u'^2 = (u - u0)[2h(1 - u^2) - (1-lam)^2 (u - u0)]
     (Lagrange's top). The nutation period is 4 K(m)/sqrt(2h(u1 - u2)), m = (u1 - u0)/(u1 - u2), u1, u2
     the other roots; the azimuth of k advances by int chi' dtau with chi' = -(1-lam)(u - u0)/(1 - u^2).
     Evaluated in w = 1 - u so that small amplitudes keep their digits.
+
+    Parameters
+    ----------
+    h : float
+        h of Eq. (17) [-], > 0.
+    lam : float
+        lambda [-].
+    omega : float
+        Spin rate [rad/s].
+    alpha_n0 : float
+        Initial pitch angle [rad], in (0, pi).
+
+    Returns
+    -------
+    HeavyTopPeriods
+        The exact periods.
     """
     from scipy.integrate import quad
     from scipy.special import ellipk
@@ -439,7 +571,25 @@ def heavy_top_periods(h: float, lam: float, omega: float, alpha_n0: float) -> He
 
 @dataclass(frozen=True)
 class PeriodMeasurement:
-    """Nutation and precession periods measured on a simulated history [s]."""
+    """Nutation and precession periods measured on a simulated history.
+
+    Parameters
+    ----------
+    success : bool
+        Whether at least two pitch maxima were found.
+    message : str
+        What happened.
+    nutation : float
+        Mean spacing of the pitch maxima [s].
+    precession : float
+        2 pi / mean azimuth rate of k about the Sun line [s].
+    cycles : int
+        Whole nutation cycles used.
+    alpha_min : float
+        Smallest pitch angle of the history [rad].
+    alpha_max : float
+        Largest pitch angle [rad].
+    """
 
     success: bool
     message: str
@@ -451,8 +601,21 @@ class PeriodMeasurement:
 
 
 def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
-    """Nutation period = mean spacing of the pitch maxima; precession period = 2 pi / mean rate of the
-    azimuth of k about the Sun line, over the whole nutation cycles of the run."""
+    """Both periods measured on a history, over its whole nutation cycles.
+
+    Nutation period = mean spacing of the pitch maxima; precession period = 2 pi / mean rate of the
+    azimuth of k about the Sun line.
+
+    Parameters
+    ----------
+    history : AttitudeHistory
+        A simulated history.
+
+    Returns
+    -------
+    PeriodMeasurement
+        The periods; ``success`` False with fewer than two pitch maxima.
+    """
     te = history.t_alpha_max
     if len(te) < 2:
         return PeriodMeasurement(False, "fewer than two pitch maxima in the run: make it longer", math.nan, math.nan,

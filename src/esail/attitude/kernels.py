@@ -40,14 +40,38 @@ __all__ = [
 
 
 def rhat_body(alpha_n: Any, delta_n: Any) -> np.ndarray:
-    """r_hat in T_B from pitch and clock angles (ATT Eqs. 2-3 inverted); shape (..., 3)."""
+    """r_hat in T_B from pitch and clock angles (ATT Eqs. 2-3 inverted).
+
+    Parameters
+    ----------
+    alpha_n : float or array_like
+        Pitch angle [rad].
+    delta_n : float or array_like
+        Clock angle [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., 3) unit vectors.
+    """
     a, d = np.asarray(alpha_n, dtype=float), np.asarray(delta_n, dtype=float)
     sa = np.sin(a)
     return np.stack(np.broadcast_arrays(sa * np.cos(d), sa * np.sin(d), np.cos(a)), axis=-1)
 
 
 def pitch_clock(r_b: Any) -> tuple[np.ndarray, np.ndarray]:
-    """(alpha_n, delta_n) of r_hat given in T_B (ATT Eqs. 2-3); delta_n in [0, 2 pi)."""
+    """(alpha_n, delta_n) of r_hat given in T_B (ATT Eqs. 2-3).
+
+    Parameters
+    ----------
+    r_b : array_like
+        (..., 3) r_hat in T_B.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Pitch [rad] and clock angle [rad] in [0, 2 pi).
+    """
     r = np.asarray(r_b, dtype=float)
     rho = np.hypot(r[..., 0], r[..., 1])
     alpha = np.arctan2(rho, r[..., 2])
@@ -56,7 +80,20 @@ def pitch_clock(r_b: Any) -> tuple[np.ndarray, np.ndarray]:
 
 
 def euler312_from_pitch_clock(alpha_n: float, delta_n: float) -> tuple[float, float]:
-    """(phi, theta) of the 3-1-2 sequence giving pitch ``alpha_n`` and clock ``delta_n`` (Eqs. 18-20)."""
+    """(phi, theta) of the 3-1-2 sequence giving pitch ``alpha_n`` and clock ``delta_n`` (Eqs. 18-20).
+
+    Parameters
+    ----------
+    alpha_n : float
+        Pitch angle [rad].
+    delta_n : float
+        Clock angle [rad].
+
+    Returns
+    -------
+    tuple of float
+        phi [rad], theta [rad].
+    """
     r = rhat_body(alpha_n, delta_n)
     phi = math.asin(min(1.0, max(-1.0, float(r[1]))))
     theta = math.atan2(-float(r[0]), float(r[2]))
@@ -64,7 +101,22 @@ def euler312_from_pitch_clock(alpha_n: float, delta_n: float) -> tuple[float, fl
 
 
 def rhat_euler312(phi: Any, theta: Any, ops: Any = np) -> tuple[Any, Any, Any]:
-    """r_hat in T_B for the 3-1-2 angles (ATT Eqs. 18-20); works on floats, arrays or heyoka expressions."""
+    """r_hat in T_B for the 3-1-2 angles (ATT Eqs. 18-20); works on floats, arrays or heyoka expressions.
+
+    Parameters
+    ----------
+    phi : float, array_like or expression
+        The second angle [rad].
+    theta : float, array_like or expression
+        The third angle [rad].
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    tuple
+        (r_x, r_y, r_z).
+    """
     cp = ops.cos(phi)
     return -ops.sin(theta) * cp, ops.sin(phi), ops.cos(theta) * cp
 
@@ -85,12 +137,34 @@ def _r3(x: float) -> np.ndarray:
 
 
 def dcm_euler312(psi: float, phi: float, theta: float) -> np.ndarray:
-    """Matrix M taking T_I components to T_B: M = R2(theta) R1(phi) R3(psi) (sequence 3-1-2)."""
+    """Matrix M taking T_I components to T_B: M = R2(theta) R1(phi) R3(psi) (sequence 3-1-2).
+
+    Parameters
+    ----------
+    psi, phi, theta : float
+        The 3-1-2 angles [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        (3, 3).
+    """
     return _r2(theta) @ _r1(phi) @ _r3(psi)
 
 
 def euler312_from_dcm(m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(psi, phi, theta) from M (T_I -> T_B), shape (..., 3, 3); psi and theta in (-pi, pi]."""
+    """(psi, phi, theta) from M (T_I -> T_B); psi and theta in (-pi, pi].
+
+    Parameters
+    ----------
+    m : numpy.ndarray
+        (..., 3, 3) matrices.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        psi, phi, theta [rad].
+    """
     phi = np.arcsin(np.clip(m[..., 1, 2], -1.0, 1.0))
     theta = np.arctan2(-m[..., 0, 2], m[..., 2, 2])
     psi = np.arctan2(-m[..., 1, 0], m[..., 1, 1])
@@ -98,7 +172,18 @@ def euler312_from_dcm(m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 
 def dcm_from_quat(q: Any) -> np.ndarray:
-    """Rotation matrix R (T_B -> T_I) of unit quaternions ``q`` (..., 4), scalar first."""
+    """Rotation matrix R (T_B -> T_I) of unit quaternions, scalar first.
+
+    Parameters
+    ----------
+    q : array_like
+        (..., 4) quaternions (normalised here).
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., 3, 3).
+    """
     q = np.asarray(q, dtype=float)
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
@@ -116,7 +201,18 @@ def dcm_from_quat(q: Any) -> np.ndarray:
 
 
 def quat_from_dcm(r: np.ndarray) -> np.ndarray:
-    """Unit quaternion (scalar first, q0 >= 0) of a rotation matrix R (T_B -> T_I); Shepperd's method."""
+    """Unit quaternion (scalar first, q0 >= 0) of a rotation matrix R (T_B -> T_I); Shepperd's method.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        (3, 3) rotation matrix.
+
+    Returns
+    -------
+    numpy.ndarray
+        (4,) quaternion.
+    """
     r = np.asarray(r, dtype=float)
     tr = np.trace(r)
     cands = np.array([tr, r[0, 0], r[1, 1], r[2, 2]])
@@ -144,7 +240,18 @@ def rhat_quat(q0: Any, q1: Any, q2: Any, q3: Any) -> tuple[Any, Any, Any]:
 
 
 def k_inertial_quat(q: np.ndarray) -> np.ndarray:
-    """The spin axis k in T_I (third column of R) for quaternions (..., 4)."""
+    """The spin axis k in T_I (third column of R).
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        (..., 4) quaternions.
+
+    Returns
+    -------
+    numpy.ndarray
+        (..., 3).
+    """
     return dcm_from_quat(q)[..., :, 2]
 
 
@@ -206,18 +313,37 @@ def _direct_loop():
 def tether_loads_direct(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndarray, zeta: np.ndarray,
                         sigma_k: np.ndarray, r_b: np.ndarray, u: float,
                         rho_omega2: float = 0.0, engine: str = "compiled") -> tuple[np.ndarray, np.ndarray]:
-    """Force and torque of every tether [N], [N m] in T_B by quadrature along the tether.
+    """Force and torque of every tether in T_B by quadrature along the tether.
 
-    ``x, w, f, fp``: quadrature nodes on [0, x_t], weights (in dx), shape and slope, each (n,)
-    (one shape for all tethers) or (N, n) (one per tether); ``zeta`` (N,) azimuths, ``sigma_k``
-    (N,), ``r_b`` (3,) the Sun line in T_B. The elementary force is the E-sail law
-    dF = sigma u [r_hat - (r_hat . t_hat) t_hat] ds (t_hat the tether tangent, ds the arc element),
-    the elementary torque dT = d x dF (Eq. 43), written as 3-vectors and crossed, so the
-    component forms of Eqs. (45)-(47) are not used (they are checked against this in the tests).
-    ``rho_omega2`` = rho omega^2 adds the moment of the centrifugal load rho omega^2 x i_k ds, which
-    the paper keeps in Eqs. (45)-(46); it cancels over a sail of equal tethers.
-    ``engine``: ``"compiled"`` (a fused numba loop over tethers and nodes) or ``"numpy"`` (the same
-    quadrature on (N, n, 3) arrays; the two agree to rounding). Returns ``(F_k, T_k)``, each (N, 3).
+    The elementary force is the E-sail law dF = sigma u [r_hat - (r_hat . t_hat) t_hat] ds (t_hat
+    the tether tangent, ds the arc element), the elementary torque dT = d x dF (Eq. 43), written as
+    3-vectors and crossed, so the component forms of Eqs. (45)-(47) are not used (they are checked
+    against this in the tests).
+
+    Parameters
+    ----------
+    x, w, f, fp : numpy.ndarray
+        Quadrature nodes on [0, x_t] [m], weights (in dx) [m], shape [m] and slope [-], each (n,)
+        (one shape for all tethers) or (N, n) (one per tether).
+    zeta : numpy.ndarray
+        (N,) azimuths [rad].
+    sigma_k : numpy.ndarray
+        (N,) sigma of each tether [kg m^-1 s^-1].
+    r_b : numpy.ndarray
+        (3,) the Sun line in T_B.
+    u : float
+        Solar-wind speed [m/s].
+    rho_omega2 : float
+        rho omega^2 [kg m^-1 s^-2]: adds the moment of the centrifugal load rho omega^2 x i_k ds,
+        which the paper keeps in Eqs. (45)-(46); it cancels over a sail of equal tethers.
+    engine : str
+        ``"compiled"`` (a fused numba loop over tethers and nodes) or ``"numpy"`` (the same
+        quadrature on (N, n, 3) arrays; the two agree to rounding).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(F_k, T_k)``, each (N, 3) [N], [N m].
     """
     zeta = np.asarray(zeta, dtype=float)[:, None]
     x, w, f, fp = (np.broadcast_to(np.asarray(a, dtype=float), np.broadcast_shapes(
@@ -253,8 +379,33 @@ def tether_loads_direct(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndar
 def tether_loads_appendix(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndarray, zeta: np.ndarray,
                           sigma_k: np.ndarray, alpha_n: float, delta_n: float, u: float,
                           rho_omega2: float) -> np.ndarray:
-    """Torque components (E_k, F_k, G_k) of every tether, (N, 3), from ATT Eqs. (45)-(47) as printed
-    (the "+ -" line-break artifacts read as "-": docs/papers-notes.md#att-eqs-45-47), integrated over x (Eqs. 48-49)."""
+    """Torque components (E_k, F_k, G_k) of every tether from ATT Eqs. (45)-(47) as printed.
+
+    The "+ -" line-break artifacts read as "-" (docs/papers-notes.md#att-eqs-45-47), integrated
+    over x (Eqs. 48-49).
+
+    Parameters
+    ----------
+    x, w, f, fp : numpy.ndarray
+        Quadrature nodes [m], weights [m], shape [m] and slope [-].
+    zeta : numpy.ndarray
+        (N,) azimuths [rad].
+    sigma_k : numpy.ndarray
+        (N,) sigma of each tether [kg m^-1 s^-1].
+    alpha_n : float
+        Pitch angle [rad].
+    delta_n : float
+        Clock angle [rad].
+    u : float
+        Solar-wind speed [m/s].
+    rho_omega2 : float
+        rho omega^2 [kg m^-1 s^-2].
+
+    Returns
+    -------
+    numpy.ndarray
+        (N, 3) torques [N m].
+    """
     z = np.asarray(zeta, dtype=float)[:, None]
     sz, cz = np.sin(z), np.cos(z)
     sa, ca = math.sin(alpha_n), math.cos(alpha_n)
@@ -268,13 +419,23 @@ def tether_loads_appendix(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.nd
 
 
 def shape_integrals(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndarray) -> dict[str, float]:
-    """The integrals along one tether that the loads of a sail of identical tethers reduce to [m or m^2].
+    """The integrals along one tether that the loads of a sail of identical tethers reduce to.
 
-    With ds = sqrt(1 + f'^2) dx over [0, x_t]:
-    ``arc`` = int ds (the tether length); ``q_pf`` = int ds/(1+f'^2) (= P L, the Sun-facing thrust);
-    ``q_r`` = int f' ds/(1+f'^2); ``q_c`` = int (x + f f') ds/(1+f'^2) (exact Eq. 37);
-    ``q_f`` = int f ds; ``q_a`` = int (x f' + f f'^2) ds/(1+f'^2); ``q_m`` = q_f + q_a (exact Eq. 38, = M L^2);
-    ``q_x`` = int x ds; ``q_xf`` = int x f ds (exact Eq. 39).
+    With ds = sqrt(1 + f'^2) dx over [0, x_t]: ``arc`` = int ds (the tether length); ``q_pf`` =
+    int ds/(1+f'^2) (= P L, the Sun-facing thrust); ``q_r`` = int f' ds/(1+f'^2); ``q_c`` =
+    int (x + f f') ds/(1+f'^2) (exact Eq. 37); ``q_f`` = int f ds; ``q_a`` = int (x f' + f f'^2)
+    ds/(1+f'^2); ``q_m`` = q_f + q_a (exact Eq. 38, = M L^2); ``q_x`` = int x ds; ``q_xf`` = int x f ds
+    (exact Eq. 39).
+
+    Parameters
+    ----------
+    x, w, f, fp : numpy.ndarray
+        Quadrature nodes [m], weights [m], shape [m] and slope [-].
+
+    Returns
+    -------
+    dict of str to float
+        The integrals [m, m^2 or m^3].
     """
     g = 1.0 + fp * fp
     ds = np.sqrt(g) * w
@@ -294,13 +455,33 @@ def shape_integrals(x: np.ndarray, w: np.ndarray, f: np.ndarray, fp: np.ndarray)
 
 def tether_loads_separable(q: dict[str, float], zeta: np.ndarray, sigma_k: np.ndarray, r_b: np.ndarray,
                            u: float, rho_omega2: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """Per-tether force and torque (N, 3) for identical tethers, from :func:`shape_integrals`.
+    """Per-tether force and torque for identical tethers, from :func:`shape_integrals`.
 
-    The integrands of Eq. (43) are linear in sin/cos of (delta_n - zeta_k), so each tether's load is a
-    fixed combination of the shape integrals (derived in docs/attitude.md): with a = r_hat . i_k,
+    The integrands of Eq. (43) are linear in sin/cos of (delta_n - zeta_k), so each tether's load is
+    a fixed combination of the shape integrals (derived in docs/attitude.md): with a = r_hat . i_k,
     b = r_hat . j_k, c = r_hat . k,
     F_k = sigma_k u [arc r_hat - (a q_pf + c q_r) i_k - (a q_r + c (arc - q_pf)) k],
     T_k = sigma_k u [-b q_f i_k + (a q_a - c q_c) j_k + b q_x k] (+ rho omega^2 q_xf j_k).
+
+    Parameters
+    ----------
+    q : dict of str to float
+        The shape integrals.
+    zeta : numpy.ndarray
+        (N,) azimuths [rad].
+    sigma_k : numpy.ndarray
+        (N,) sigma of each tether [kg m^-1 s^-1].
+    r_b : numpy.ndarray
+        (3,) the Sun line in T_B.
+    u : float
+        Solar-wind speed [m/s].
+    rho_omega2 : float
+        rho omega^2 [kg m^-1 s^-2].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(F_k, T_k)``, each (N, 3) [N], [N m].
     """
     z = np.asarray(zeta, dtype=float)
     r = np.asarray(r_b, dtype=float)
@@ -335,6 +516,22 @@ def rhs_free_euler312(t: Any, y: Any, p: Any, ops: Any) -> list:
 
     State (phi, theta, psi, wx, wy, wz) with rates over omega0, time tau = omega0 t; pars (h, lam)
     of Eq. (17). Singular at cos(phi) = 0 (Eqs. 12-13).
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    list
+        The derivatives.
     """
     phi, theta, _psi, wx, wy, wz = y
     h, lam = p
@@ -358,7 +555,24 @@ def _quat_kinematics(q0: Any, q1: Any, q2: Any, q3: Any, wx: Any, wy: Any, wz: A
 
 
 def rhs_free_quaternion(t: Any, y: Any, p: Any, ops: Any) -> list:
-    """The same dynamics as :func:`rhs_free_euler312` with quaternion kinematics (no singularity)."""
+    """The same dynamics as :func:`rhs_free_euler312` with quaternion kinematics (no singularity).
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    list
+        The derivatives.
+    """
     q0, q1, q2, q3, wx, wy, wz = y
     h, lam = p
     rx, ry, _rz = rhat_quat(q0, q1, q2, q3)
@@ -378,6 +592,22 @@ def rhs_closed_loop(t: Any, y: Any, p: Any, ops: Any) -> list:
     and the torque of the voltage difference is, in T_B (docs/attitude.md),
     a_c r_z (sin K, -cos K, 0) - a_z (sin K r_x - cos K r_y) k, with K fixed for the leg; the
     equal-voltage part is h_s (k x r_hat). The axial torque changes the spin rate (I_z = (1 - lam) I_t).
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters. (:data:`CLOSED_LOOP_PARS`)
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    list
+        The derivatives.
     """
     q0, q1, q2, q3, wx, wy, wz = y
     h_s, lam, a_c, a_z, s_k, c_k, _k, _half_n = p
@@ -390,13 +620,47 @@ def rhs_closed_loop(t: Any, y: Any, p: Any, ops: Any) -> list:
 
 
 def ev_turning_euler312(t: Any, y: Any, p: Any, ops: Any) -> Any:
-    """d(cos alpha_n)/dtau: zero at the turning points of the pitch angle (Euler 3-1-2 state)."""
+    """d(cos alpha_n)/dtau: zero at the turning points of the pitch angle (Euler 3-1-2 state).
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    float or expression
+        The event function.
+    """
     rx, ry, _ = rhat_euler312(y[0], y[1], ops)
     return y[4] * rx - y[3] * ry
 
 
 def ev_turning_quaternion(t: Any, y: Any, p: Any, ops: Any) -> Any:
-    """d(cos alpha_n)/dtau = w_y r_x - w_x r_y (r_hat is fixed in T_I), quaternion state."""
+    """d(cos alpha_n)/dtau = w_y r_x - w_x r_y (r_hat is fixed in T_I), quaternion state.
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    float or expression
+        The event function.
+    """
     rx, ry, _ = rhat_quat(y[0], y[1], y[2], y[3])
     return y[5] * rx - y[4] * ry
 
@@ -405,12 +669,46 @@ EULER312_COS_PHI_MIN = 0.02   # |phi| = 88.85 deg: the 3-1-2 run stops before it
 
 
 def ev_euler312_singularity(t: Any, y: Any, p: Any, ops: Any) -> Any:
-    """Zero where cos(phi) reaches EULER312_COS_PHI_MIN (approach to the singularity of Eqs. 12-13)."""
+    """Zero where cos(phi) reaches EULER312_COS_PHI_MIN (approach to the singularity of Eqs. 12-13).
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    float or expression
+        The event function.
+    """
     return ops.cos(y[0]) - EULER312_COS_PHI_MIN
 
 
 def ev_partition(t: Any, y: Any, p: Any, ops: Any) -> Any:
-    """cos(N (K - delta_n)/2): positive inside a leg, zero when a tether crosses the partition plane."""
+    """cos(N (K - delta_n)/2): positive inside a leg, zero when a tether crosses the partition plane.
+
+    Parameters
+    ----------
+    t : float or expression
+        Non-dimensional time tau = omega0 t.
+    y : sequence
+        The state.
+    p : sequence
+        The parameters.
+    ops : module-like
+        The operations (numpy's or heyoka's) of :mod:`esail.core.propagate`.
+
+    Returns
+    -------
+    float or expression
+        The event function.
+    """
     rx, ry, _ = rhat_quat(y[0], y[1], y[2], y[3])
     return ops.cos(p[7] * (p[6] - ops.atan2(ry, rx)))
 
@@ -422,6 +720,18 @@ def partition_phase(delta_n: float, n: int) -> float:
     midway between two tethers (the configuration of ATT Eq. 33). As the sail spins (omega > 0)
     delta_n decreases and phi_s grows: a set is entered at -pi/N and left at +pi/N, so a start on a
     crossing takes the set being entered.
+
+    Parameters
+    ----------
+    delta_n : float
+        Clock angle [rad].
+    n : int
+        Number of tethers N.
+
+    Returns
+    -------
+    float
+        phi_s [rad].
     """
     period = 2.0 * math.pi / n
     x = 0.5 * math.pi - math.pi / n - delta_n

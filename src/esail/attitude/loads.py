@@ -32,13 +32,42 @@ __all__ = ["TetherLoads", "tether_loads", "compact_loads", "half_sail_sigma", "t
 
 
 def tether_azimuths(N: int) -> np.ndarray:
-    """zeta_k = 2 pi k / N [rad] (ATT Eq. 1)."""
+    """zeta_k = 2 pi k / N (ATT Eq. 1).
+
+    Parameters
+    ----------
+    N : int
+        Number of tethers.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) azimuths [rad].
+    """
     return 2.0 * math.pi * np.arange(N) / N
 
 
 @dataclass(frozen=True, eq=False)
 class TetherLoads:
-    """Per-tether and total loads in the body frame T_B: forces [N], torques [N m]."""
+    """Per-tether and total loads in the body frame T_B.
+
+    Parameters
+    ----------
+    alpha_n : float
+        Pitch angle [rad].
+    delta_n : float
+        Clock angle [rad].
+    zeta : numpy.ndarray
+        (N,) tether azimuths [rad].
+    sigma_k : numpy.ndarray
+        (N,) sigma of each tether [kg m^-1 s^-1].
+    force_k : numpy.ndarray
+        (N, 3) force of each tether [N].
+    torque_k : numpy.ndarray
+        (N, 3) torque of each tether [N m].
+    method : str
+        How they were computed (``"direct"``, ``"direct-numpy"``, ``"separable"``).
+    """
 
     alpha_n: float
     delta_n: float
@@ -98,14 +127,38 @@ def _shape_arrays(sail: SpinningSail, shape: TetherShape | Sequence[TetherShape]
 def tether_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, sigma_k: Any = None,
                  shape: TetherShape | Sequence[TetherShape] | None = None, method: str = "direct",
                  centrifugal: bool = True) -> TetherLoads:
-    """Tether-by-tether force and torque (ATT Eqs. 43-51) at pitch ``alpha_n`` and clock ``delta_n`` [rad].
+    """Tether-by-tether force and torque (ATT Eqs. 43-51) at pitch ``alpha_n`` and clock ``delta_n``.
 
-    ``sigma_k``: one sigma per tether (N,) or a scalar [kg m^-1 s^-1]; default the sail's sigma.
-    ``shape``: a :class:`TetherShape` for all tethers or one per tether; default the sail's
-    logarithmic arc with its exact tip. ``method``: ``"direct"`` integrates d x dF along every
-    tether over (tethers x quadrature nodes) in one compiled pass; ``"direct-numpy"`` the same with
-    numpy arrays; ``"separable"`` (identical tethers only) uses the shape integrals, O(N). ``centrifugal``: include the moment of the centrifugal load, as
-    Eqs. (45)-(46) do (it sums to zero over identical tethers).
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float
+        Pitch angle [rad], in [0, pi].
+    delta_n : float
+        Clock angle [rad].
+    sigma_k : float or array_like, optional
+        One sigma per tether (N,) or a scalar [kg m^-1 s^-1]; default the sail's sigma.
+    shape : TetherShape or sequence of TetherShape, optional
+        One shape for all tethers or one per tether; default the sail's logarithmic arc with its
+        exact tip.
+    method : str
+        ``"direct"`` integrates d x dF along every tether over (tethers x quadrature nodes) in one
+        compiled pass; ``"direct-numpy"`` the same with numpy arrays; ``"separable"`` (identical
+        tethers only) uses the shape integrals, O(N).
+    centrifugal : bool
+        Include the moment of the centrifugal load, as Eqs. (45)-(46) do (it sums to zero over
+        identical tethers).
+
+    Returns
+    -------
+    TetherLoads
+        The per-tether loads and their sums.
+
+    Raises
+    ------
+    InputError
+        When an input is of the wrong type or outside its range.
     """
     if not isinstance(sail, SpinningSail):
         raise InputError(f"sail = {sail!r}: must be a SpinningSail")
@@ -130,10 +183,30 @@ def tether_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, sigma_k:
 
 def compact_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, coefficients: str = "eq8",
                   shape: TetherShape | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(F, T) in T_B [N], [N m] of the compact model, ATT Eqs. (4) and (6).
+    """(F, T) in T_B of the compact model, ATT Eqs. (4) and (6).
 
-    ``coefficients="eq8"``: P = 1 and M of Eq. (8) (i.e. Eqs. 9-10); ``"shape"``: P and M of
-    ``shape`` (default the sail's logarithmic arc with its exact tip).
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    alpha_n : float
+        Pitch angle [rad].
+    delta_n : float
+        Clock angle [rad].
+    coefficients : str
+        ``"eq8"``: P = 1 and M of Eq. (8) (i.e. Eqs. 9-10); ``"shape"``: P and M of ``shape``.
+    shape : TetherShape, optional
+        Default the sail's logarithmic arc with its exact tip.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The force (3,) [N] and the torque (3,) [N m].
+
+    Raises
+    ------
+    InputError
+        When ``coefficients`` is not a valid name or an angle is outside its range.
     """
     a, d = _angles(alpha_n, delta_n)
     if coefficients == "eq8":
@@ -152,9 +225,27 @@ def compact_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, coeffic
 
 
 def half_sail_sigma(sail: SpinningSail, delta_n: float, sigma1: float, sigma2: float) -> np.ndarray:
-    """Per-tether sigma of the two-half-sail law (ATT Sec. 4, Fig. 8): ``sigma2`` on the tethers on the
-    side of r_hat's projection on the sail plane (cos(zeta_k - delta_n) > 0, the side of the transverse
-    thrust F_t), ``sigma1`` on the others."""
+    """Per-tether sigma of the two-half-sail law (ATT Sec. 4, Fig. 8).
+
+    ``sigma2`` on the tethers on the side of r_hat's projection on the sail plane
+    (cos(zeta_k - delta_n) > 0, the side of the transverse thrust F_t), ``sigma1`` on the others.
+
+    Parameters
+    ----------
+    sail : SpinningSail
+        The sail.
+    delta_n : float
+        Clock angle [rad].
+    sigma1 : float
+        sigma of the low half-sail [kg m^-1 s^-1], >= 0.
+    sigma2 : float
+        sigma of the high half-sail [kg m^-1 s^-1], >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N,) sigma of each tether [kg m^-1 s^-1].
+    """
     d = float(check_finite("delta_n", delta_n))
     s1 = float(check_range("sigma1", sigma1, 0.0, unit="kg/m/s"))
     s2 = float(check_range("sigma2", sigma2, 0.0, unit="kg/m/s"))

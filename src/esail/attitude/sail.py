@@ -31,12 +31,31 @@ OMEGA_MAX = 10.0      # rad/s; a guard against unit slips (E-sails spin at a few
 
 @dataclass(frozen=True)
 class SpinningSail:
-    """N tethers of length L [m] at voltage V [V], spinning at omega [rad/s] about the symmetry axis.
+    """N tethers of length L at voltage V, spinning at omega about the symmetry axis.
 
-    ``I_t`` [kg m^2] transverse moment of inertia, ``lam`` = (I_t - I_z)/I_t (ATT Eq. 17; I_z is the
-    spin-axis inertia, the paper's sentence after Eq. 17 swaps the two names), in [-1, 1): I_z > 0
-    and I_z <= 2 I_t for a rigid body. ``rho`` [kg/m] tether linear density, ``n`` [m^-3] and ``u``
-    [m/s] solar-wind density and speed, ``V_w`` [V] (Eq. 5).
+    Parameters
+    ----------
+    N : int
+        Number of tethers, even, >= 4.
+    L : float
+        Tether length [m].
+    omega : float
+        Spin rate [rad/s].
+    V : float
+        Tether voltage [V].
+    I_t : float
+        Transverse moment of inertia [kg m^2].
+    lam : float
+        lambda = (I_t - I_z)/I_t (ATT Eq. 17; I_z is the spin-axis inertia, the paper's sentence
+        after Eq. 17 swaps the two names) [-], in [-1, 1): I_z > 0 and I_z <= 2 I_t for a rigid body.
+    rho : float
+        Tether linear density [kg/m].
+    n : float
+        Solar-wind number density [m^-3].
+    u : float
+        Solar-wind speed [m/s].
+    V_w : float
+        Solar-wind electric potential of Eq. (5) [V].
     """
 
     N: int
@@ -136,7 +155,25 @@ class SpinningSail:
 
 
 def from_case(name: str, **overrides: Any) -> SpinningSail:
-    """The sail of an ``att-sail-N`` preset of :mod:`esail.cases` (ATT Table 1), with overrides (SI)."""
+    """The sail of an ``att-sail-N`` preset of :mod:`esail.cases` (ATT Table 1), with overrides.
+
+    Parameters
+    ----------
+    name : str
+        The preset, att-sail-1 ... att-sail-5.
+    **overrides
+        Fields of :class:`SpinningSail` (SI) replacing the preset's.
+
+    Returns
+    -------
+    SpinningSail
+        The sail.
+
+    Raises
+    ------
+    InputError
+        When the name is unknown or an override is not valid.
+    """
     from ..cases import get_case
 
     p = dict(get_case(name, kind="attitude").params)

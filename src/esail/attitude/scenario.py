@@ -55,7 +55,33 @@ def _case_names() -> tuple[str, ...]:
 
 
 class AttitudeSailSpec(ScenarioModel):
-    """``[sail]``: a preset (``case``) and/or the sail's parameters."""
+    """``[sail]``: a preset (``case``) and/or the sail's parameters (keys given override the preset).
+
+    Parameters
+    ----------
+    case : str or None
+        An ATT Table 1 preset, att-sail-1 ... att-sail-5.
+    N : int or None
+        Number of tethers [-], even, in [4, 100000].
+    L_km : float or None
+        Tether length [km], (0, 1000].
+    omega_rph : float or None
+        Spin rate [rph], (0, 3600].
+    V_kv : float or None
+        Tether voltage [kV], (0, 1000], above V_w_kv (default 20).
+    I_t_kg_m2 : float or None
+        Transverse moment of inertia [kg m^2], (0, 1e+15].
+    lam : float or None
+        lambda = (I_t - I_z)/I_t [-], [-1, 1).
+    rho_kg_m : float or None
+        Tether mass per unit length [kg/m], (0, 1].
+    n_cm3 : float or None
+        Solar-wind number density [cm^-3], (0, 1e+06].
+    u_km_s : float or None
+        Solar-wind speed [km/s], (0, 10000].
+    V_w_kv : float or None
+        Solar-wind electric potential [kV], [0, 1000] (default 1).
+    """
 
     case: str | None = None
     N: Annotated[int, AfterValidator(_even_tethers)] | None = None
@@ -84,7 +110,13 @@ class AttitudeSailSpec(ScenarioModel):
         return self
 
     def build(self) -> Any:
-        """The :class:`esail.attitude.SpinningSail` (SI)."""
+        """The sail this table describes.
+
+        Returns
+        -------
+        SpinningSail
+            The preset's values with the keys given here replacing them (SI).
+        """
         from ..cases import get_case
         from .sail import SpinningSail
 
@@ -102,7 +134,19 @@ class AttitudeSailSpec(ScenarioModel):
 
 
 class AttitudeInitialSpec(ScenarioModel):
-    """``[initial]``: the attitude at t = 0 (the paper: 10 deg, 90 deg, at rest; psi is not given)."""
+    """``[initial]``: the attitude at t = 0 (the paper: 10 deg, 90 deg, at rest; psi is not given).
+
+    Parameters
+    ----------
+    alpha_n_deg : float
+        Initial pitch angle [deg], [0, 180].
+    delta_n_deg : float
+        Initial clock angle [deg], [-360, 360].
+    psi_deg : float
+        Initial 3-1-2 angle psi [deg], [-360, 360].
+    Omega_x_deg_s, Omega_y_deg_s : float
+        Initial transverse rates [deg/s], each in [-500, 500].
+    """
 
     alpha_n_deg: _I["alpha_n_deg"].field() = 10.0
     delta_n_deg: _I["delta_n_deg"].field() = 90.0
@@ -112,7 +156,21 @@ class AttitudeInitialSpec(ScenarioModel):
 
 
 class AttitudeRunSpec(ScenarioModel):
-    """``[run]``: the uncontrolled simulation."""
+    """``[run]``: the uncontrolled simulation.
+
+    Parameters
+    ----------
+    duration_h : float or None
+        Simulated time [h], (0, 100000]; None: four precession periods.
+    num : int
+        Output points [-], [2, 2000001].
+    form : str
+        ``"quaternion"`` or ``"euler312"``.
+    torque : str
+        ``"eq10"`` (ATT Eq. 10) or ``"shape"`` (Eq. 6 with M of the log tether shape).
+    rtol : float
+        Relative tolerance of the integrator [-], [1e-15, 1e-06].
+    """
 
     duration_h: RUN_QUANTITIES["duration_h"].field() | None = None
     num: _int_in(2, 2_000_001) = 2001
@@ -122,7 +180,21 @@ class AttitudeRunSpec(ScenarioModel):
 
 
 class AttitudeControlSpec(ScenarioModel):
-    """``[control]``: hold the pitch angle by two-half-sail voltage modulation (closed loop)."""
+    """``[control]``: hold the pitch angle by two-half-sail voltage modulation (closed loop).
+
+    Parameters
+    ----------
+    law : str
+        ``"eq40"``, ``"exact"`` or ``"averaged"``.
+    alpha_n_deg : float or None
+        Pitch angle to hold [deg], (0, 90); None: the initial pitch (which must then be in (0, 90)).
+    duration_h : float or None
+        Closed-loop simulated time [h], (0, 10000]; None: 20 spin periods.
+    start : str
+        ``"clock"`` (at the initial clock angle) or ``"zero-drift"``.
+    num : int
+        Output points [-], [2, 2000001].
+    """
 
     law: Literal["eq40", "exact", "averaged"] = "eq40"
     alpha_n_deg: _C["alpha_n_deg"].field() | None = None
@@ -132,7 +204,15 @@ class AttitudeControlSpec(ScenarioModel):
 
 
 class AttitudeRemovalSpec(ScenarioModel):
-    """``[removal]``: the table of sigma1/sigma against pitch angle (Fig. 9 for this sail)."""
+    """``[removal]``: the table of sigma1/sigma against pitch angle (Fig. 9 for this sail).
+
+    Parameters
+    ----------
+    alpha_max_deg : float
+        Largest pitch angle of the table [deg], (0, 89].
+    num : int
+        Rows [-], [2, 10001].
+    """
 
     alpha_max_deg: REMOVAL_QUANTITIES["alpha_max_deg"].field() = 10.0
     num: _int_in(2, 10_001) = 21
@@ -140,7 +220,23 @@ class AttitudeRemovalSpec(ScenarioModel):
 
 @register_scenario("attitude")
 class AttitudeScenario(ScenarioModel):
-    """Attitude dynamics and torque removal of a spinning E-sail (ATT)."""
+    """Attitude dynamics and torque removal of a spinning E-sail (ATT), ``esail attitude``.
+
+    Parameters
+    ----------
+    analysis : str
+        ``"attitude"``.
+    sail : AttitudeSailSpec
+        The sail.
+    initial : AttitudeInitialSpec
+        The attitude at t = 0.
+    run : AttitudeRunSpec
+        The uncontrolled simulation.
+    control : AttitudeControlSpec or None
+        The closed loop, if asked for.
+    removal : AttitudeRemovalSpec
+        The removal table.
+    """
 
     analysis: Literal["attitude"]
     sail: AttitudeSailSpec

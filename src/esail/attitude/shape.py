@@ -32,7 +32,31 @@ QUADRATURE_POINTS = 32   # Gauss-Legendre nodes; the log arc converges to roundi
 
 @dataclass(frozen=True)
 class ShapeIntegrals:
-    """Integrals along one tether [m, m^2] (see :func:`esail.attitude.kernels.shape_integrals`)."""
+    """Integrals along one tether (see :func:`esail.attitude.kernels.shape_integrals`).
+
+    Parameters
+    ----------
+    L : float
+        Tether length [m].
+    arc : float
+        int ds, the arc length of the sampled shape [m].
+    q_pf : float
+        int ds/(1+f'^2) = P L [m] (the Sun-facing thrust).
+    q_r : float
+        int f' ds/(1+f'^2) [m].
+    q_c : float
+        int (x + f f') ds/(1+f'^2) [m^2] (exact Eq. 37).
+    q_f : float
+        int f ds [m^2].
+    q_a : float
+        int (x f' + f f'^2) ds/(1+f'^2) [m^2].
+    q_m : float
+        q_f + q_a = M L^2 [m^2] (exact Eq. 38).
+    q_x : float
+        int x ds [m^2].
+    q_xf : float
+        int x f ds [m^3] (exact Eq. 39).
+    """
 
     L: float
     arc: float
@@ -75,9 +99,26 @@ def _check_n(n: Any) -> int:
 class TetherShape:
     """One tether's shape sampled at Gauss-Legendre nodes on [0, x_t].
 
-    ``L`` [m] tether length; ``x_t`` [m] radial distance of the tip; ``x``, ``w`` nodes and weights
-    (in dx) [m]; ``f`` [m] and ``fp`` [-] the shape and its slope at the nodes; ``fn``/``fpn`` the
-    shape functions themselves (for plotting and re-sampling).
+    Parameters
+    ----------
+    L : float
+        Tether length [m].
+    x_t : float
+        Radial distance of the tip [m].
+    x : numpy.ndarray
+        Quadrature nodes [m].
+    w : numpy.ndarray
+        Weights (in dx) [m].
+    f : numpy.ndarray
+        The shape at the nodes [m].
+    fp : numpy.ndarray
+        Its slope [-].
+    label : str
+        A name (figures).
+    fn : callable or None
+        The shape function f(x) [m] (for plotting and re-sampling).
+    fpn : callable or None
+        Its derivative.
     """
 
     L: float

@@ -28,7 +28,30 @@ def _sail(N: float, L: float, omega: float, V: float, **kw: Any) -> Any:
 
 def removal_point(N: float, L: float, omega: float, alpha_n: float, V: float = 20.0e3, n: float = 5.0e6,
                   rho: float = 1.0e-5) -> dict[str, float]:
-    """sigma1/sigma of the torque-removal laws for a sail at pitch ``alpha_n`` [rad] (SI arguments)."""
+    """Sweep point function: sigma1/sigma of the torque-removal laws for a sail at pitch ``alpha_n``.
+
+    Parameters
+    ----------
+    N : float
+        Number of tethers (even).
+    L : float
+        Tether length [m].
+    omega : float
+        Spin rate [rad/s].
+    alpha_n : float
+        Pitch angle [rad].
+    V : float
+        Tether voltage [V].
+    n : float
+        Solar-wind number density [m^-3].
+    rho : float
+        Tether linear density [kg/m].
+
+    Returns
+    -------
+    dict of str to float
+        The outputs of the target ``attitude-removal``.
+    """
     from .control import toivanen_janhunen, torque_balance_root, torque_removal
 
     sail = _sail(N, L, omega, V, n=n, rho=rho)
@@ -42,7 +65,30 @@ def removal_point(N: float, L: float, omega: float, alpha_n: float, V: float = 2
 
 def periods_point(N: float, L: float, omega: float, alpha_n: float, V: float = 20.0e3, I_t: float = 1000.0,
                   lam: float = -0.5) -> dict[str, float]:
-    """Linear and exact pitch and precession periods [s] from rest at ``alpha_n`` [rad] (SI arguments)."""
+    """Sweep point function: linear and exact pitch and precession periods from rest at ``alpha_n``.
+
+    Parameters
+    ----------
+    N : float
+        Number of tethers (even).
+    L : float
+        Tether length [m].
+    omega : float
+        Spin rate [rad/s].
+    alpha_n : float
+        Pitch angle [rad].
+    V : float
+        Tether voltage [V].
+    I_t : float
+        Transverse moment of inertia [kg m^2].
+    lam : float
+        lambda [-].
+
+    Returns
+    -------
+    dict of str to float
+        The outputs of the target ``attitude-periods`` [s]; the exact ones for 0 < alpha_n < pi.
+    """
     from .dynamics import heavy_top_periods, linear_periods
 
     sail = _sail(N, L, omega, V, I_t=I_t, lam=lam)
