@@ -596,3 +596,27 @@ def test_advance_fast_path_equals_the_general_loop():
                     assert all(np.array_equal(va[k], vb[k]) for k in va), f.name
                 else:
                     assert va == vb, (f.name, va, vb)
+
+
+def test_status_is_a_named_enum_with_the_integers_kept():
+    """Every path (general loop, advance's fast path, both backends, failures) gives a
+    PropagationStatus member whose integer is the documented one."""
+    from esail.core.propagate import PropagationStatus
+    from esail.results import outcome_row
+
+    assert {s.name: int(s) for s in PropagationStatus} == {
+        "SUCCESS": 0, "TERMINAL_EVENT": 1, "NONFINITE": -1, "STEP_LIMIT": -2, "SOLVER_FAILED": -3}
+    assert STATUS_TERMINAL_EVENT is PropagationStatus.TERMINAL_EVENT
+    stop = Event("x_zero", lambda t, y, p, ops: y[0], terminal=True)
+    results = []
+    for backend in BACKENDS:
+        prop = Propagator(OSC, events=[stop], backend=backend)
+        results += [prop.propagate([1.0, 0.0], 0.0, 5.0, [1.0]),
+                    prop.advance(np.array([1.0, 0.0]), 0.0, 5.0, np.array([1.0])),
+                    prop.propagate([1.0, 0.0], 0.0, 1.0, [1.0]),
+                    Propagator(OSC, backend=backend, max_steps=2).propagate([1.0, 0.0], 0.0, 50.0, [1.0])]
+    for res in results:
+        assert type(res.status) is PropagationStatus
+    assert [r.status.name for r in results] == ["TERMINAL_EVENT", "TERMINAL_EVENT", "SUCCESS", "STEP_LIMIT"] * 2
+    row = outcome_row(results[0])
+    assert row["status"] == 1 and row["status_name"] == "terminal_event" and row["success"] is True

@@ -384,7 +384,8 @@ class HeyokaBackend(Backend):
             return None
         t_fin = ta.time
         y_fin = ta.state.copy()
-        # finite sum => all finite (a NaN or inf propagates); a sum that overflows goes to _run
+        # finite sum => all finite (a NaN or inf propagates); a sum that overflows takes the
+        # general loop
         if not (math.isfinite(t_fin) and math.isfinite(sum(y_fin.tolist()))):
             return None
         outcome = out[0]
