@@ -16,8 +16,9 @@ Map of the package
 ``kernels``      the equations written once for heyoka and numpy: circular (Eq. 2 with Eqs. 9-10) and
                  elliptic (pulsating frame) problems, planar or spatial, and their events
 ``dynamics``     :func:`synodic_scales`, the propagator, :func:`jacobi_constant`, anomaly conversions
-``closed_loop``  :func:`simulate` (P/PD, circular or elliptic; Figs. 4, 6), :class:`ClosedLoopResult`,
-                 :class:`ClosedLoopStatus`, :class:`RunOptions`, :func:`anomaly_scan`
+``closed_loop``  :func:`simulate` (P/PD, circular or elliptic; Figs. 4, 6), :class:`RunOptions`,
+                 :func:`anomaly_scan`
+``results``      :class:`ClosedLoopResult`, :class:`RandomWindResult`, :class:`ClosedLoopStatus`
 ``random_wind``  :func:`simulate_random_wind` (one run with leg-wise pressures, Eqs. 24-27)
 ``hermite``, ``sampling``  extrema and means of a run from its samples (closed-form Hermite maxima)
 ``montecarlo``   :func:`run_monte_carlo` through :mod:`esail.sweep` (reproducible seeds),
@@ -52,8 +53,8 @@ __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
                "EigenvalueCurves", "eigenvalue_curves"],
     "control": ["Feedback", "VoltageLaw", "Perturbation", "PAPER_PERTURBATION"],
     "dynamics": ["jacobi_constant", "jacobi_drift", "synodic_scales"],
-    "closed_loop": ["ClosedLoopStatus", "RunOptions", "ClosedLoopResult", "RandomWindResult", "simulate",
-                    "AnomalyScan", "anomaly_scan", "STATUS_OK", "STATUS_LOST", "STATUS_FAILED"],
+    "results": ["ClosedLoopStatus", "ClosedLoopResult", "RandomWindResult", "STATUS_OK", "STATUS_LOST", "STATUS_FAILED"],
+    "closed_loop": ["RunOptions", "simulate", "AnomalyScan", "anomaly_scan"],
     "random_wind": ["simulate_random_wind"],
     "montecarlo": ["run_monte_carlo", "monte_carlo_run", "random_wind_point", "random_wind_run", "MonteCarloResult",
                    "MonteCarloStatus", "RandomWindSettings", "PAPER_RHO_SUN0"],

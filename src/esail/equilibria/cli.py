@@ -13,7 +13,6 @@ from typing import Any
 
 import click
 
-from ..cli_types import FLOAT
 from .quantities import (AEP_QUANTITIES as _A, CONTROL_QUANTITIES as _K, PERTURBATION_QUANTITIES as _D,
                          PRESSURE_MODELS, RANDOM_WIND_QUANTITIES as _W, SIMULATION_QUANTITIES as _S)
 

@@ -29,8 +29,9 @@ from ..solarwind import PressureModel, pressure_model
 from ..sweep import PointResult, monte_carlo, point_rng, run_sweep
 from .control import Feedback, Perturbation, VoltageLaw
 from .design import Aep, aep_at_distance, aep_for_acceleration
-from .closed_loop import MAX_LEGS, RandomWindResult
+from .closed_loop import MAX_LEGS
 from .random_wind import simulate_random_wind
+from .results import RandomWindResult
 
 __all__ = ["random_wind_point", "run_monte_carlo", "monte_carlo_run", "MonteCarloResult", "MonteCarloStatus",
            "MonteCarloOptions", "RandomWindSettings", "PAPER_RHO_SUN0", "OUTPUTS", "MC_SAMPLE_INTERVAL",

@@ -20,10 +20,10 @@ from ..constants import AU, DAY, YEAR
 from ..errors import InputError, check_finite, check_range
 from . import dynamics as dyn
 from . import kernels as kern
-from .closed_loop import (MAX_DURATION, MAX_LEGS, MERGE_CAP, STATUS_OK, RandomWindResult, RunOptions, RunSetup,
-                          _initial_state, check_common, outcome)
+from .closed_loop import MAX_DURATION, MAX_LEGS, MERGE_CAP, RunOptions, RunSetup, _initial_state, check_common, outcome
 from .control import PAPER_PERTURBATION, Feedback, Perturbation, VoltageLaw
 from .design import Aep
+from .results import STATUS_OK, RandomWindResult
 from .sampling import postprocess, sample_grid, samples, scales
 
 __all__ = ["simulate_random_wind"]

@@ -13,7 +13,8 @@ from ..constants import AU, DEG, KM, KV, MM_S2, NPA, YEAR
 from ..equilibria.linear import EigenvalueCurves
 from ..equilibria.montecarlo import MonteCarloResult
 from ..equilibria.sensitivity import PressureTail, SensitivityStudy
-from ..equilibria.closed_loop import AnomalyScan, ClosedLoopResult, RandomWindResult
+from ..equilibria.closed_loop import AnomalyScan
+from ..equilibria.results import ClosedLoopResult, RandomWindResult
 from .thrust import _ax
 
 __all__ = ["plot_eigenvalues", "plot_trajectory", "plot_distance", "plot_beta_variation", "plot_radial_history",
