@@ -11,7 +11,8 @@ from esail.attitude import (
     torque_balance_root, torque_removal, tether_loads, zero_drift_clock_angle,
 )
 from esail.attitude import kernels as k
-from esail.attitude.control import law_ratio, modulated_loads, symmetric_clock_angle
+from esail.attitude.closed_loop import modulated_loads
+from esail.attitude.control import law_ratio, symmetric_clock_angle
 from esail.constants import DEG, HOUR, KM, RPH
 from esail.errors import InputError
 

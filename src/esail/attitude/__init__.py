@@ -14,13 +14,15 @@ Map of the package
   tether-by-tether model of the appendix (Eqs. 43-51): :func:`tether_loads`, vectorised over
   tethers and quadrature nodes, per-tether sigma_k and shapes; :func:`half_sail_sigma` (Sec. 4).
 * :mod:`.dynamics` -- :func:`simulate_attitude` (Eqs. 11-20, quaternion or 3-1-2 Euler form, thrust
-  in the inertial frame), :func:`linear_periods`, :func:`heavy_top_periods` (exact), :func:`measure_periods`.
+  in the inertial frame); :mod:`.periods` -- :func:`linear_periods`, :func:`heavy_top_periods` (exact),
+  :func:`measure_periods`.
 * :mod:`.control` -- torque removal: :func:`torque_removal` (Eq. 40 and two variants),
   :func:`torque_balance_root` (numerical root of the tether-by-tether balance), :func:`toivanen_janhunen`
   (Eq. 42), :func:`removal_curves` (Fig. 9), :func:`partition_average` (residual over the switching
-  cycle), :func:`simulate_torque_removal` (closed loop with the voltages switching tether by tether).
-* :mod:`.kernels` -- the float kernels (frames, loads, equations of motion written once for heyoka
-  and numpy).
+  cycle); :mod:`.closed_loop` -- :func:`simulate_torque_removal` (closed loop with the voltages
+  switching tether by tether), :func:`zero_drift_clock_angle`.
+* :mod:`.kernels` -- the float kernels (loads, equations of motion written once for heyoka and
+  numpy); :mod:`.frames` -- pitch/clock angles, Euler angles, quaternions.
 * :mod:`.quantities` -- the inputs, each declared once (range, unit, help); :mod:`.scenario`, :mod:`.cli`,
   :mod:`.targets` -- scenario files, ``esail attitude``, sweep targets (imported by esail's plugin hooks);
   :mod:`.analysis` -- ``run(spec)`` and ``write_outputs`` of the command.
@@ -39,12 +41,12 @@ import lazy_loader
 # Names are loaded on first use (SPEC 1), so that ``esail.attitude.cli`` and ``.scenario``, which the
 # ``esail`` command imports at start-up, do not pull in the numerical modules.
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
-    "control": ["LAWS", "ClosedLoopHistory", "PartitionAverage", "RemovalCurves", "RootResult", "TorqueRemoval",
-                "TorqueRemovalStatus", "partition_average", "removal_curves", "simulate_torque_removal",
-                "symmetric_clock_angle", "toivanen_janhunen", "torque_balance_root", "torque_removal",
-                "zero_drift_clock_angle"],
-    "dynamics": ["AttitudeHistory", "AttitudeStatus", "HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement",
-                 "SimulationOptions", "heavy_top_periods", "linear_periods", "measure_periods", "simulate_attitude"],
+    "control": ["LAWS", "PartitionAverage", "RemovalCurves", "RootResult", "TorqueRemoval", "partition_average",
+                "removal_curves", "symmetric_clock_angle", "toivanen_janhunen", "torque_balance_root", "torque_removal"],
+    "closed_loop": ["ClosedLoopHistory", "TorqueRemovalStatus", "simulate_torque_removal", "zero_drift_clock_angle"],
+    "dynamics": ["AttitudeHistory", "AttitudeStatus", "SimulationOptions", "simulate_attitude"],
+    "periods": ["HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement", "heavy_top_periods", "linear_periods",
+                "measure_periods"],
     "loads": ["TetherLoads", "compact_loads", "half_sail_sigma", "tether_azimuths", "tether_loads"],
     "sail": ["SpinningSail", "from_case"],
     "shape": ["ShapeIntegrals", "TetherShape"],

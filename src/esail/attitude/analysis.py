@@ -88,7 +88,8 @@ class AttitudeRun:
 def _free_motion(spec: Any, sail: Any) -> tuple[Any, dict[str, Any]]:
     """The uncontrolled history and its periods (linear, measured and, from rest, exact)."""
     from ..errors import EsailError
-    from .dynamics import heavy_top_periods, linear_periods, measure_periods, simulate_attitude
+    from .dynamics import simulate_attitude
+    from .periods import heavy_top_periods, linear_periods, measure_periods
 
     init = spec.initial_si()
     hist = simulate_attitude(sail, spec.duration(), num=spec.run.num, form=spec.run.form, torque=spec.run.torque,
@@ -105,7 +106,7 @@ def _free_motion(spec: Any, sail: Any) -> tuple[Any, dict[str, Any]]:
 def _closed_loop(spec: Any, sail: Any) -> Any:
     """The closed loop of ``[control]`` (None without it); the pitch to hold is checked by the scenario."""
     from ..constants import HOUR
-    from . import control as ctl
+    from . import closed_loop as ctl
 
     c = spec.control
     if c is None:

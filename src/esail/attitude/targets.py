@@ -89,7 +89,7 @@ def periods_point(N: float, L: float, omega: float, alpha_n: float, V: float = 2
     dict of str to float
         The outputs of the target ``attitude-periods`` [s]; the exact ones for 0 < alpha_n < pi.
     """
-    from .dynamics import heavy_top_periods, linear_periods
+    from .periods import heavy_top_periods, linear_periods
 
     sail = _sail(N, L, omega, V, I_t=I_t, lam=lam)
     lin = linear_periods(sail.h, lam, omega)
