@@ -1,4 +1,4 @@
-"""Benchmark: minimum-time transfers (issue 6, Performance).
+"""Benchmark: minimum-time transfers (the performance targets of docs/transfer.md).
 
 Run:  python bench/bench_transfer.py [--skip-studies]
 

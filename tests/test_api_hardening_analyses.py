@@ -24,14 +24,14 @@ def scaled(x, unit):
 @API
 @given(r1=wild, a_c=wild, model=st.sampled_from(["refined", "classical", "nope"]), alpha_max=wild)
 def test_min_time_transfer(r1, a_c, model, alpha_max):
-    from esail.transfer import min_time_transfer
+    from esail.transfer import SearchSettings, min_time_transfer
 
     kw = {"alpha_max": scaled(alpha_max, 30 * DEG)} if model == "classical" else {}
     try:
         # a small work budget (integration steps) bounds the search the same way on any machine;
         # the wall-clock limit is only the outer guard, far above what 2e5 steps take
         res = min_time_transfer(1.0 * AU, scaled(r1, AU), scaled(a_c, MM_S2), model, effort="quick",
-                                max_work=2e5, time_limit=25.0, **kw)
+                                settings=SearchSettings(max_work=2e5, time_limit=25.0), **kw)
     except InputError as exc:
         assert str(exc).split(" ")[0] in ("r0", "r1", "a_c", "alpha_max", "model", "r1/r0", "transfer:", "effort")
         return

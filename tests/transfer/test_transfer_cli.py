@@ -66,12 +66,14 @@ def test_bad_requests_one_line_exit_2_nothing_written(tmp_path, capsys, argv, ex
 
 
 def test_non_convergence_is_reported_with_exit_1(tmp_path, capsys, monkeypatch):
+    import dataclasses
+
     import esail.transfer.solve as solve
 
     real = solve.min_time_transfer
 
     def hopeless(*args, **kwargs):
-        return real(*args, **{**kwargs, "max_work": 1.0})
+        return real(*args, **{**kwargs, "settings": dataclasses.replace(kwargs["settings"], max_work=1.0)})
 
     monkeypatch.setattr(solve, "min_time_transfer", hopeless)
     out = tmp_path / "never"
@@ -88,15 +90,13 @@ def test_examples_load():
 
 
 def test_scenario_and_api_share_the_default_budget():
-    import inspect
-
     from esail.transfer.scenario import TransferSpec
-    from esail.transfer.solve import DEFAULT_MAX_WORK, DEFAULT_TIME_LIMIT, min_time_transfer
+    from esail.transfer.settings import DEFAULT_MAX_WORK, DEFAULT_TIME_LIMIT, SearchSettings
 
     spec = TransferSpec(r1_au=1.5, a_c_mm_s2=1.0)
     assert spec.search_seconds == DEFAULT_TIME_LIMIT and spec.max_work == DEFAULT_MAX_WORK
-    params = inspect.signature(min_time_transfer).parameters
-    assert params["time_limit"].default == DEFAULT_TIME_LIMIT and params["max_work"].default == DEFAULT_MAX_WORK
+    api = SearchSettings()
+    assert api.time_limit == DEFAULT_TIME_LIMIT and api.max_work == DEFAULT_MAX_WORK
 
 
 def _r1_sweep(tmp_path, r1_au):

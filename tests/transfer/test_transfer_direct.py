@@ -4,7 +4,7 @@ Hermite-Simpson collocation (CasADi + IPOPT) agree to 0.1% at points of both stu
 import pytest
 
 from esail.constants import AU, MM_S2
-from esail.transfer import min_time_transfer
+from esail.transfer import SearchSettings, min_time_transfer
 from esail.transfer import direct
 
 pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not installed")
@@ -19,7 +19,7 @@ MARS = 1.524 * AU
     ("refined", 1.0, 0.5),        # Fig. 13, inward
 ])
 def test_indirect_equals_direct_to_0p1_percent(model, a_c_mm_s2, r1_au):
-    ind = min_time_transfer(AU, r1_au * AU, a_c_mm_s2 * MM_S2, model, n_output=801)
+    ind = min_time_transfer(AU, r1_au * AU, a_c_mm_s2 * MM_S2, model, settings=SearchSettings(n_output=801))
     assert ind.success, ind.message
     d = direct.direct_transfer(AU, r1_au * AU, a_c_mm_s2 * MM_S2, model, segments=100, initial=ind)
     assert d.success, d.message

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from esail.constants import AU, GM_SUN, MM_S2
-from esail.transfer import min_time_transfer
-from esail.transfer.singular import SINGULAR, insert_arc
+from esail.transfer import SearchSettings, min_time_transfer
+from esail.transfer.singular import SINGULAR
+from esail.transfer.structures import insert_arc
 
 R1 = 2.0 * AU
 
@@ -89,7 +90,8 @@ def test_fixed_angle_from_a_free_optimum_with_a_singular_arc(far):
     # the fixed-angle NLP has slower local optima (120 and 160 segments end 1.6-2.3% slower
     # from the extremal): none is faster, and the best matches it
     ds = [direct.direct_transfer(AU, R1, 1.0 * MM_S2, "refined", segments=n, initial=res,
-                                 theta1=res.theta_final, interpolate_controls=True) for n in (80, 120)]
+                                 theta1=res.theta_final,
+                                 options=direct.DirectOptions(interpolate_controls=True)) for n in (80, 120)]
     assert all(d.success for d in ds)
     assert min(d.tof for d in ds) >= res.tof * (1 - 1e-4)
     assert min(d.tof for d in ds) == pytest.approx(res.tof, rel=1e-4)
@@ -150,8 +152,8 @@ def test_far_outward_singular_structures(model, r1_au, structure):
 def test_grazing_rate_flags_the_end_of_the_bang_off_family():
     # the switch back to thrust becomes tangential (d phi/dt -> 0) as r1 -> 1.6955 au, where
     # the family ends and a singular arc is born; at Earth-Mars it is an ordinary switch
-    from esail.transfer.singular import grazing_rate
-    from esail.transfer.solve import _check
+    from esail.transfer.structures import grazing_rate
+    from esail.transfer.verify import check_extremal as _check
     from esail.transfer.shooting import ShootingProblem
     from esail.transfer.hamiltonian import law_for, thrust_scale_nd
     from esail.scales import HELIO
@@ -184,7 +186,7 @@ def test_longest_classical_inward_spiral_within_the_default_budget():
     # Earth to 0.3 au at 0.1 mm/s^2 (classical), the longest cold start of the surveys: the
     # chain of final orbits meets a fold of the followed family every few percent of r1 (more
     # revolutions); it sets the default work budget (docs/design.md, "Determinism")
-    from esail.transfer.solve import DEFAULT_MAX_WORK
+    from esail.transfer.settings import DEFAULT_MAX_WORK
 
     res = min_time_transfer(AU, 0.3 * AU, 0.1 * MM_S2, "classical")
     assert res.success and res.status == 0, res.message
@@ -217,7 +219,7 @@ def test_a_slower_machine_takes_the_same_path(far, monkeypatch):
     real = time.perf_counter
     t0 = real()
     monkeypatch.setattr(work.time, "perf_counter", lambda: t0 + 40.0 * (real() - t0))
-    slow = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", time_limit=1e5)
+    slow = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", settings=SearchSettings(time_limit=1e5))
     assert slow.success and slow.method == far.method and slow.arc_modes == far.arc_modes
     assert [a.start for a in slow.attempts] == [a.start for a in far.attempts]
     assert slow.work == far.work and slow.tof == pytest.approx(far.tof, rel=1e-12)
@@ -227,11 +229,11 @@ def test_the_guard_cuts_a_search_short_and_says_so(monkeypatch):
     import time
 
     from esail.transfer import work
-    from esail.transfer.solve import STATUS_TIME_LIMIT
+    from esail.transfer.results import STATUS_TIME_LIMIT
 
     real = time.perf_counter
     t0 = real()
     monkeypatch.setattr(work.time, "perf_counter", lambda: t0 + 1e4 * (real() - t0))
-    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", time_limit=60.0)
+    res = min_time_transfer(AU, R1, 1.0 * MM_S2, "refined", settings=SearchSettings(time_limit=60.0))
     assert not res.success and res.status == STATUS_TIME_LIMIT
     assert "wall-clock guard fired" in res.message and "raise time_limit" in res.message

@@ -12,7 +12,7 @@ from esail.constants import DEG, MM_S2
 from esail.core.propagate import NUMPY_OPS
 from esail.errors import InputError
 from esail.scales import HELIO
-from esail.transfer import CircleLaw, ClassicalLaw, PolynomialLaw, hamiltonian, law_for
+from esail.transfer import CircleLaw, ClassicalLaw, PolynomialLaw, SearchSettings, hamiltonian, law_for
 from esail.transfer.dynamics import canonical_rhs, rhs_function
 from esail.transfer.hamiltonian import thrust_scale_nd
 from esail.transfer.shooting import ShootingProblem
@@ -138,7 +138,7 @@ def test_variational_jacobian_with_saltation_matches_finite_differences(model, r
     from esail.constants import AU
     from esail.transfer import min_time_transfer
 
-    z = np.array(min_time_transfer(AU, r1 * AU, a_c * MM_S2, model, n_output=2).seed.z)
+    z = np.array(min_time_transfer(AU, r1 * AU, a_c * MM_S2, model, settings=SearchSettings(n_output=2)).seed.z)
     z += np.array([1e-3, -1e-3, 0.0])    # off the solution: a general point of the map
     F, J, ex = sp.evaluate(z)
     assert len(ex.switch_t) >= 1          # the check crosses switches

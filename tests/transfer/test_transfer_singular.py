@@ -10,8 +10,8 @@ import pytest
 from esail.core.propagate import NUMPY_OPS
 from esail.transfer.dynamics import canonical_rhs
 from esail.transfer.hamiltonian import CircleLaw, law_for
-from esail.transfer.singular import (SINGULAR, _drop_arc, singular_rhs, singular_throttle, structure_from_direct,
-                                     switching, switching_rate)
+from esail.transfer.multiarc import drop_arc as _drop_arc, structure_from_direct
+from esail.transfer.singular import SINGULAR, singular_rhs, singular_throttle, switching, switching_rate
 
 LAW = law_for("refined")[0]
 ON = next(m for m in LAW.modes if m.tau > 0)

@@ -9,7 +9,8 @@ import pytest
 from esail.constants import AU, DAY, DEG, MM_S2
 from esail.errors import InputError
 from esail.transfer import CircleLaw, eq49_flight_time, law_for, min_time_transfer, verify
-from esail.transfer.solve import STATUS_NOT_CONVERGED, STATUS_TIME_LIMIT
+from esail.transfer import SearchSettings
+from esail.transfer.results import STATUS_NOT_CONVERGED, STATUS_TIME_LIMIT
 
 FIXED_ANGLE_WORK = 2e5   # work units: the free problem converges, the fixed-angle continuation cannot
 
@@ -128,7 +129,7 @@ def test_unreachable_fixed_angle_is_a_result_not_an_exception(em_pair):
     # a work budget too small for the direct continuation: a reported failure with what was tried
     free = em_pair[0]
     res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 2.5) % (2 * math.pi),
-                            max_work=FIXED_ANGLE_WORK)
+                            settings=SearchSettings(max_work=FIXED_ANGLE_WORK))
     assert not res.success and res.status in (1, 2)
     assert "fixed final angle" in res.message and math.isnan(res.tof)
     assert res.work == pytest.approx(FIXED_ANGLE_WORK, rel=0.5)
@@ -168,14 +169,14 @@ def test_bad_input_raises_input_error(kwargs, match):
 
 def test_non_convergence_is_a_result_not_an_exception():
     # a work budget of one integration: every stage stops at once, deterministically
-    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", max_work=1.0)
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", settings=SearchSettings(max_work=1.0))
     assert not res.success and res.status == STATUS_NOT_CONVERGED
     assert "no start converged" in res.message and "best residual" in res.message
     assert math.isnan(res.tof) and res.history is None
 
 
 def test_the_wall_clock_guard_is_a_result_that_says_so():
-    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", time_limit=0.0)
+    res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", settings=SearchSettings(time_limit=0.0))
     assert not res.success and res.status == STATUS_TIME_LIMIT
     assert res.message.startswith("time limit: the wall-clock guard fired") and math.isnan(res.tof)
 
@@ -185,7 +186,7 @@ def test_the_wall_clock_guard_is_a_result_that_says_so():
                                           (dict(time_limit=-1.0), "time_limit = -1.0")])
 def test_bad_budgets_raise_input_error(kwargs, match):
     with pytest.raises(InputError, match=match):
-        min_time_transfer(AU, MARS, 1.0 * MM_S2, **kwargs)
+        min_time_transfer(AU, MARS, 1.0 * MM_S2, settings=SearchSettings(**kwargs))
 
 
 def test_same_request_same_search():
@@ -220,11 +221,11 @@ def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2, m
     # reversing time and mirroring the polar angle maps an r0 -> r1 transfer onto r1 -> r0 with the
     # same thrust set (symmetric in a_theta): the minimum times are equal. The inward one is
     # solved without the cold start's own time-reversal stage, so the two are independent
-    import esail.transfer.solve as solve
+    import esail.transfer.starts as starts
 
-    monkeypatch.setattr(solve, "_time_reversed", lambda p, deadline: False)
-    out = min_time_transfer(AU, MARS, a_c_mm_s2 * MM_S2, model, n_output=2)
-    back = min_time_transfer(MARS, AU, a_c_mm_s2 * MM_S2, model, n_output=2)
+    monkeypatch.setattr(starts, "time_reversed", lambda p, deadline: False)
+    out = min_time_transfer(AU, MARS, a_c_mm_s2 * MM_S2, model, settings=SearchSettings(n_output=2))
+    back = min_time_transfer(MARS, AU, a_c_mm_s2 * MM_S2, model, settings=SearchSettings(n_output=2))
     assert out.success and back.success
     assert not back.method.startswith("time-reversed")      # found independently of `out`
     assert back.tof == pytest.approx(out.tof, rel=1e-7)
@@ -249,7 +250,7 @@ def test_cold_start_of_a_long_inward_classical_spiral():
     assert res.residual < 1e-8 and res.h_drift < 1e-8
     # the mirror problem 0.3 au -> Earth has the same minimum time (time reversal; the inward
     # search did not use its time-reversal stage here: the outward cold start fails)
-    back = min_time_transfer(0.3 * AU, AU, 1.0 * MM_S2, "classical", n_output=2)
+    back = min_time_transfer(0.3 * AU, AU, 1.0 * MM_S2, "classical", settings=SearchSettings(n_output=2))
     assert back.success, back.message
     assert "time-reversed" not in res.method + back.method
     assert back.tof == pytest.approx(res.tof, rel=1e-7)
@@ -318,7 +319,8 @@ def test_singular_extremal_agrees_with_direct_collocation(singular_case):
 
     _, res = singular_case
     ds = [direct.direct_transfer(AU, MARS, 1.0 * MM_S2, "refined", segments=n, initial=res,
-                                 theta1=res.theta_final, interpolate_controls=True) for n in (80, 120, 160)]
+                                 theta1=res.theta_final,
+                                 options=direct.DirectOptions(interpolate_controls=True)) for n in (80, 120, 160)]
     assert all(d.success for d in ds)
     assert min(d.tof for d in ds) >= res.tof * (1 - 1e-4)
     assert min(d.tof for d in ds) == pytest.approx(res.tof, rel=1e-4)
@@ -335,10 +337,10 @@ def test_fixed_angle_minimum_time_grows_with_the_phase_lag(em_pair):
 def test_direct_solution_is_returned_where_the_multi_arc_shooting_fails(singular_case, monkeypatch):
     # the last resort of the fixed-angle search, forced here by switching the multi-arc
     # shooting off: the 240-segment collocation, checked against the 80-segment one
-    import esail.transfer.solve as solve
+    import esail.transfer.fixed_angle as fixed_angle
 
     free, ext = singular_case
-    monkeypatch.setattr(solve, "_singular_extremal", lambda *a, **k: False)
+    monkeypatch.setattr(fixed_angle, "singular_extremal", lambda *a, **k: False)
     res = min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 1.0) % (2 * math.pi))
     assert res.success and res.status == 3 and res.solver == "direct", res.message
     assert res.mesh_difference < 1e-3 and len(res.singular_arcs) >= 1

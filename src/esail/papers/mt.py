@@ -222,18 +222,18 @@ def _earth_mars_times(ctx: PartContext, st15, ac_vals: np.ndarray, inv15, r_mars
     """The published Earth-Mars flight times: a_c = 0.1 mm/s^2 (full-precision and printed d, R) and
     the refined-over-classical ratios of Fig. 15."""
     from ..constants import AU, DAY
-    from ..transfer import CircleLaw, min_time_transfer
+    from ..transfer import CircleLaw, SearchSettings, min_time_transfer
 
     t_ref = st15.tof("refined")
     t_cla = st15.tof("classical")
     i01 = int(np.argmin(np.abs(ac_vals - 0.1 * MM_S2)))
     i1 = int(np.argmin(np.abs(ac_vals - 1.0 * MM_S2)))
     em_low = min_time_transfer(AU, r_mars, 0.1 * MM_S2, "refined", guess=st15.seed("refined", i01),
-                               effort="quick", n_output=2001)
+                               effort="quick", settings=SearchSettings(n_output=2001))
     tof_low = em_low.tof_days
     printed = CircleLaw(0.7477, 0.2523)
     em_printed = min_time_transfer(AU, r_mars, 0.1 * MM_S2, printed, guess=em_low,
-                                   effort="quick", n_output=2)
+                                   effort="quick", settings=SearchSettings(n_output=2))
     inv_low = ctx.invariant(f"Earth-Mars, refined, a_c = 0.1 mm/s^2 ({em_low.tof_days:.1f} days)", H_NAME,
                             em_low.h_drift, H_TOL)
     inv_pr = ctx.invariant("Earth-Mars, a_c = 0.1 mm/s^2, printed d = 0.7477, R = 0.2523", H_NAME,

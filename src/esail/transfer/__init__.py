@@ -13,37 +13,37 @@ parametric studies and the approximate formula Eq. (49).
 Map of the package
 ------------------
 ``hamiltonian``  H written once (Eqs. 17-18 at the optimum of each control-law mode); the laws:
-                 :class:`CircleLaw` (refined, Eqs. 37-44 with |delta| in Eq. 41),
-                 :class:`ClassicalLaw` (Eq. 3, alpha_max a parameter), :class:`PolynomialLaw`
-                 (Eq. 25 maximised numerically: the check of the analytical law); control-law
-                 tables for Figs. 7-9
+                 :class:`CircleLaw` (refined, Eqs. 37-44), :class:`ClassicalLaw` (Eq. 3),
+                 :class:`PolynomialLaw` (Eq. 25 maximised numerically); control-law tables
 ``dynamics``     the state-costate system (Eqs. 11-14, 19-22) and its variational form compiled by
-                 heyoka (:mod:`esail.core.propagate`); extremals with the bang-off switches located
-                 as events and the saltation of the tangents at each switch
-``shooting``     the TPBVP (Eqs. 27-28, H(t1) = 1, lam_theta = 0 or a fixed final angle): unknowns,
-                 residuals, exact Jacobian, Levenberg-Marquardt
-``solve``        :func:`min_time_transfer` (SI in, :class:`TransferResult` out): cold start without a
-                 guess (adjoint-control starts, Eq. 49, multistart, continuation in a_c, a direct
-                 seed as last resort), verification, the fastest of the verified extremals;
+                 heyoka; extremals with the switches located as events and the saltation
+``shooting``     the TPBVP (Eqs. 27-28): unknowns, residuals, exact Jacobian, Levenberg-Marquardt
+``singular``     the singular throttle and singular-arc dynamics; ``multiarc``: shooting on a
+                 prescribed structure of bang and singular arcs; ``structures``: structure
+                 changes and the structure continuation in r1
+``solve``        :func:`min_time_transfer` (SI in, :class:`TransferResult` out): the strategy;
                  :func:`eq49_flight_time`
+``results``      :class:`TransferResult`, :class:`TransferStatus`, :class:`Attempt`, :class:`Seed`,
+                 :class:`TransferHistory`
+``settings``     :class:`SearchSettings` (options and tuning constants), the ``effort`` presets
+``work``         the explicit work meter (budgets in integration steps, the wall-clock guard)
+``search``       the state of one search and its candidates; ``starts``: the cold start and the
+                 continuation from a guess; ``continuation``: the one continuation driver;
+                 ``chain``: the chain of final orbits; ``fixed_angle``: the fixed-final-angle
+                 search; ``verify``: the checks; ``outcome``: the result from the candidates
 ``direct``       direct collocation (CasADi + IPOPT, Hermite-Simpson): the independent cross-check
 ``study``        Figs. 13 and 15 through :func:`esail.sweep.run_sweep` continuation chains
-``targets``      the sweep target ``transfer``
-``scenario``     the ``analysis = "transfer"`` scenario model;  ``cli``: ``esail transfer``
+``targets``      the sweep target ``transfer``; ``scenario``: the scenario model; ``cli``: the command
 """
 
-from .hamiltonian import (
-    STATE_NAMES, CircleLaw, ClassicalLaw, ControlLaw, ControlLawTable, PolynomialLaw, control_law_table,
-    hamiltonian, law_for,
-)
-from .solve import (
-    EFFORTS, Attempt, Seed, TransferHistory, TransferResult, eq49_flight_time, min_time_transfer, verify,
-)
-from .study import TransferStudy, study_point_result, transfer_study
+import lazy_loader
 
-__all__ = [
-    "STATE_NAMES", "hamiltonian", "ControlLaw", "CircleLaw", "ClassicalLaw", "PolynomialLaw", "law_for",
-    "ControlLawTable", "control_law_table", "min_time_transfer", "TransferResult", "TransferHistory",
-    "Attempt", "Seed", "EFFORTS", "eq49_flight_time", "verify", "TransferStudy", "transfer_study",
-    "study_point_result",
-]
+__getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
+    "hamiltonian": ["STATE_NAMES", "hamiltonian", "ControlLaw", "CircleLaw", "ClassicalLaw", "PolynomialLaw",
+                    "law_for", "ControlLawTable", "control_law_table"],
+    "solve": ["min_time_transfer", "eq49_flight_time"],
+    "results": ["TransferResult", "TransferHistory", "TransferStatus", "Attempt", "Seed"],
+    "settings": ["SearchSettings", "Effort", "EFFORTS"],
+    "verify": ["verify"],
+    "study": ["TransferStudy", "transfer_study", "study_point_result"],
+})

@@ -85,16 +85,16 @@ def _study(spec: Any) -> Any:
 def _direct(res: Any, t: Any) -> Any:
     from ..constants import GM_SUN
     from ..errors import EsailError
-    from .direct import available, direct_transfer
+    from .direct import DirectOptions, available, direct_transfer
 
     if not available():
         raise EsailError("--direct needs CasADi: pip install casadi")
     n1 = math.sqrt(GM_SUN / res.r1 ** 3) if res.moving_target else 0.0
     # a fixed final angle: the same goal, the total angle the solution meets
-    fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1,
-                                           "interpolate_controls": True}
+    fixed = {} if res.theta1 is None else {"theta1": res.theta_final - n1 * res.tof, "target_rate": n1}
+    opts = DirectOptions(max_wall_time=t.search_seconds, interpolate_controls=res.theta1 is not None)
     return direct_transfer(res.r0, res.r1, res.a_c, t.model, alpha_max=_alpha_max(t), initial=res,
-                           max_wall_time=t.search_seconds, segments=200, **fixed)
+                           segments=200, options=opts, **fixed)
 
 
 def run(spec: Any, *, direct: bool = False) -> TransferRun:
@@ -122,6 +122,7 @@ def run(spec: Any, *, direct: bool = False) -> TransferRun:
     import heyoka
 
     from ..constants import AU, DEG, MM_S2
+    from .settings import SearchSettings
     from .solve import min_time_transfer
 
     # trial shots that dive into the Sun make heyoka log warnings on stderr; the search handles
@@ -132,8 +133,8 @@ def run(spec: Any, *, direct: bool = False) -> TransferRun:
     t = spec.transfer
     res = min_time_transfer(t.r0_au * AU, t.r1_au * AU, t.a_c_mm_s2 * MM_S2, t.model, alpha_max=_alpha_max(t),
                             theta1=None if t.theta1_deg is None else t.theta1_deg * DEG,
-                            moving_target=t.moving_target, effort=t.effort, max_work=t.max_work,
-                            time_limit=t.search_seconds)
+                            moving_target=t.moving_target, effort=t.effort,
+                            settings=SearchSettings(max_work=t.max_work, time_limit=t.search_seconds))
     d = _direct(res, t) if direct and res.success else None
     return TransferRun(spec=spec, result=res, direct=d)
 

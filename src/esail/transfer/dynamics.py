@@ -26,13 +26,31 @@ from ..core.propagate import Event, OdeSystem, Propagator
 from ..core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .hamiltonian import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, ControlLaw, hamiltonian
 from . import work
+from .work import WorkMeter
 
 __all__ = ["canonical_rhs", "variational_rhs", "exit_event_fn", "ode_system", "Extremal",
            "ExtremalPropagator", "propagator_for"]
 
 
 def canonical_rhs(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 1.0) -> list[Any]:
-    """dy/dt = (dH/dlam, -dH/dx) for y = (x, lam), H* from :func:`hamiltonian`."""
+    """dy/dt = (dH/dlam, -dH/dx) for y = (x, lam), H* from :func:`hamiltonian`.
+
+    Parameters
+    ----------
+    y : sequence
+        States and costates (canonical; floats, arrays or heyoka expressions).
+    p : sequence
+        The mode's parameters (a_c r_E^n, k0_r, k0_theta, k1, ...).
+    ops : object
+        The operations of the propagation layer (or its differentiating wrapper).
+    exponent : float
+        The thrust's exponent n of (r_E/r)^n.
+
+    Returns
+    -------
+    list
+        dy/dt, 8 entries.
+    """
     g = gradient(lambda yy, o: hamiltonian(yy, p, o, exponent), list(y), ops)
     n = N_STATE // 2
     return [g[n + i] for i in range(n)] + [-g[i] if not _is_zero(g[i]) else 0.0 for i in range(n)]
@@ -43,8 +61,28 @@ def _is_zero(x: Any) -> bool:
 
 
 def variational_rhs(y: Sequence[Any], p: Sequence[Any], ops: Any, k: int, exponent: float = 1.0) -> list[Any]:
-    """The canonical equations followed by k tangent vectors: y = (y8, w_1, ..., w_k) with
-    dw_j/dt = (d f / d y8) w_j, all from the one Hamiltonian."""
+    """The canonical equations followed by k tangent vectors, all from the one Hamiltonian.
+
+    y = (y8, w_1, ..., w_k) with dw_j/dt = (d f / d y8) w_j.
+
+    Parameters
+    ----------
+    y : sequence
+        States and costates (canonical; floats, arrays or heyoka expressions).
+    p : sequence
+        The mode's parameters (a_c r_E^n, k0_r, k0_theta, k1, ...).
+    ops : object
+        The operations of the propagation layer (or its differentiating wrapper).
+    k : int
+        Number of tangent vectors.
+    exponent : float
+        The thrust's exponent n.
+
+    Returns
+    -------
+    list
+        dy/dt, 8 (1 + k) entries.
+    """
     tag = new_tag()
     base = [Dual(y[i], [y[N_STATE * (j + 1) + i] for j in range(k)], tag) for i in range(N_STATE)]
     f = canonical_rhs(base, p, DualOps(ops), exponent)
@@ -62,13 +100,43 @@ def variational_rhs(y: Sequence[Any], p: Sequence[Any], ops: Any, k: int, expone
 
 
 def exit_event_fn(t: Any, y: Sequence[Any], p: Sequence[Any], ops: Any) -> Any:
-    """g = e_u lam_u + e_v lam_v - e_abs |lam|: positive on the current mode, zero at its ends."""
+    """The exit event g = e_u lam_u + e_v lam_v - e_abs |lam| (positive on the mode, zero at its ends).
+
+    Parameters
+    ----------
+    t : Any
+        Time (unused).
+    y : sequence
+        States and costates.
+    p : sequence
+        The mode's parameters (the event coefficients are p[4:7]).
+    ops : object
+        The operations of the propagation layer.
+
+    Returns
+    -------
+    Any
+        g.
+    """
     lam_u, lam_v = y[6], y[7]
     return p[4] * lam_u + p[5] * lam_v - p[6] * ops.sqrt(lam_u * lam_u + lam_v * lam_v)
 
 
 def ode_system(k: int = 0, exponent: float = 1.0) -> OdeSystem:
-    """The OdeSystem of the extremal with ``k`` tangent vectors (k = 0: states and costates)."""
+    """The OdeSystem of the extremal with ``k`` tangent vectors (k = 0: states and costates).
+
+    Parameters
+    ----------
+    k : int
+        Number of tangent vectors.
+    exponent : float
+        The thrust's exponent n.
+
+    Returns
+    -------
+    OdeSystem
+        The system.
+    """
     names = list(STATE_NAMES) + [f"w{j}_{s}" for j in range(k) for s in STATE_NAMES]
     tag = "" if exponent == 1.0 else f"_n{exponent:g}".replace(".", "p")
     if k == 0:
@@ -84,9 +152,26 @@ def ode_system(k: int = 0, exponent: float = 1.0) -> OdeSystem:
 class Extremal:
     """One integrated extremal (canonical units).
 
-    ``switch_t`` [-]: the times the mode changed; ``modes``: the mode index on each arc
-    (len(switch_t) + 1 entries); ``y1``: the state at the final time; ``w1``: the tangents
-    (8, k) there; ``dense``: continuous output per arc (list of (t_a, t_b, DenseOutput)).
+    Parameters
+    ----------
+    success : bool
+        Whether it reached t1.
+    message : str
+        What happened.
+    t1 : float
+        The final time [-].
+    y1 : numpy.ndarray
+        The state and costates at the final time (8,).
+    w1 : numpy.ndarray or None
+        The tangents (8, k) there.
+    switch_t : list of float
+        The times the mode changed [-].
+    modes : list of int
+        The mode index on each arc (len(switch_t) + 1 entries).
+    arcs : list of tuple
+        Continuous output per arc: (t_a, t_b, DenseOutput).
+    n_steps : int
+        Integration steps taken.
     """
 
     success: bool
@@ -117,12 +202,27 @@ class Extremal:
 class ExtremalPropagator:
     """Integrates extremals of one control law, with ``k`` tangent vectors (0, 2 or 3).
 
-    Parameters: ``law`` (:class:`~esail.transfer.hamiltonian.ControlLaw`), ``a_c_nd`` (a_c r_E^n
-    in canonical units), ``rtol`` (the propagation layer's tolerance), ``max_switches``.
+    Parameters
+    ----------
+    law : ControlLaw
+        The control law (:class:`~esail.transfer.hamiltonian.ControlLaw`).
+    a_c_nd : float
+        a_c r_E^n in canonical units [-].
+    k : int
+        Number of tangent vectors integrated beside the state (0, 2 or 3).
+    rtol : float
+        The propagation layer's tolerance [-].
+    max_switches : int
+        Switches at most before an extremal is given up.
+    backend : str
+        "heyoka" or "scipy".
+    meter : WorkMeter or None
+        The search's work meter, charged with every integration (None: not metered).
     """
 
     def __init__(self, law: ControlLaw, a_c_nd: float, k: int = 0, rtol: float = 1e-12,
-                 max_switches: int = 400, backend: str = "heyoka") -> None:
+                 max_switches: int = 400, backend: str = "heyoka", meter: WorkMeter | None = None) -> None:
+        self.meter = meter
         self.law = law
         self.a_c_nd = float(a_c_nd)
         self.k = int(k)
@@ -139,9 +239,9 @@ class ExtremalPropagator:
     def propagate(self, y0: np.ndarray, t1: float, w0: np.ndarray | None = None,
                   dense: bool = False, t0: float = 0.0) -> Extremal:
         """Integrate from (t0, y0) to t1 with the law's switches; ``w0`` (8, k) initial tangents.
-        The steps are charged to the search in progress (:mod:`esail.transfer.work`)."""
+        The steps are charged to the meter (:mod:`esail.transfer.work`)."""
         ex = self._propagate(y0, t1, w0, dense, t0)
-        work.charge(ex.n_steps * (1 + self.k))
+        work.charge(self.meter, ex.n_steps * (1 + self.k))
         return ex
 
     def _propagate(self, y0: np.ndarray, t1: float, w0: np.ndarray | None, dense: bool,
@@ -257,7 +357,24 @@ MAX_STEPS_PER_ARC = 500_000
 
 
 def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka") -> Propagator:
-    """A Propagator of the k-tangent system (one per thread; compiled once, cached on disk)."""
+    """A Propagator of the k-tangent system (one per thread; compiled once, cached on disk).
+
+    Parameters
+    ----------
+    k : int
+        Number of tangent vectors.
+    exponent : float
+        The thrust's exponent n.
+    rtol : float
+        Integration tolerance [-].
+    backend : str
+        "heyoka" or "scipy".
+
+    Returns
+    -------
+    Propagator
+        The propagator with the mode-exit event.
+    """
     cache = getattr(_LOCAL, "cache", None)
     if cache is None:
         cache = _LOCAL.cache = {}

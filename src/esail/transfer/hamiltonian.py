@@ -43,7 +43,7 @@ from ..errors import InputError, check_range
 
 __all__ = [
     "STATE_NAMES", "N_STATE", "hamiltonian", "Mode", "ControlLaw", "CircleLaw", "ClassicalLaw",
-    "PolynomialLaw", "law_for", "LAW_NAMES", "ControlLawTable", "control_law_table", "thrust_scale_nd",
+    "PolynomialLaw", "law_for", "LAWS", "LAW_NAMES", "ControlLawTable", "control_law_table", "thrust_scale_nd",
 ]
 
 STATE_NAMES = ("r", "theta", "u", "v", "lam_r", "lam_theta", "lam_u", "lam_v")
@@ -58,9 +58,21 @@ LAW_NAMES = ("refined", "classical")
 def hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 1.0) -> Any:
     """The maximised Hamiltonian H* on one mode (Quarta & Mengali 2016, Eqs. 17-18, 36-40).
 
-    ``y`` = :data:`STATE_NAMES`, ``p`` = (a_c r_E^n, k0_r, k0_theta, k1, ...) in canonical units,
-    ``ops`` a namespace of :mod:`esail.core.propagate` (or its differentiating wrapper).
-    The thrust falls off as (r_E/r)^exponent (1 for every model of MT Sec. 5).
+    Parameters
+    ----------
+    y : sequence
+        :data:`STATE_NAMES`, canonical (floats, arrays or expressions).
+    p : sequence
+        (a_c r_E^n, k0_r, k0_theta, k1, ...) in canonical units.
+    ops : object
+        A namespace of operations of :mod:`esail.core.propagate` (or its differentiating wrapper).
+    exponent : float
+        The thrust falls off as (r_E/r)^exponent (1 for every model of MT Sec. 5).
+
+    Returns
+    -------
+    Any
+        H* (canonical), of the type of ``y``.
     """
     r, _theta, u, v, lam_r, lam_theta, lam_u, lam_v = y
     a_c, k0_r, k0_theta, k1 = p[0], p[1], p[2], p[3]
@@ -82,9 +94,21 @@ def hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: float = 
 class Mode:
     """One arc of a control law: delta in (centre - half_width, centre + half_width).
 
-    ``k0_r, k0_theta, k1``: the maximised H' = a_c (r_E/r)^n (lam . k0 + k1 |lam|).
     The exit event is g = cos(c) lam_u + sin(c) lam_v - cos(w) |lam|, positive inside the arc
     and zero on both of its ends (for any width below 2 pi): one event per mode.
+
+    Parameters
+    ----------
+    name : str
+        The mode's name ("on", "off", "aligned", ...).
+    tau : float
+        Throttle on the mode (0 or 1).
+    k0_r, k0_theta, k1 : float
+        The maximised H' = a_c (r_E/r)^n (lam . k0 + k1 |lam|).
+    centre : float
+        Centre of the arc of delta [rad].
+    half_width : float
+        Half width of the arc [rad].
     """
 
     name: str
@@ -173,7 +197,20 @@ class ControlLaw:
 
 class CircleLaw(ControlLaw):
     """Refined model, analytical circle form: nu* = delta, alpha_n* = delta/2, thrust on for
-    |delta| <= arccos(-R/d) (Quarta & Mengali 2016, Eqs. 37-44; Eq. 41 with |delta|)."""
+    |delta| <= arccos(-R/d) (Quarta & Mengali 2016, Eqs. 37-44; Eq. 41 with |delta|).
+
+    Parameters
+    ----------
+    d : float
+        The circle's centre, in (0, 1] [-].
+    R : float
+        Its radius, in (0, d) [-].
+
+    Raises
+    ------
+    esail.errors.InputError
+        If ``d`` or ``R`` is out of range.
+    """
 
     name = "refined"
 
@@ -224,7 +261,20 @@ class ClassicalLaw(ControlLaw):
     """Classical model (Quarta & Mengali 2016, Eq. 3), |alpha| <= alpha_max, constant magnitude:
     the cone angle follows the primer cone angle clipped to the cone, alpha* = clip(delta,
     -alpha_max, alpha_max), and the thrust is on when |delta| < 90 deg + alpha_max (docs/papers-notes.md#mt-classical;
-    not printed in MT). The pitch angle reported is the classical 2 alpha."""
+    not printed in MT). The pitch angle reported is the classical 2 alpha.
+
+    Parameters
+    ----------
+    alpha_max : float
+        The largest cone angle [rad], in (0, pi/2).
+    exponent : float
+        The thrust falls off as (r_E/r)^exponent, in (0, 3].
+
+    Raises
+    ------
+    esail.errors.InputError
+        If an input is out of range.
+    """
 
     name = "classical"
 
@@ -300,31 +350,66 @@ class PolynomialLaw:
                 "switching": h}
 
 
+def _circle_law(model: Any, alpha_max: float | None) -> ControlLaw:
+    return CircleLaw(model.d, model.R)
+
+
+def _refined_law(model: Any, alpha_max: float | None) -> ControlLaw:
+    from ..thrust import CircleModel
+
+    c = CircleModel(model.a_c)
+    return CircleLaw(c.d, c.R)
+
+
+def _classical_law(model: Any, alpha_max: float | None) -> ControlLaw:
+    return ClassicalLaw(model.alpha_max if alpha_max is None else alpha_max, model.exponent)
+
+
+#: The minimum-time control law of each thrust model, by the model's ``control_law`` key:
+#: ``law(model, alpha_max) -> ControlLaw``.
+LAWS = {"circle": _circle_law, "refined": _refined_law, "classical": _classical_law}
+
+
 def law_for(model: Any, alpha_max: float | None = None, a_c: float | None = None) -> tuple[ControlLaw, float]:
-    """The control law and a_c [m/s^2] for ``model``: a thrust-model name ("refined", "circle",
-    "classical") or a :class:`esail.thrust.ThrustModel` instance.
+    """The control law and a_c for ``model``.
 
     "refined" and "circle" give the analytical circle-form law with d, R from the polynomial at
     full precision (the paper solves its TPBVP with this law, Sec. 4); "classical" the
-    cone-limited law with ``alpha_max`` (default 30 deg).
+    cone-limited law with ``alpha_max`` (default 30 deg). A thrust-model instance gives the law
+    of its ``control_law`` key (:data:`LAWS`).
+
+    Parameters
+    ----------
+    model : str, ThrustModel or ControlLaw
+        A thrust-model name ("refined", "circle", "classical"), an
+        :class:`esail.thrust.ThrustModel` instance, or a law (returned as it is).
+    alpha_max : float or None
+        The classical law's largest cone angle [rad] (None: the model's, or 30 deg).
+    a_c : float or None
+        Characteristic acceleration [m/s^2] (a model instance carries its own).
+
+    Returns
+    -------
+    tuple
+        (ControlLaw, a_c [m/s^2] or None).
+
+    Raises
+    ------
+    esail.errors.InputError
+        If the model is unknown, has no minimum-time law, or its a_c differs from ``a_c``.
     """
-    from ..thrust import CircleModel, ClassicalModel, RefinedModel, ThrustModel
+    from ..thrust import CircleModel, ThrustModel
 
     if isinstance(model, ControlLaw):
         return model, a_c
     if isinstance(model, ThrustModel):
         if a_c is not None and a_c != model.a_c:
             raise InputError(f"a_c = {a_c!r}: differs from the model's a_c = {model.a_c!r}; give one")
-        a_c = model.a_c
-        if isinstance(model, CircleModel):
-            return CircleLaw(model.d, model.R), a_c
-        if isinstance(model, RefinedModel):
-            c = CircleModel(a_c)
-            return CircleLaw(c.d, c.R), a_c
-        if isinstance(model, ClassicalModel):
-            am = model.alpha_max if alpha_max is None else alpha_max
-            return ClassicalLaw(am, model.exponent), a_c
-        raise InputError(f"model = {model.name!r}: no minimum-time law; valid models are refined, circle, classical")
+        law = LAWS.get(model.control_law)
+        if law is None:
+            raise InputError(f"model = {model.name!r}: no minimum-time law; valid models are refined, circle, "
+                             "classical")
+        return law(model, alpha_max), model.a_c
     if not isinstance(model, str):
         raise InputError(f"model = {model!r}: must be a thrust-model name or a ThrustModel")
     if model in ("refined", "circle"):
@@ -338,15 +423,50 @@ def law_for(model: Any, alpha_max: float | None = None, a_c: float | None = None
 
 
 def thrust_scale_nd(a_c: float, exponent: float, scales: Any) -> float:
-    """a_c r_E^n in canonical units (r_E = 1 au, the reference distance of every model)."""
+    """a_c r_E^n in canonical units (r_E = 1 au, the reference distance of every model).
+
+    Parameters
+    ----------
+    a_c : float
+        Characteristic acceleration [m/s^2].
+    exponent : float
+        The thrust's exponent n of (r_E/r)^n.
+    scales : Scales
+        The canonical units.
+
+    Returns
+    -------
+    float
+        a_c r_E^n, canonical [-].
+    """
     return a_c / scales.acceleration * (AU / scales.length) ** exponent
 
 
 @dataclass(frozen=True)
 class ControlLawTable:
-    """A control law sampled over the primer cone angle (Quarta & Mengali 2016, Figs. 7-9):
-    ``delta`` [rad] and the optimal tau, alpha_n, alpha [rad], gamma, a_r, a_theta (normalised by
-    a_c (r_E/r)^n) and the switching function."""
+    """A control law sampled over the primer cone angle (Quarta & Mengali 2016, Figs. 7-9).
+
+    Parameters
+    ----------
+    law : str
+        The law's description.
+    delta : numpy.ndarray
+        Primer cone angle [rad].
+    tau : numpy.ndarray
+        Optimal throttle [-].
+    alpha_n : numpy.ndarray
+        Optimal pitch angle [rad].
+    alpha : numpy.ndarray
+        Optimal cone angle [rad].
+    gamma : numpy.ndarray
+        Thrust over its Sun-facing value [-].
+    a_r, a_theta : numpy.ndarray
+        Thrust components normalised by a_c (r_E/r)^n [-].
+    switching : numpy.ndarray
+        The switching function (thrust on where > 0) [-].
+    thrust_off_angle : float
+        |delta| above which the thrust is off [rad].
+    """
 
     law: str
     delta: np.ndarray
@@ -361,7 +481,20 @@ class ControlLawTable:
 
 
 def control_law_table(law: Any, num: int = 721) -> ControlLawTable:
-    """Sample ``law`` (a :class:`ControlLaw` or :class:`PolynomialLaw`) on delta in [-180, 180] deg."""
+    """Sample ``law`` on delta in [-180, 180] deg (Quarta & Mengali 2016, Figs. 7-9).
+
+    Parameters
+    ----------
+    law : ControlLaw or PolynomialLaw
+        The law.
+    num : int
+        Samples, in [3, 100001].
+
+    Returns
+    -------
+    ControlLawTable
+        The sampled law.
+    """
     num = int(check_range("num", num, 3, 100_001))
     delta = np.linspace(-math.pi, math.pi, num)
     c = law.controls(delta)

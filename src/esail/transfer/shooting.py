@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import work
+from .work import WorkMeter
 from .dynamics import Extremal, ExtremalPropagator
 from .hamiltonian import N_STATE, ControlLaw
 
@@ -39,9 +40,26 @@ MU0 = 1.0   # initial Levenberg-Marquardt damping, relative to diag(J^T J)
 class ShootingProblem:
     """One TPBVP in canonical units: circular r0 -> circular r1 under ``law``.
 
-    ``theta_goal``: None (free final angle) or the required total polar angle at t1 for a
-    fixed target (``target_rate`` = 0) or its value at t0 for a target moving at
-    ``target_rate`` (the final orbit's mean motion: rendezvous).
+    Parameters
+    ----------
+    law : ControlLaw
+        The control law.
+    a_c_nd : float
+        a_c r_E^n, canonical [-].
+    r0, r1 : float
+        Initial and final radii, canonical [-].
+    theta_goal : float or None
+        None (free final angle) or the required total polar angle at t1 for a fixed target
+        (``target_rate`` = 0) or its value at t0 for a target moving at ``target_rate`` (the
+        final orbit's mean motion: rendezvous) [rad].
+    target_rate : float
+        The target's angular rate, canonical.
+    rtol : float
+        Integration tolerance [-].
+    lam_theta : float
+        lam_theta (normalised) when it is not an unknown.
+    meter : WorkMeter or None
+        The search's work meter, charged with every integration.
     """
 
     law: ControlLaw
@@ -52,6 +70,7 @@ class ShootingProblem:
     target_rate: float = 0.0
     rtol: float = 1e-12
     lam_theta: float = 0.0     # lam_theta (normalised) when it is not an unknown
+    meter: WorkMeter | None = field(default=None, repr=False, compare=False)   # the search's work meter
 
     def __post_init__(self) -> None:
         self.v0 = 1.0 / math.sqrt(self.r0)
@@ -59,8 +78,8 @@ class ShootingProblem:
         self.fixed = self.theta_goal is not None
         self.n_unknown = 4 if self.fixed else 3
         self.k = 3 if self.fixed else 2
-        self.prop = ExtremalPropagator(self.law, self.a_c_nd, k=self.k, rtol=self.rtol)
-        self.prop0 = ExtremalPropagator(self.law, self.a_c_nd, k=0, rtol=self.rtol)
+        self.prop = ExtremalPropagator(self.law, self.a_c_nd, k=self.k, rtol=self.rtol, meter=self.meter)
+        self.prop0 = ExtremalPropagator(self.law, self.a_c_nd, k=0, rtol=self.rtol, meter=self.meter)
         self.on_limit = self.law.thrust_off_angle
         self.nfev = 0
 
@@ -147,6 +166,28 @@ class ShootingProblem:
 
 @dataclass
 class ShootResult:
+    """Outcome of :func:`lm_solve`.
+
+    Parameters
+    ----------
+    success : bool
+        Whether |F|_inf fell below the tolerance.
+    z : numpy.ndarray
+        The last accepted unknowns.
+    F : numpy.ndarray or None
+        The residuals there.
+    residual : float
+        |F|_inf (inf when no integration succeeded) [-].
+    iterations : int
+        Iterations.
+    nfev : int
+        Residual evaluations.
+    message : str
+        What happened.
+    history : list of float
+        |F|_inf after each accepted step.
+    """
+
     success: bool
     z: np.ndarray
     F: np.ndarray | None
@@ -169,11 +210,34 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     ``damping``: the initial damping, "relative" (MU0 times diag(J^T J): Marquardt's scaling) or
     "strong" (1e-3 times the largest diagonal entry, on every direction: cautious steps along the
     weakly determined directions). The two reach different roots from the same start, so the
-    search uses both (see :mod:`esail.transfer.solve`).
+    search uses both (:func:`esail.transfer.search.lm_both`).
 
-    ``work_limit``: stop (not converged) once the search in progress has spent this much work
-    (:func:`esail.transfer.work.spent`, integration steps); a budget in work, not seconds, so the
-    same start gives the same outcome on any machine."""
+    Parameters
+    ----------
+    problem : ShootingProblem or MultiArcProblem
+        The problem (``evaluate``, ``clip``, ``n_unknown``, ``meter``).
+    z0 : numpy.ndarray
+        The start.
+    tol : float
+        Tolerance on |F|_inf [-].
+    max_iter : int
+        Iterations at most.
+    max_step : tuple of float
+        The largest step of each unknown.
+    stall : int
+        Accepted iterations without a threefold reduction of |F| before giving up.
+    damping : str
+        "relative" or "strong" (see above).
+    work_limit : float
+        Stop (not converged) once the problem's work meter (``problem.meter``) has spent this
+        much work (integration steps); a budget in work, not seconds, so the same start gives
+        the same outcome on any machine.
+
+    Returns
+    -------
+    ShootResult
+        The outcome.
+    """
     z = problem.clip(z0)
     F, J, _ = problem.evaluate(z)
     nfev0 = problem.nfev - 1
@@ -189,7 +253,7 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     for it in range(1, max_iter + 1):
         if hist[-1] < tol:
             return ShootResult(True, z, F, hist[-1], it - 1, problem.nfev - nfev0, "converged", hist)
-        if work.spent() > work_limit:
+        if work.spent(problem.meter) > work_limit:
             break
         A = J.T @ J
         g = J.T @ F

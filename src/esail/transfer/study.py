@@ -19,15 +19,39 @@ import numpy as np
 
 from ..constants import AU, MM_S2
 from ..errors import InputError, check_range
-from .solve import Seed, TransferResult, eq49_flight_time, min_time_transfer
+from .results import Seed, TransferResult
+from .settings import SearchSettings
+from .solve import eq49_flight_time, min_time_transfer
 
 __all__ = ["TransferStudy", "transfer_study", "study_point_result"]
 
 
 @dataclass(frozen=True)
 class TransferStudy:
-    """A study's table (one row per point and model: the swept value, tof_days, revolutions,
-    n_switches, residual, method, the seed z0..z3, success/status/message) and its set-up."""
+    """A study's table and its set-up.
+
+    Parameters
+    ----------
+    param : str
+        "r1" or "a_c".
+    values : numpy.ndarray
+        The swept values (SI: m or m/s^2).
+    models : tuple of str
+        The thrust models.
+    r0 : float
+        Initial orbit radius [m].
+    fixed : dict
+        The fixed inputs (r0 [m], alpha_max [rad]).
+    table : pandas.DataFrame
+        One row per point and model: the swept value, tof_days, revolutions, n_switches,
+        residual, method, the seed z0..z3, success/status/message.
+    seconds : float
+        Wall-clock time of the study [s].
+    success : bool
+        Whether every point converged.
+    message : str
+        How many points, how many not converged.
+    """
 
     param: str                 # "r1" or "a_c"
     values: np.ndarray         # SI
@@ -40,7 +64,18 @@ class TransferStudy:
     message: str
 
     def tof(self, model: str) -> np.ndarray:
-        """Flight times [s] of ``model`` in the order of ``values`` (NaN where not converged)."""
+        """Flight times of ``model`` in the order of ``values``.
+
+        Parameters
+        ----------
+        model : str
+            The thrust model.
+
+        Returns
+        -------
+        numpy.ndarray
+            Flight times [s] (NaN where not converged).
+        """
         t = self.table[self.table["model"] == model]
         out = np.full(len(self.values), math.nan)
         for _, row in t.iterrows():
@@ -50,11 +85,38 @@ class TransferStudy:
         return out
 
     def column(self, model: str, name: str) -> np.ndarray:
+        """A column of the table for ``model``, in the order of ``values``.
+
+        Parameters
+        ----------
+        model : str
+            The thrust model.
+        name : str
+            The column.
+
+        Returns
+        -------
+        numpy.ndarray
+            Its values.
+        """
         t = self.table[self.table["model"] == model].sort_values("index")
         return np.asarray(t[name])
 
     def seed(self, model: str, i: int) -> Seed | None:
-        """The solution of point ``i`` of ``model`` as a guess (to recompute its trajectory)."""
+        """The solution of point ``i`` of ``model`` as a guess (to recompute its trajectory).
+
+        Parameters
+        ----------
+        model : str
+            The thrust model.
+        i : int
+            The point's index in ``values``.
+
+        Returns
+        -------
+        Seed or None
+            The seed, None where the point did not converge.
+        """
         t = self.table[(self.table["model"] == model) & (self.table["index"] == i)]
         if not len(t) or not bool(t.iloc[0]["success"]):
             return None
@@ -63,7 +125,18 @@ class TransferStudy:
         return Seed(z, self.r0, float(row["r1"]), float(row["a_c"]), str(row["law"]))
 
     def eq49(self, model: str = "refined") -> np.ndarray:
-        """Eq. (49) at every point [s] (the law's largest transverse thrust)."""
+        """Eq. (49) at every point (the law's largest transverse thrust).
+
+        Parameters
+        ----------
+        model : str
+            The thrust model.
+
+        Returns
+        -------
+        numpy.ndarray
+            Flight times [s].
+        """
         from .hamiltonian import law_for
 
         law = law_for(model, alpha_max=self.fixed.get("alpha_max") if model == "classical" else None)[0]
@@ -81,17 +154,49 @@ def _chains(param: str, values: np.ndarray, r0: float) -> list[list[int]]:
 
 def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str] = ("refined", "classical"),
                    r0: float = AU, r1: float = 1.524 * AU, a_c: float = 1.0 * MM_S2,
-                   alpha_max: float | None = None, workers: int | None = 1, out: Any = None,
+                   alpha_max: float | None = None, workers: int | None = 1,
                    progress: bool = False, effort: str = "normal") -> TransferStudy:
-    """Minimum time against ``param`` ("r1" [m] or "a_c" [m/s^2]) for each model.
+    """Minimum time against ``param`` for each model (Quarta & Mengali 2016, Figs. 13 and 15).
 
-    The other two of r0, r1, a_c are fixed. ``workers`` as in :func:`esail.sweep.run_sweep`
-    (1: in-process; None: one process per core); chains run in parallel.
+    The other two of r0, r1, a_c are fixed. Each chain of points is run twice through
+    :func:`esail.sweep.run_sweep` (outward, then back with the first pass's solutions), so every
+    point has seen both neighbours.
+
+    Parameters
+    ----------
+    param : str
+        "r1" or "a_c".
+    values : sequence of float
+        The values of ``param`` (r1 [m] or a_c [m/s^2]).
+    models : sequence of str
+        "refined", "circle" or "classical".
+    r0 : float
+        Initial orbit radius [m].
+    r1 : float
+        Final orbit radius [m] (when ``param`` is "a_c").
+    a_c : float
+        Characteristic acceleration [m/s^2] (when ``param`` is "r1").
+    alpha_max : float or None
+        The classical model's largest cone angle [rad].
+    workers : int or None
+        As in :func:`esail.sweep.run_sweep` (1: in-process; None: one process per core); chains
+        run in parallel.
+    progress : bool
+        Show the sweep's progress.
+    effort : str
+        The search effort of each point.
+
+    Returns
+    -------
+    TransferStudy
+        The table and its set-up.
+
+    Raises
+    ------
+    esail.errors.InputError
+        If ``param``, a value, ``r0`` or a model is not valid.
     """
     import time
-
-    from ..sweep import point_list, run_sweep
-    from .targets import prior_transfer_point, transfer_point
 
     if param not in ("r1", "a_c"):
         raise InputError(f"param = {param!r}: valid values are r1, a_c")
@@ -103,6 +208,24 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
     for m in models:
         if m not in ("refined", "circle", "classical"):
             raise InputError(f"models contains {m!r}: valid models are refined, circle, classical")
+    rows, chains = _study_rows(param, vals, models, r0, (r1, a_c))
+    fixed: dict[str, Any] = {"r0": r0, "effort": effort}
+    if alpha_max is not None:
+        fixed["alpha_max"] = float(alpha_max)
+    t0 = time.perf_counter()
+    first, res2 = _two_passes(rows, chains, fixed, workers, progress)
+    table = res2.table.reset_index()
+    table["pass1_tof_days"] = np.asarray(first["tof_days"])
+    n_bad = int((~table["success"].astype(bool)).sum())
+    msg = f"{len(table)} points, {n_bad} not converged"
+    return TransferStudy(param, vals, models, r0, {k: v for k, v in fixed.items() if k != "effort"},
+                         table, time.perf_counter() - t0, n_bad == 0, msg)
+
+
+def _study_rows(param: str, vals: np.ndarray, models: tuple[str, ...], r0: float,
+                other: tuple[float, float]) -> tuple[list[dict], list[list[int]]]:
+    """The sweep's points (one per value and model) and its chains."""
+    r1, a_c = other
     rows, chains = [], []
     for m in models:
         base = len(rows)
@@ -113,12 +236,16 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
             chains.append([base + int(i) for i in c])
     if param == "r1" and np.any(np.abs(vals - r0) <= 1e-9 * r0):
         raise InputError("values: r1 = r0 is not a transfer; leave it out of the study")
-    fixed: dict[str, Any] = {"r0": r0, "effort": effort}
-    if alpha_max is not None:
-        fixed["alpha_max"] = float(alpha_max)
-    t0 = time.perf_counter()
-    # pass 1: the chains outward from r0 (or down in a_c); pass 2: the same chains reversed,
-    # each point also given its pass-1 solution, so every point has seen both neighbours
+    return rows, chains
+
+
+def _two_passes(rows: list[dict], chains: list[list[int]], fixed: dict[str, Any], workers: int | None,
+                progress: bool) -> tuple[Any, Any]:
+    """Pass 1: the chains outward from r0 (or down in a_c); pass 2: the same chains reversed,
+    each point also given its pass-1 solution, so every point has seen both neighbours."""
+    from ..sweep import point_list, run_sweep
+    from .targets import prior_transfer_point, transfer_point
+
     design = point_list(rows, chains=chains)
     design = type(design)(design.params, design.n, design.chains, None, design.seed, labels=("index",))
     res = run_sweep(transfer_point, design, fixed=fixed, workers=workers, out=None, progress=progress)
@@ -129,20 +256,33 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
         rows2.append({**r, **{f"prior_z{k}": float(first.loc[i, f"z{k}"]) if ok else 0.0 for k in range(3)}})
     design2 = point_list(rows2, chains=[c[::-1] for c in chains])
     design2 = type(design2)(design2.params, design2.n, design2.chains, None, design2.seed, labels=("index",))
-    res2 = run_sweep(prior_transfer_point, design2, fixed=fixed, workers=workers, out=out, progress=progress)
-    table = res2.table.reset_index()
-    table["pass1_tof_days"] = np.asarray(first["tof_days"])
-    n_bad = int((~table["success"].astype(bool)).sum())
-    msg = f"{len(table)} points, {n_bad} not converged"
-    return TransferStudy(param, vals, models, r0, {k: v for k, v in fixed.items() if k != "effort"},
-                         table, time.perf_counter() - t0, n_bad == 0, msg)
+    res2 = run_sweep(prior_transfer_point, design2, fixed=fixed, workers=workers, out=None, progress=progress)
+    return first, res2
 
 
 def study_point_result(study: TransferStudy, model: str, i: int, n_output: int = 1001) -> TransferResult:
-    """Recompute point ``i`` of ``model`` with its trajectory (continued from the table's seed)."""
+    """Recompute point ``i`` of ``model`` with its trajectory (continued from the table's seed).
+
+    Parameters
+    ----------
+    study : TransferStudy
+        The study.
+    model : str
+        The thrust model.
+    i : int
+        The point's index in ``values``.
+    n_output : int
+        Samples of the history.
+
+    Returns
+    -------
+    TransferResult
+        The result with its history.
+    """
     seed = study.seed(model, i)
     row = study.table[(study.table["model"] == model) & (study.table["index"] == i)].iloc[0]
     return min_time_transfer(study.r0, float(row["r1"]), float(row["a_c"]), model,
                              alpha_max=study.fixed.get("alpha_max") if model == "classical" else None,
-                             guess=seed, effort="quick", n_output=n_output)
+                             guess=seed, effort="quick",
+                             settings=SearchSettings(n_output=n_output))
 

@@ -77,7 +77,7 @@ def prior_transfer_point(r1: float, a_c: float, model: str = "refined", r0: floa
     guesses = [guess]
     if (prior_z0, prior_z1, prior_z2) != (0.0, 0.0, 0.0):
         from .hamiltonian import law_for
-        from .solve import Seed
+        from .results import Seed
 
         law = law_for(model, alpha_max=alpha_max if model == "classical" else None)[0]
         guesses.append(Seed((prior_z0, prior_z1, prior_z2), r0, r1, a_c, law.describe()))
@@ -86,11 +86,12 @@ def prior_transfer_point(r1: float, a_c: float, model: str = "refined", r0: floa
 
 def _point(r1: float, a_c: float, model: str, r0: float, alpha_max: float | None, theta1: float | None,
            effort: str, guesses: list[Any]) -> PointResult:
+    from .settings import SearchSettings
     from .solve import min_time_transfer
 
     am = alpha_max if model == "classical" else None
     res = min_time_transfer(r0, r1, a_c, model, alpha_max=am, theta1=theta1, guess=guesses,
-                            effort=effort, n_output=2)
+                            effort=effort, settings=SearchSettings(n_output=2))
     z = list(res.seed.z) + [math.nan] * (4 - len(res.seed.z)) if res.seed is not None else [math.nan] * 4
     out = {"tof": res.tof, "tof_days": res.tof_days, "revolutions": res.revolutions,
            "n_switches": res.n_switches, "n_coast_arcs": len(res.coast_arcs), "residual": res.residual,

@@ -8,23 +8,29 @@ the variational equations of k unknowns counting 1 + k (its cost). The same requ
 same work on any machine, however fast or busy. The wall clock is only an outer guard: when
 it fires, :class:`SearchTimeout` unwinds the search, and the result says so (its own status).
 
-The meter of the search in progress is thread-local (each worker thread of a sweep runs its own
-search); outside a search nothing is counted and no guard fires.
+A search owns one :class:`WorkMeter` and passes it explicitly to what it runs (the shooting
+problems and their propagators charge it, the solvers read it); an object built without a
+meter is not metered and no guard fires.
 """
 
 from __future__ import annotations
 
 import math
-import threading
 import time
-from contextlib import contextmanager
-from typing import Iterator
 
-__all__ = ["SearchTimeout", "WorkMeter", "metering", "charge", "spent", "limit", "guard", "seconds_left"]
+__all__ = ["SearchTimeout", "WorkMeter", "spent", "budget", "charge", "seconds_left"]
 
 
 class SearchTimeout(Exception):
-    """The outer wall-clock guard of a search fired (``seconds`` past its start)."""
+    """The outer wall-clock guard of a search fired.
+
+    Parameters
+    ----------
+    seconds : float
+        Wall-clock time since the search started [s].
+    spent : float
+        Work units spent by then (integration steps).
+    """
 
     def __init__(self, seconds: float, spent: float) -> None:
         super().__init__(f"the wall-clock guard fired after {seconds:.1f} s ({spent:.0f} work units spent)")
@@ -33,8 +39,22 @@ class SearchTimeout(Exception):
 
 
 class WorkMeter:
-    """Work spent by one search (``spent``, work units), its budget (``max_work``) and its
-    wall-clock guard (``deadline``, a :func:`time.perf_counter` value)."""
+    """Work spent by one search, its budget and its wall-clock guard.
+
+    Parameters
+    ----------
+    max_work : float
+        The budget of the search in work units (integration steps).
+    time_limit : float
+        The wall-clock guard [s] from now.
+
+    Attributes
+    ----------
+    spent : float
+        Work units spent so far.
+    deadline : float
+        The :func:`time.perf_counter` value at which the guard fires.
+    """
 
     def __init__(self, max_work: float, time_limit: float) -> None:
         self.max_work = float(max_work)
@@ -43,62 +63,108 @@ class WorkMeter:
         self.spent = 0.0
 
     def charge(self, units: float) -> None:
-        """Add ``units`` of work; raise :class:`SearchTimeout` if the wall-clock guard has fired."""
+        """Add work to the meter and check the wall-clock guard.
+
+        Parameters
+        ----------
+        units : float
+            Work units (integration steps) to add.
+
+        Raises
+        ------
+        SearchTimeout
+            If the wall-clock guard has fired.
+        """
         self.spent += units
         self.guard()
 
     def guard(self) -> None:
+        """Check the wall-clock guard.
+
+        Raises
+        ------
+        SearchTimeout
+            If the wall clock has run past the deadline.
+        """
         now = time.perf_counter()
         if now > self.deadline:
             raise SearchTimeout(now - self.t0, self.spent)
 
+    def seconds_left(self) -> float:
+        """Seconds before the guard fires, at least 1e-3.
 
-_LOCAL = threading.local()
+        For a solver's own wall-clock option (IPOPT's ``max_wall_time``), never a stage budget.
 
-
-def _meter() -> WorkMeter | None:
-    return getattr(_LOCAL, "meter", None)
-
-
-@contextmanager
-def metering(max_work: float, time_limit: float) -> Iterator[WorkMeter]:
-    """Run a search under a fresh meter (nested searches keep their own and restore the outer)."""
-    outer = _meter()
-    m = _LOCAL.meter = WorkMeter(max_work, time_limit)
-    try:
-        yield m
-    finally:
-        _LOCAL.meter = outer
+        Returns
+        -------
+        float
+            Seconds left [s].
+        """
+        return max(self.deadline - time.perf_counter(), 1e-3)
 
 
-def charge(units: float) -> None:
-    """Charge the search in progress (no-op outside one)."""
-    m = _meter()
-    if m is not None:
-        m.charge(units)
+def spent(meter: WorkMeter | None) -> float:
+    """Work spent so far on ``meter``.
+
+    Parameters
+    ----------
+    meter : WorkMeter or None
+        The search's meter; None outside a search.
+
+    Returns
+    -------
+    float
+        Work units spent (0 without a meter).
+    """
+    return 0.0 if meter is None else meter.spent
 
 
-def guard() -> None:
-    """Raise :class:`SearchTimeout` if the search in progress has run past its wall-clock guard."""
-    m = _meter()
-    if m is not None:
-        m.guard()
+def budget(meter: WorkMeter | None) -> float:
+    """The work budget of ``meter``.
+
+    Parameters
+    ----------
+    meter : WorkMeter or None
+        The search's meter; None outside a search.
+
+    Returns
+    -------
+    float
+        Work units (infinite without a meter).
+    """
+    return math.inf if meter is None else meter.max_work
 
 
-def spent() -> float:
-    """Work spent so far by the search in progress (0 outside one)."""
-    m = _meter()
-    return 0.0 if m is None else m.spent
+def seconds_left(meter: WorkMeter | None) -> float:
+    """Seconds before the guard of ``meter`` fires.
+
+    Parameters
+    ----------
+    meter : WorkMeter or None
+        The search's meter; None outside a search.
+
+    Returns
+    -------
+    float
+        Seconds left [s]; 1e6 without a meter.
+    """
+    return 1e6 if meter is None else meter.seconds_left()
 
 
-def limit() -> float:
-    """The work budget of the search in progress (infinite outside one)."""
-    m = _meter()
-    return math.inf if m is None else m.max_work
+def charge(meter: WorkMeter | None, units: float) -> None:
+    """Charge work to ``meter`` (nothing without one).
 
+    Parameters
+    ----------
+    meter : WorkMeter or None
+        The search's meter; None outside a search.
+    units : float
+        Work units (integration steps).
 
-def seconds_left() -> float:
-    """Seconds before the wall-clock guard of the search in progress fires (for a solver's own
-    wall-clock option, IPOPT's ``max_wall_time``; never a stage budget); 1e6 outside a search."""
-    m = _meter()
-    return 1e6 if m is None else max(m.deadline - time.perf_counter(), 1e-3)
+    Raises
+    ------
+    SearchTimeout
+        If the meter's wall-clock guard has fired.
+    """
+    if meter is not None:
+        meter.charge(units)
