@@ -375,6 +375,14 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     prop = Propagator(_SYSTEMS[form], rtol=opts.rtol, events=events, backend=opts.backend)
     tau1 = duration * w0
     res = prop.propagate(y0, 0.0, tau1, [h, sail.lam], t_eval=np.linspace(0.0, tau1, int(opts.num)))
+    return _history(sail, res, duration, form, torque, (h, P, M), opts.label)
+
+
+def _history(sail: SpinningSail, res: Any, duration: float, form: str, torque: str, coefficients: tuple,
+             label: str) -> AttitudeHistory:
+    """The :class:`AttitudeHistory` of a propagation (``coefficients``: h, P, M)."""
+    h, P, M = coefficients
+    w0 = sail.omega
     success, status, message = _outcome(res, duration, w0)
     y = res.y
     euler, r_b, k_i = _attitude_of(form, y)
@@ -387,7 +395,7 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
         rates=y[:, -3:] * w0, k_inertial=k_i, thrust=_thrust_inertial(sail, k_i, P),
         t_alpha_max=res.t_events["alpha_max"] / w0, t_alpha_min=res.t_events["alpha_min"] / w0, k_at_alpha_max=k_ev,
         form=form, torque_model=torque, h=h, lam=sail.lam, omega0=w0, P=P, M=M, n_steps=res.n_steps,
-        label=opts.label, warnings=tuple(sail.warnings),
+        label=label, warnings=tuple(sail.warnings),
         angular_momentum=_inertial_momentum(form, y, sail.lam) * (sail.I_t * w0), energy=energy, I_t=sail.I_t)
 
 

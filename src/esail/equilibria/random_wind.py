@@ -52,6 +52,19 @@ class _Legs:
         return r
 
 
+def _legs_of(aep: Aep, feedback: Feedback, law: VoltageLaw, v_opt: np.ndarray, edges: np.ndarray,
+             lost_distance: float) -> _Legs:
+    """The legs' feedforward factors and caps for the leg-wise optimal voltages ``v_opt`` [V]."""
+    ratio = law.V_max / v_opt
+    n = len(v_opt)
+    if law.cap == "feedforward":
+        q, s_cap = np.minimum(1.0, ratio), np.full(n, kern.NO_CAP)
+    else:
+        q, s_cap = np.ones(n), ratio
+    return _Legs(q, s_cap, edges, [aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0],
+                 (lost_distance / AU) ** 2)
+
+
 def _check_pressures(law: Any, pressures: Any, leg: Any) -> tuple[np.ndarray, float]:
     if not isinstance(law, VoltageLaw):
         raise InputError(f"law = {law!r}: must be a VoltageLaw")
@@ -158,14 +171,9 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
     y0 = _initial_state(aep, perturbation, run.spatial)
     prop = dyn.propagator(False, run.spatial, opts.rtol, opts.backend)
     v_opt = law.V0 * np.sqrt(law.p_mean / p)          # Eq. (24); p checked above
-    ratio = law.V_max / v_opt
     n = p.size
-    if law.cap == "feedforward":
-        q, s_cap = np.minimum(1.0, ratio), np.full(n, kern.NO_CAP)
-    else:
-        q, s_cap = np.ones(n), ratio
-    legs = _Legs(q, s_cap, np.arange(n + 1) * (leg / sc.time), [aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2,
-                                                                  aep.x0], (run.lost_distance / AU) ** 2)
+    legs = _legs_of(aep, feedback, law, v_opt, np.arange(n + 1) * (leg / sc.time), run.lost_distance)
+    s_cap = legs.s_cap
     res, n_int = _merged_run(prop, y0, legs, run, aep, feedback, law, merge_legs)
 
     def t_of(s: Any) -> Any:
