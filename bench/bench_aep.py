@@ -1,4 +1,4 @@
-"""Benchmark of the AEP analysis (issue 5, "Performance"): ratios measured in the same run.
+"""Benchmark of the equilibria analysis (AEP paper): ratios measured in the same run.
 
 Run:  python bench/bench_aep.py [--repeat N] [--quick] [--workers W]
 

@@ -1,4 +1,4 @@
-"""Benchmark of the attitude analysis (issue 7), ratios against baselines run in the same process.
+"""Benchmark of the attitude analysis (ATT paper), ratios against baselines run in the same process.
 
 Run:  python bench/bench_attitude.py [--tethers 500] [--nodes 32]
 

@@ -31,7 +31,7 @@ def test_niccolai_fig4_p_control(p_run):
     r = p_run
     assert r.success and r.status == 0
     assert r.max_distance / AU == pytest.approx(4.93e-5, abs=5e-8)            # printed digits
-    assert r.max_distance / KM == pytest.approx(7381.58, abs=0.05)            # esail's value (REFERENCE: ~7381)
+    assert r.max_distance / KM == pytest.approx(7381.58, abs=0.05)            # esail's value (docs/papers-notes.md#aep-7381: ~7381)
     assert 100 * r.max_beta_variation == pytest.approx(0.35, abs=0.005)
     assert r.t_end == pytest.approx(50 * YEAR)
 

@@ -16,7 +16,7 @@ N10 = int(round(10 * YEAR / DAY))
 
 def test_niccolai_eqs_24_27_voltage_law():
     law = VoltageLaw()
-    assert law.saturation_pressure / NPA == pytest.approx(2.0 * (25 / 80) ** 2)      # 0.195 nPa (REFERENCE)
+    assert law.saturation_pressure / NPA == pytest.approx(2.0 * (25 / 80) ** 2)      # 0.195 nPa (docs/papers-notes.md)
     p = np.array([2.0, 0.5, 0.195, 0.1]) * NPA
     np.testing.assert_allclose(law.optimal_voltage(p) / KV, 25 * np.sqrt(2.0 / np.array([2.0, 0.5, 0.195, 0.1])))
     np.testing.assert_allclose(law.voltage(p) / KV, np.minimum(law.optimal_voltage(p) / KV, 80.0))
