@@ -75,6 +75,7 @@ def test_index_opens_with_a_summary_and_contents_and_shows_tables(tmp_path):
         ctx.note("second note")
         ctx.number("Eq. 1", "q", "", "0.7477", 0.74774)
         ctx.number("Eq. 2", "q", "", "0.7477", 0.7478, reason="misprint")
+        ctx.invariant("run A", "H", 3e-13, 1e-9)
         ctx.figure("X-fig3", "Fig. 3", "A caption.", Figure())
 
     result = p.run_part("A part", part)
@@ -86,6 +87,7 @@ def test_index_opens_with_a_summary_and_contents_and_shows_tables(tmp_path):
     summary = html[html.index("id='summary'"):html.index("id='contents'")]
     assert "<a href='#X'>X</a>" in summary and "<a href='#X-fig3'>Fig. 3</a>" in summary
     assert "<td class='num match'>1</td>" in summary and "<td class='num explained'>1</td>" in summary
+    assert "<td>1 kept</td>" in summary
     assert "<a href='#X-part1'>A part</a>" in html and "<h3 id='X-part1'>" in html
     assert "<figure id='X-fig3'>" in html and "Reproduces X Fig. 3." in html
     assert html.index("first note") < html.index("Derived values") < html.index("second note")

@@ -24,6 +24,7 @@ NUMBER_COLUMNS = ("paper", "ref", "quantity", "unit", "published", "computed", "
                   "verdict", "reason", "invariant", "drift")
 INVARIANT_COLUMNS = ("paper", "part", "result", "invariant", "drift", "tol", "verdict", "case")
 VERDICTS = ("match", "explained", "MISMATCH")
+INVARIANT_LABELS = (("kept", "kept"), ("EXCEEDED", "EXCEEDED"), ("no invariant", "none (controlled)"))
 
 # The page that lists the papers' misprints and open inputs with esail's choices. NOTES_URL: its
 # address on a published documentation site (empty while there is none: the report then names it).
@@ -254,19 +255,19 @@ def _overview_html(report: Report) -> list[str]:
 def _summary_html(report: Report) -> str:
     """One row per paper: verdict counts, invariants, figures (linked) and run time."""
     head = "".join(f"<th>{c}</th>" for c in ("paper", "numbers", "match", "explained", "MISMATCH",
-                                             "invariants kept", "figures", "time"))
+                                             "invariants", "figures", "time"))
     rows = []
     for pr in report.papers:
         p, c = pr.paper, pr.counts()
-        inv = [i for part in pr.parts for i in part.invariants]
-        kept = sum(i.verdict == "kept" for i in inv)
+        inv = [i.verdict for part in pr.parts for i in part.invariants]
+        inv_text = ", ".join(f"{inv.count(v)} {label}" for v, label in INVARIANT_LABELS if inv.count(v))
         figs = ", ".join(f"<a href='#{_esc(f.id)}'>{_esc(_figure_label(f))}</a>" for f in pr.figures)
         failed = sum(bool(part.error) for part in pr.parts)
         status = f" <span class='error'>({failed} part(s) failed)</span>" if failed else ""
         cells = [f"<td><a href='#{p.key}'>{p.key}</a>: {_esc(p.title)}{status}</td>",
                  f"<td class='num'>{len(pr.numbers)}</td>"]
         cells += [f"<td class='num {v}'>{c[v]}</td>" for v in VERDICTS]
-        cells += [f"<td class='num'>{kept} of {len(inv)}</td>", f"<td>{figs}</td>",
+        cells += [f"<td>{inv_text}</td>", f"<td>{figs}</td>",
                   f"<td class='num'>{sum(part.seconds for part in pr.parts):.0f} s</td>"]
         rows.append("<tr>" + "".join(cells) + "</tr>")
     return f"<h2 id='summary'>Summary</h2><table><tr>{head}</tr>{''.join(rows)}</table>"
