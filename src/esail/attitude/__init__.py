@@ -41,12 +41,13 @@ import lazy_loader
 # Names are loaded on first use (SPEC 1), so that ``esail.attitude.cli`` and ``.scenario``, which the
 # ``esail`` command imports at start-up, do not pull in the numerical modules.
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
-    "control": ["LAWS", "PartitionAverage", "RemovalCurves", "RootResult", "TorqueRemoval", "partition_average",
-                "removal_curves", "symmetric_clock_angle", "toivanen_janhunen", "torque_balance_root", "torque_removal"],
+    "control": ["LAWS", "PartitionAverage", "RemovalCurves", "RemovalStatus", "RootResult", "RootStatus",
+                "TorqueRemoval", "partition_average", "removal_curves", "symmetric_clock_angle", "toivanen_janhunen",
+                "torque_balance_root", "torque_removal"],
     "closed_loop": ["ClosedLoopHistory", "TorqueRemovalStatus", "simulate_torque_removal", "zero_drift_clock_angle"],
     "dynamics": ["AttitudeHistory", "AttitudeStatus", "SimulationOptions", "simulate_attitude"],
-    "periods": ["HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement", "heavy_top_periods", "linear_periods",
-                "measure_periods"],
+    "periods": ["HeavyTopPeriods", "LinearPeriods", "PeriodMeasurement", "PeriodStatus", "heavy_top_periods",
+                "linear_periods", "measure_periods"],
     "loads": ["TetherLoads", "compact_loads", "half_sail_sigma", "tether_azimuths", "tether_loads"],
     "sail": ["SpinningSail", "from_case"],
     "shape": ["ShapeIntegrals", "TetherShape"],

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
 from typing import Any
 
 import numpy as np
@@ -41,7 +42,7 @@ from .sail import SpinningSail
 from .shape import TetherShape
 
 __all__ = [
-    "LAWS", "SMALL_PITCH_LIMIT", "TorqueRemoval", "torque_removal", "RootResult", "torque_balance_root",
+    "LAWS", "SMALL_PITCH_LIMIT", "RemovalStatus", "RootStatus", "TorqueRemoval", "torque_removal", "RootResult", "torque_balance_root",
     "toivanen_janhunen", "PartitionAverage", "partition_average", "symmetric_clock_angle", "law_ratio",
     "RemovalCurves", "removal_curves",
 ]
@@ -113,6 +114,20 @@ def _eq40_coefficient(sail: SpinningSail) -> float:
     return sail.N * math.sin(math.pi / sail.N) * bl / (2.0 * (bl * bl + 1.0))
 
 
+class RemovalStatus(IntEnum):
+    """Whether a law's voltages exist (:class:`TorqueRemoval`)."""
+
+    OK = 0           #: sigma1 >= 0
+    NO_VOLTAGE = 1   #: sigma1 < 0: no tether voltage removes the torque
+
+
+class RootStatus(IntEnum):
+    """How the root of the tether-by-tether balance ended (:class:`RootResult`)."""
+
+    OK = 0               #: root found in [0, 1]
+    NO_SIGN_CHANGE = 1   #: the balance does not change sign for sigma1/sigma in [0, 1]
+
+
 @dataclass(frozen=True)
 class TorqueRemoval:
     """Two-half-sail voltages that remove the torque at pitch ``alpha_n`` (ATT Eq. 40 and variants).
@@ -148,6 +163,11 @@ class TorqueRemoval:
     V1: float                 # V, voltage of the half-sail without the transverse thrust
     V2: float                 # V
     warning: str = ""
+
+    @property
+    def status(self) -> RemovalStatus:
+        """OK, or NO_VOLTAGE when sigma1 < 0."""
+        return RemovalStatus.OK if self.success else RemovalStatus.NO_VOLTAGE
 
 
 def torque_removal(sail: SpinningSail, alpha_n: float, law: str = "eq40",
@@ -226,6 +246,11 @@ class RootResult:
     residual_torque: np.ndarray = field(repr=False)   # (3,) N m at the root, T_B
     uncontrolled_torque: float = 0.0                   # |T| with equal voltages [N m]
     warning: str = ""
+
+    @property
+    def status(self) -> RootStatus:
+        """OK, or NO_SIGN_CHANGE when no root lies in [0, 1]."""
+        return RootStatus.OK if self.success else RootStatus.NO_SIGN_CHANGE
 
 
 def torque_balance_root(sail: SpinningSail, alpha_n: float, shape: TetherShape | None = None,

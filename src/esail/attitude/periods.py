@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import IntEnum
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -20,8 +21,8 @@ from ..errors import check_range
 if TYPE_CHECKING:
     from .dynamics import AttitudeHistory
 
-__all__ = ["LinearPeriods", "linear_periods", "HeavyTopPeriods", "heavy_top_periods", "PeriodMeasurement",
-           "measure_periods"]
+__all__ = ["LinearPeriods", "linear_periods", "HeavyTopPeriods", "heavy_top_periods", "PeriodStatus",
+           "PeriodMeasurement", "measure_periods"]
 
 
 @dataclass(frozen=True)
@@ -153,6 +154,14 @@ def heavy_top_periods(h: float, lam: float, omega: float, alpha_n0: float) -> He
     return HeavyTopPeriods(t_nut_s, dchi, prec, 2.0 * math.asin(math.sqrt(0.5 * w1)))
 
 
+class PeriodStatus(IntEnum):
+    """How a period measurement ended (:class:`PeriodMeasurement`)."""
+
+    OK = 0                 #: measured over whole nutation cycles
+    TOO_FEW_MAXIMA = 1     #: fewer than two pitch maxima in the run
+    GRID_TOO_COARSE = 2    #: the output grid cannot follow the azimuth of k
+
+
 @dataclass(frozen=True)
 class PeriodMeasurement:
     """Nutation and precession periods measured on a simulated history.
@@ -173,6 +182,8 @@ class PeriodMeasurement:
         Smallest pitch angle of the history [rad].
     alpha_max : float
         Largest pitch angle [rad].
+    status : PeriodStatus
+        OK, TOO_FEW_MAXIMA or GRID_TOO_COARSE.
     """
 
     success: bool
@@ -182,6 +193,7 @@ class PeriodMeasurement:
     cycles: int
     alpha_min: float
     alpha_max: float
+    status: PeriodStatus = PeriodStatus.OK
 
 
 def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
@@ -203,7 +215,8 @@ def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
     te = history.t_alpha_max
     if len(te) < 2:
         return PeriodMeasurement(False, "fewer than two pitch maxima in the run: make it longer", math.nan, math.nan,
-                                 0, float(np.min(history.alpha_n)), float(np.max(history.alpha_n)))
+                                 0, float(np.min(history.alpha_n)), float(np.max(history.alpha_n)),
+                                 PeriodStatus.TOO_FEW_MAXIMA)
     cycles = len(te) - 1
     t_nut = float((te[-1] - te[0]) / cycles)
     chi = np.unwrap(np.arctan2(history.k_inertial[:, 1], history.k_inertial[:, 0]))
@@ -216,4 +229,4 @@ def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
     msg = f"{cycles} nutation cycles" if ok else (
         "the output grid is too coarse to follow the azimuth of k (steps above 90 deg): raise num")
     return PeriodMeasurement(ok, msg, t_nut, float(prec), cycles, float(np.min(history.alpha_n)),
-                             float(np.max(history.alpha_n)))
+                             float(np.max(history.alpha_n)), PeriodStatus.OK if ok else PeriodStatus.GRID_TOO_COARSE)
