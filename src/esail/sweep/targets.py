@@ -20,10 +20,6 @@ from ..params import Quantity
 
 __all__ = ["Target", "TARGETS", "register_target", "get_target", "all_targets", "Distribution", "Sampler"]
 
-#: Another name of :class:`~esail.params.Quantity` for a target's parameter table.
-Param = Quantity
-
-
 @dataclass(frozen=True)
 class Target:
     """A named point function of ``esail sweep`` and the scenario keys it accepts.
