@@ -128,7 +128,7 @@ class RootStatus(IntEnum):
     NO_SIGN_CHANGE = 1   #: the balance does not change sign for sigma1/sigma in [0, 1]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class TorqueRemoval:
     """Two-half-sail voltages that remove the torque at pitch ``alpha_n`` (ATT Eq. 40 and variants).
 
@@ -208,13 +208,15 @@ def torque_removal(sail: SpinningSail, alpha_n: float, law: str = "eq40",
     warn = _small_pitch_warning(a)
     dv = sail.V - sail.V_w
     if s1 < 0.0:
-        return TorqueRemoval(False, f"sigma1/sigma = {s1:.6g} < 0: no tether voltage removes the torque at "
-                             f"alpha_n = {math.degrees(a):.4g} deg", law, a, s1, s2, math.nan, math.nan, warn)
+        return TorqueRemoval(success=False, message=f"sigma1/sigma = {s1:.6g} < 0: no tether voltage removes the "
+                             f"torque at alpha_n = {math.degrees(a):.4g} deg", law=law, alpha_n=a, sigma1_ratio=s1,
+                             sigma2_ratio=s2, V1=math.nan, V2=math.nan, warning=warn)
     msg = f"sigma1/sigma = {s1:.6f}, sigma2/sigma = {s2:.6f} ({law})"
-    return TorqueRemoval(True, msg, law, a, s1, s2, sail.V_w + s1 * dv, sail.V_w + s2 * dv, warn)
+    return TorqueRemoval(success=True, message=msg, law=law, alpha_n=a, sigma1_ratio=s1, sigma2_ratio=s2,
+                         V1=sail.V_w + s1 * dv, V2=sail.V_w + s2 * dv, warning=warn)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class RootResult:
     """sigma1/sigma from the numerical root of the tether-by-tether torque balance.
 
@@ -290,7 +292,8 @@ def torque_balance_root(sail: SpinningSail, alpha_n: float, shape: TetherShape |
 
     t_unc = float(np.linalg.norm(torque(1.0)))
     if a == 0.0:
-        return RootResult(True, "Sun-facing: no torque to remove", a, d, 1.0, torque(1.0), t_unc)
+        return RootResult(success=True, message="Sun-facing: no torque to remove", alpha_n=a, delta_n=d,
+                          sigma1_ratio=1.0, residual_torque=torque(1.0), uncontrolled_torque=t_unc)
     # solve the larger transverse component (E at the instant of Eq. 33); the other vanishes with it
     i = int(np.argmax(np.abs(torque(1.0)[:2])))
 
@@ -299,11 +302,13 @@ def torque_balance_root(sail: SpinningSail, alpha_n: float, shape: TetherShape |
 
     e0, e1 = e(0.0), e(1.0)
     if e0 * e1 > 0:
-        return RootResult(False, "no sign change of the balance for sigma1/sigma in [0, 1]", a, d, math.nan,
-                          np.full(3, math.nan), t_unc, _small_pitch_warning(a))
+        return RootResult(success=False, message="no sign change of the balance for sigma1/sigma in [0, 1]",
+                          alpha_n=a, delta_n=d, sigma1_ratio=math.nan, residual_torque=np.full(3, math.nan),
+                          uncontrolled_torque=t_unc, warning=_small_pitch_warning(a))
     root = brentq(e, 0.0, 1.0, xtol=1e-15, rtol=4 * np.finfo(float).eps)
-    return RootResult(True, f"root sigma1/sigma = {root:.10f}", a, d, root, torque(root), t_unc,
-                      _small_pitch_warning(a))
+    return RootResult(success=True, message=f"root sigma1/sigma = {root:.10f}", alpha_n=a, delta_n=d,
+                      sigma1_ratio=root, residual_torque=torque(root), uncontrolled_torque=t_unc,
+                      warning=_small_pitch_warning(a))
 
 
 def toivanen_janhunen(sail: SpinningSail, alpha_n: Any) -> np.ndarray:

@@ -162,7 +162,7 @@ class PeriodStatus(IntEnum):
     GRID_TOO_COARSE = 2    #: the output grid cannot follow the azimuth of k
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PeriodMeasurement:
     """Nutation and precession periods measured on a simulated history.
 
@@ -214,9 +214,10 @@ def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
     """
     te = history.t_alpha_max
     if len(te) < 2:
-        return PeriodMeasurement(False, "fewer than two pitch maxima in the run: make it longer", math.nan, math.nan,
-                                 0, float(np.min(history.alpha_n)), float(np.max(history.alpha_n)),
-                                 PeriodStatus.TOO_FEW_MAXIMA)
+        return PeriodMeasurement(success=False, message="fewer than two pitch maxima in the run: make it longer",
+                                 nutation=math.nan, precession=math.nan, cycles=0,
+                                 alpha_min=float(np.min(history.alpha_n)), alpha_max=float(np.max(history.alpha_n)),
+                                 status=PeriodStatus.TOO_FEW_MAXIMA)
     cycles = len(te) - 1
     t_nut = float((te[-1] - te[0]) / cycles)
     chi = np.unwrap(np.arctan2(history.k_inertial[:, 1], history.k_inertial[:, 0]))
@@ -228,5 +229,6 @@ def measure_periods(history: AttitudeHistory) -> PeriodMeasurement:
     prec = 2.0 * math.pi / abs(rate) if rate != 0 else math.inf
     msg = f"{cycles} nutation cycles" if ok else (
         "the output grid is too coarse to follow the azimuth of k (steps above 90 deg): raise num")
-    return PeriodMeasurement(ok, msg, t_nut, float(prec), cycles, float(np.min(history.alpha_n)),
-                             float(np.max(history.alpha_n)), PeriodStatus.OK if ok else PeriodStatus.GRID_TOO_COARSE)
+    return PeriodMeasurement(success=ok, message=msg, nutation=t_nut, precession=float(prec), cycles=cycles,
+                             alpha_min=float(np.min(history.alpha_n)), alpha_max=float(np.max(history.alpha_n)),
+                             status=PeriodStatus.OK if ok else PeriodStatus.GRID_TOO_COARSE)

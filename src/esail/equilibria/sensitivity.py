@@ -45,7 +45,7 @@ def lognormal_family(mean: float, sigmas: Sequence[float]) -> list[LognormalPres
     return [LognormalPressure(mean * math.exp(-0.5 * s * s), s) for s in sigmas]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SensitivityRow:
     """One pressure model of a :class:`SensitivityStudy`.
 
@@ -152,8 +152,10 @@ def tail_sensitivity(models: Sequence[PressureModel], labels: Sequence[str] | No
     for m, lab in zip(models, labels):
         mc = run_monte_carlo(law=law, pressure=m, runs=runs, seed=seed, **options)
         prob, depth = _tail(m, p_sat, np.random.default_rng(12345))
-        rows.append(SensitivityRow(lab, prob, depth, mc.saturated_fraction, mc.mean_distance, mc.mean_max_distance,
-                                   mc.global_max_distance, mc.n_lost, mc))
+        rows.append(SensitivityRow(label=lab, p_below_saturation=prob, tail_depth=depth,
+                                   saturated_fraction=mc.saturated_fraction, mean_distance=mc.mean_distance,
+                                   mean_max_distance=mc.mean_max_distance, global_max_distance=mc.global_max_distance,
+                                   n_lost=mc.n_lost, result=mc))
     return SensitivityStudy(tuple(rows), p_sat, int(runs), int(seed))
 
 
