@@ -1,12 +1,13 @@
-"""The ``esail`` command: parse, call the library, write files. Nothing is computed here.
+"""The ``esail`` command group: the analyses' commands, ``reproduce``, ``sweep``, ``cases``, ``info``.
 
-Every user mistake ends in one line on stderr and a non-zero exit status; output directories
-are written whole or not at all (:func:`esail.io.atomic_output_dir`).
+Each analysis's command lives in its package (``esail.<name>.cli``) and is added here from the
+registry (:mod:`esail.registry`); nothing is computed in this module. Every user mistake ends in
+one line on stderr and a non-zero exit status; output directories are written whole or not at
+all (:func:`esail.io.atomic_output_dir`).
 """
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -14,15 +15,13 @@ from typing import Any, Sequence
 import click
 
 from . import __version__
-from .constants import DEG, MM_S2
 from .errors import EsailError, InputError
-from .io import OutputError, atomic_write, check_output_dir
+from .io import check_output_dir
+
+__all__ = ["cli", "main", "EXIT_USAGE", "EXIT_FAILED"]
 
 EXIT_USAGE = 2
 EXIT_FAILED = 1
-
-
-from .cli_types import FLOAT, FiniteFloat  # noqa: E402,F401  (shared with the analyses' commands)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -36,8 +35,14 @@ def cli() -> None:
 
 
 # --- esail reproduce ---------------------------------------------------------------------
+def _paper_keys() -> list[str]:
+    from .registry import analyses
+
+    return [key for a in analyses().values() for key in a.papers]
+
+
 @cli.command()
-@click.option("--paper", type=click.Choice(["ATT", "MT", "DNKO", "AEP", "all"], case_sensitive=False),
+@click.option("--paper", type=click.Choice([*_paper_keys(), "all"], case_sensitive=False),
               default="all", show_default=True, help="Which paper to reproduce.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-report"), show_default=True,
               help="Output directory for index.html, numbers.csv and figures/ (replaced whole on success).")
@@ -114,7 +119,7 @@ def cases(kind: str | None) -> None:
     want = None if kind is None else canonical_name(kind)
     for c in CASES.values():
         if want is None or canonical_name(c.kind) == want:
-            click.echo(f"{c.name:22s} {c.kind:9s} {c.title}  [{c.source}]")
+            click.echo(f"{c.name:22s} {c.kind:10s} {c.title}  [{c.source}]")
 
 
 @cli.command()

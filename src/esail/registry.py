@@ -27,9 +27,10 @@ __all__ = ["Analysis", "ENTRY_POINT_GROUP", "BUILTIN", "analyses", "get_analysis
 
 ENTRY_POINT_GROUP = "esail.analyses"
 
-#: esail's own analyses, in the order of the commands' listing; used when the package metadata
-#: (and so the entry points) is absent, as when running from a source tree without installing it.
-BUILTIN = ("thrust", "transfer", "displaced", "equilibria", "attitude")
+#: esail's own analyses, always registered (also from a source tree that is not installed, where
+#: the entry points are absent). Their order is the order of the report: the papers they implement
+#: are reproduced in this order (ATT, MT, DNKO, AEP).
+BUILTIN = ("thrust", "attitude", "transfer", "displaced", "equilibria")
 
 
 @dataclass(frozen=True, kw_only=True)
