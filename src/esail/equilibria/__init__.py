@@ -24,6 +24,7 @@ Map of the package
 ``montecarlo``   :func:`run_monte_carlo` through :mod:`esail.sweep` (reproducible seeds),
                  :func:`monte_carlo_run` (re-run run i), :class:`RandomWindSettings`, :func:`random_wind_point`
 ``sensitivity``  :func:`tail_sensitivity`: the Monte Carlo against the pressure model's lower tail
+``quantities``   every input declared once (key with unit, SI name, range, help)
 ``scenario``     the ``analysis = "equilibria"`` scenario files (``"aep"`` is accepted as an alias);
                  ``targets``: sweep targets; ``analysis``: ``run(spec)``, ``write_outputs``;
                  ``cli``: ``esail equilibria`` (alias ``esail aep``)
