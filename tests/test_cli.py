@@ -42,7 +42,7 @@ def test_thrust_writes_csv_and_plots(tmp_path, capsys):
     data = np.array(rows[1:], dtype=float)
     assert data.shape == (91, 5)
     i45 = int(np.argmin(np.abs(data[:, 0] - 45)))
-    assert data[i45, 1] == pytest.approx(18.66, abs=0.005)  # REFERENCE: alpha(45 deg)
+    assert data[i45, 1] == pytest.approx(18.66, abs=0.005)  # alpha(45 deg) to the printed digits (docs/papers-notes.md)
 
 
 def test_thrust_from_scenario_and_case(tmp_path, capsys):

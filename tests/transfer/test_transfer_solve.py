@@ -30,7 +30,7 @@ def em_pair():
 
 def test_mt2016_earth_mars_3281_days(em_low):
     assert em_low.success, em_low.message
-    # "about 3281 days"; d, R at full precision shift it by up to 0.1% (REFERENCE)
+    # "about 3281 days"; d, R at full precision shift it by up to 0.1% (docs/papers-notes.md)
     assert em_low.tof_days == pytest.approx(3281, rel=1e-3)
     assert em_low.coast_arcs == ()                     # a spiral without coasting (Fig. 16)
     printed = min_time_transfer(AU, MARS, 0.1 * MM_S2, CircleLaw(0.7477, 0.2523), guess=em_low)

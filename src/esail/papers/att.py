@@ -55,7 +55,7 @@ def sail_model(ctx: PartContext) -> None:
         ctx.number("Sec. 3", f"N L of E-sail {i} ('(NL) = 1000 km')", "km", "1000", nl,
                    reason="" if abs(nl - 1000) < 0.5 else
                    f"N must be even: 1000 km / {s.L / KM:g} km is not an even integer and Table 1 rounds it up to "
-                   f"N = {s.N} (REFERENCE: N L = 1008 km for sails 3 and 4)")
+                   f"N = {s.N} (N L = 1008 km for sails 3 and 4; docs/papers-notes.md#att-nl)")
     ctx.number("Sec. 3", "mean motion of a circular heliocentric orbit at 1 au", "rad/s", "1.99e-7",
                math.sqrt(GM_SUN / AU**3))
     rows = []

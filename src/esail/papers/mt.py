@@ -37,9 +37,11 @@ def _thrust_numbers(ctx: PartContext, refined, circle):
     """The published numbers of the refined model and its circle form; returns the optimal-pitch table."""
     g90 = refined.gamma(0.5 * math.pi)
     ctx.number("Eq. (29)", "circle centre d = [gamma(0) + gamma(90 deg)]/2", "", "0.7477", circle.d,
-               reason="the polynomial gives d = 0.747807: MT rounds it down to 0.7477 (REFERENCE: 0.7478)")
+               reason="the polynomial gives d = 0.747807: MT rounds it down to 0.7477 (four digits: 0.7478; "
+                      "docs/papers-notes.md#mt-d-r)")
     ctx.number("Eq. (30)", "circle radius R = [gamma(0) - gamma(90 deg)]/2", "", "0.2523", circle.R,
-               reason="the polynomial gives R = 0.252193: MT rounds it up to 0.2523 (REFERENCE: 0.2522)")
+               reason="the polynomial gives R = 0.252193: MT rounds it up to 0.2523 (four digits: 0.2522; "
+                      "docs/papers-notes.md#mt-d-r)")
     ctx.number("Sec. 2", "minimum gamma, at alpha_n = 90 deg ('about 0.5')", "", "0.5", g90, tol=0.05)
     ctx.number("Eq. (41)", "thrust-off primer angle arccos(-R/d)", "deg", "109.7", circle.thrust_off_angle / DEG)
     ctx.number("Eq. (42)", "maximum cone angle of the optimal law arccos(-R/d) - 90 deg ('about 20')", "deg", "20",
@@ -53,9 +55,11 @@ def _thrust_numbers(ctx: PartContext, refined, circle):
     ctx.number("Sec. 2", "cone angle at alpha_n = 20 deg, where alpha = alpha_n/2 still holds", "deg", "10",
                refined.cone_angle(20 * DEG) / DEG, tol=0.5)
     ctx.number("Sec. 5, Eq. (49)", "gamma_bar = gamma(45 deg)", "", "0.7891", refined.gamma(45 * DEG),
-               reason="the polynomial gives 0.789012 (REFERENCE: 0.7890); MT prints 0.7891")
+               reason="the polynomial gives 0.789012 (four digits: 0.7890); MT prints 0.7891 "
+                      "(docs/papers-notes.md#mt-gamma-alpha-bar)")
     ctx.number("Sec. 5, Eq. (49)", "alpha_bar = alpha(45 deg)", "deg", "18.6", refined.cone_angle(45 * DEG) / DEG,
-               reason="the polynomial gives 18.660 deg (REFERENCE: 18.66); MT truncates to 18.6")
+               reason="the polynomial gives 18.660 deg (two decimals: 18.66); MT truncates to 18.6 "
+                      "(docs/papers-notes.md#mt-gamma-alpha-bar)")
 
     opt = optimal_pitch_table(refined, num=181)
     ctx.number("Fig. 6(b), Eq. (26)", "critical primer angle delta_tilde, numerical maximum of H' ('about 110')",
@@ -269,7 +273,7 @@ def _eq49_numbers(ctx: PartContext, em_low, em_printed, inv_low, inv_pr, r_mars:
     e49_exact = eq49_flight_time(AU, r_mars, 0.1 * MM_S2, law=law) / DAY
     ctx.number("Eq. (49)", "approximate time, gamma_bar = 0.7891, alpha_bar = atan(R/d) = 18.65 deg (printed d, R)",
                "days", "3204", e49_tan)
-    ctx.number("Eq. (49)", "approximate time with gamma_bar = 0.7891, alpha_bar = 18.6 deg (REFERENCE)", "days",
+    ctx.number("Eq. (49)", "approximate time with gamma_bar = 0.7891, alpha_bar = 18.6 deg (as printed)", "days",
                "3212", e49_paper)
     ctx.number("Eq. (49)", "error of Eq. (49) (3204-day form) against the actual time (printed d, R)", "%", "2.3",
                100.0 * (em_printed.tof_days - e49_tan) / em_printed.tof_days, invariant=inv_pr)
