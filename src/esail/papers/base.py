@@ -32,8 +32,16 @@ from typing import Any, Callable, Sequence
 __all__ = ["Number", "Invariant", "FigureItem", "TableItem", "PartResult", "PartContext", "Paper", "PAPERS",
            "PAPER_KEYS", "register_paper"]
 
-# The papers of the report, in the report's order (the keys the paper modules register).
-PAPER_KEYS: tuple[str, ...] = ("ATT", "MT", "DNKO", "AEP")
+
+def _paper_keys() -> tuple[str, ...]:
+    from ..registry import analyses
+
+    return tuple(key for a in analyses().values() for key in a.papers)
+
+
+#: The papers of the report, in the report's order: each registered analysis's ``papers``, in the
+#: registry's order (the paper module ``esail.papers.<key in lower case>`` registers its parts).
+PAPER_KEYS: tuple[str, ...] = _paper_keys()
 
 
 def _printed_tolerance(published: str) -> float:
