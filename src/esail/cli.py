@@ -29,8 +29,8 @@ EXIT_FAILED = 1
 def cli() -> None:
     """esail: mission analysis of Electric Solar Wind Sail spacecraft.
 
-    Thrust models, the reproduction report of the four papers esail implements, and (as
-    they land) transfers, displaced orbits, equilibrium points, attitude and sweeps.
+    Thrust models, minimum-time transfers, displaced orbits, equilibrium points, attitude,
+    sweeps and Monte Carlo, and the reproduction report of the four papers esail implements.
     """
 
 
