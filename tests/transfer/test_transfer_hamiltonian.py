@@ -13,7 +13,7 @@ from esail.core.propagate import NUMPY_OPS
 from esail.errors import InputError
 from esail.scales import HELIO
 from esail.transfer import CircleLaw, ClassicalLaw, PolynomialLaw, SearchSettings, hamiltonian, law_for
-from esail.transfer.dynamics import canonical_rhs, rhs_function
+from esail.transfer.kernels import canonical_rhs, rhs_function
 from esail.transfer.hamiltonian import thrust_scale_nd
 from esail.transfer.shooting import ShootingProblem
 

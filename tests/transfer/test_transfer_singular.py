@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from esail.core.propagate import NUMPY_OPS
-from esail.transfer.dynamics import canonical_rhs
+from esail.transfer.kernels import canonical_rhs
 from esail.transfer.hamiltonian import CircleLaw, law_for
 from esail.transfer.multiarc import drop_arc as _drop_arc, structure_from_direct
 from esail.transfer.singular import SINGULAR, singular_rhs, singular_throttle, switching, switching_rate

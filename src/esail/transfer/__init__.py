@@ -15,7 +15,7 @@ Map of the package
 ``hamiltonian``  H written once (Eqs. 17-18 at the optimum of each control-law mode); the laws:
                  :class:`CircleLaw` (refined, Eqs. 37-44), :class:`ClassicalLaw` (Eq. 3),
                  :class:`PolynomialLaw` (Eq. 25 maximised numerically); control-law tables
-``dynamics``     the state-costate system (Eqs. 11-14, 19-22) and its variational form compiled by
+``kernels``      the state-costate system (Eqs. 11-14, 19-22) and its variational form compiled by
                  heyoka; extremals with the switches located as events and the saltation
 ``shooting``     the TPBVP (Eqs. 27-28): unknowns, residuals, exact Jacobian, Levenberg-Marquardt
 ``singular``     the singular throttle and singular-arc dynamics; ``multiarc``: shooting on a

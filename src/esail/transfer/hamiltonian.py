@@ -21,7 +21,7 @@ the maximum has the form ``lam . k0 + k1 |lam|`` with constants k0 (a vector) an
 so :func:`hamiltonian` with the mode's (k0, k1) as parameters *is* the maximised Hamiltonian H*
 on that arc, and the canonical equations dy/dt = J grad H* (the motion Eqs. 11-14 and the
 Euler-Lagrange Eqs. 19-22) follow from it by automatic differentiation
-(:mod:`esail.transfer.dynamics`). Between modes the law switches where an event function of
+(:mod:`esail.transfer.kernels`). Between modes the law switches where an event function of
 the costates crosses zero; H* is continuous there (it is the same maximum on both sides).
 
 The laws also give the controls themselves (cone angle, pitch angle, gamma, tau) for output and

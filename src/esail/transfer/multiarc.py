@@ -18,7 +18,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import work
-from .dynamics import MAX_STEPS_PER_ARC
+from .kernels import MAX_STEPS_PER_ARC
 from .hamiltonian import N_STATE, ControlLaw
 from .singular import SINGULAR, legendre_clebsch, singular_system, singular_throttle, switching, switching_rate
 from .work import WorkMeter
@@ -125,7 +125,7 @@ class MultiArcProblem:
     """
 
     def __init__(self, leg: Leg, structure: Sequence[int], on_mode: int, meter: WorkMeter | None = None) -> None:
-        from .dynamics import propagator_for
+        from .kernels import propagator_for
 
         law = leg.law
         self.leg, self.meter = leg, meter

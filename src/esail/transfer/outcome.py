@@ -17,7 +17,7 @@ import numpy as np
 
 from ..constants import DAY
 from ..scales import Scales
-from .dynamics import Extremal
+from .kernels import Extremal
 from .hamiltonian import N_STATE, CircleLaw
 from .results import Seed, TransferHistory, TransferResult, TransferStatus
 from .search import Search

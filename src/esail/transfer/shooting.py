@@ -14,7 +14,7 @@ reduced by two exact facts:
 Unknowns z = (delta0 [rad], lam_r0, ln t1 [, lam_theta]) and residuals
 F = ((r1 - r1*)/r1*, u1/v1*, (v1 - v1*)/v1* [, theta1 - theta1*]), with lam_theta = 0 when the
 final polar angle is free (Eq. 28 with Eq. 20). The Jacobian comes from the variational
-equations with the switch saltation (:mod:`esail.transfer.dynamics`), and the solver is a
+equations with the switch saltation (:mod:`esail.transfer.kernels`), and the solver is a
 Levenberg-Marquardt iteration with bounded steps; a trial whose integration fails counts as a
 rejected step.
 """
@@ -28,7 +28,7 @@ import numpy as np
 
 from . import work
 from .work import WorkMeter
-from .dynamics import Extremal, ExtremalPropagator
+from .kernels import Extremal, ExtremalPropagator
 from .hamiltonian import N_STATE, ControlLaw
 
 __all__ = ["ShootingProblem", "ShootResult", "lm_solve"]
@@ -255,21 +255,7 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
             return ShootResult(True, z, F, hist[-1], it - 1, problem.nfev - nfev0, "converged", hist)
         if work.spent(problem.meter) > work_limit:
             break
-        A = J.T @ J
-        g = J.T @ F
-        dz = np.linalg.lstsq(A + mu * np.diag(np.maximum(np.diag(A), 1e-12)), -g, rcond=None)[0]
-        big = np.max(np.abs(dz) / lim)
-        if big > 1.0:
-            dz = dz / big
-        zn = problem.clip(z + dz)
-        Fn, Jn, _ = problem.evaluate(zn)
-        if Fn is not None:
-            cost_n = 0.5 * float(Fn @ Fn)
-            dz_eff = zn - z
-            pred = -(float(g @ dz_eff) + 0.5 * float(dz_eff @ A @ dz_eff))
-            rho = (cost - cost_n) / pred if pred > 0 else -1.0
-        else:
-            rho = -1.0
+        zn, Fn, Jn, cost_n, rho = _lm_trial(problem, z, F, J, cost, mu, lim)
         if rho > 0:
             z, F, J, cost = zn, Fn, Jn, cost_n
             hist.append(float(np.max(np.abs(F))))
@@ -285,3 +271,22 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     ok = hist[-1] < tol
     return ShootResult(ok, z, F, hist[-1], it, problem.nfev - nfev0,
                        "converged" if ok else f"not converged after {it} iterations (best |F| = {hist[-1]:.3g})", hist)
+
+
+def _lm_trial(problem: ShootingProblem, z: np.ndarray, F: np.ndarray, J: np.ndarray, cost: float, mu: float,
+              lim: np.ndarray) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None, float, float]:
+    """One damped Gauss-Newton trial step, bounded by ``lim``: (z, F, J, cost, gain ratio rho)."""
+    A = J.T @ J
+    g = J.T @ F
+    dz = np.linalg.lstsq(A + mu * np.diag(np.maximum(np.diag(A), 1e-12)), -g, rcond=None)[0]
+    big = np.max(np.abs(dz) / lim)
+    if big > 1.0:
+        dz = dz / big
+    zn = problem.clip(z + dz)
+    Fn, Jn, _ = problem.evaluate(zn)
+    if Fn is None:
+        return zn, None, None, math.nan, -1.0
+    cost_n = 0.5 * float(Fn @ Fn)
+    dz_eff = zn - z
+    pred = -(float(g @ dz_eff) + 0.5 * float(dz_eff @ A @ dz_eff))
+    return zn, Fn, Jn, cost_n, (cost - cost_n) / pred if pred > 0 else -1.0

@@ -25,7 +25,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..core.propagate.dual import Dual, DualOps, new_tag
-from .dynamics import canonical_rhs
+from .kernels import canonical_rhs
 from .hamiltonian import N_STATE, PAR_NAMES, STATE_NAMES
 
 __all__ = ["switching", "switching_rate", "singular_throttle", "singular_rhs", "singular_system", "SINGULAR",

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .dynamics import Extremal, ExtremalPropagator
+from .kernels import Extremal, ExtremalPropagator
 from .hamiltonian import ControlLaw
 from .results import TransferResult
 from .settings import DEFAULT_SETTINGS, SearchSettings

@@ -1,4 +1,4 @@
-"""State-costate dynamics derived from the Hamiltonian, and extremals with exact switches.
+"""The compiled kernels of the transfer: the state-costate dynamics and the extremals.
 
 * :func:`canonical_rhs` gives dy/dt = J grad H* for the eight states of
   :data:`~esail.transfer.hamiltonian.STATE_NAMES`: the motion (Quarta & Mengali 2016, Eqs. 11-14)
