@@ -11,6 +11,7 @@ from esail.constants import AU, DAY, KM, YEAR
 from esail.equilibria import (STATUS_LOST, Feedback, Perturbation, aep_at_distance, anomaly_scan,
                               out_of_plane_frequency, simulate, synodic_scales)
 from esail.equilibria import dynamics as dyn
+from esail.equilibria import kernels
 from esail.equilibria.closed_loop import _initial_state, hermite_integral, hermite_max, hermite_sqrt_integral
 from esail.errors import InputError
 
@@ -52,7 +53,7 @@ def test_maximum_comes_from_the_dense_output(p_run):
     r = p_run
     sc = synodic_scales(AEP.mass_ratio)
     prop = dyn.propagator(False, False)
-    pars = [AEP.mass_ratio, AEP.beta0, 5.0, 0.0, AEP.x0, 1.0, dyn.NO_CAP, dyn.NO_EVENT,
+    pars = [AEP.mass_ratio, AEP.beta0, 5.0, 0.0, AEP.x0, 1.0, kernels.NO_CAP, kernels.NO_EVENT,
             (r.lost_distance / AU) ** 2]
     y0 = _initial_state(AEP, Perturbation(), False)
     res = prop.propagate(y0, 0.0, 50 * YEAR / sc.time, pars, dense=True)

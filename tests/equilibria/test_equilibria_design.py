@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 
 from esail.constants import AU, HOUR, MASS_RATIO_SUN_EARTH_MOON, MM_S2
 from esail.equilibria import aep_at_distance, aep_for_acceleration, lightness_number, natural_l1_distance
-from esail.equilibria.dynamics import NO_CAP, NO_EVENT, circular_system
+from esail.equilibria.kernels import NO_CAP, NO_EVENT, circular_system
 from esail.errors import InputError
 
 MU = MASS_RATIO_SUN_EARTH_MOON

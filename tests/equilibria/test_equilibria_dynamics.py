@@ -9,6 +9,7 @@ import pytest
 from esail.constants import DAY, KM, MASS_RATIO_SUN_EARTH_MOON, YEAR
 from esail.equilibria import Feedback, aep_at_distance, jacobi_constant, simulate, synodic_scales
 from esail.equilibria import dynamics as dyn
+from esail.equilibria import kernels
 
 MU = MASS_RATIO_SUN_EARTH_MOON
 
@@ -25,7 +26,7 @@ def test_jacobi_constant_with_constant_beta_10_years(spatial):
         y0 = np.array([r - MU, 0.0, 0.02, 0.0, (w - 1) * r, 0.01])
     else:
         y0 = np.array([r - MU, 0.0, 0.01, (w - 1) * r])
-    pars = [MU, beta, 0.0, 0.0, x0, 1.0, dyn.NO_CAP, dyn.NO_EVENT, 1.0]
+    pars = [MU, beta, 0.0, 0.0, x0, 1.0, kernels.NO_CAP, kernels.NO_EVENT, 1.0]
     prop = dyn.propagator(False, spatial)
     t1 = 10 * YEAR / synodic_scales(MU).time
     ts = np.linspace(0.0, t1, 400)
@@ -43,10 +44,10 @@ def test_elliptic_rhs_reduces_to_circular_at_zero_eccentricity():
         n = 6 if spatial else 4
         y = np.array([0.98, 0.0, 0.0, 0.0, 0.0, 0.0][:n]) + 1e-3 * rng.standard_normal((50, n))
         s = rng.uniform(0, 20, 50)
-        pc = [MU, 0.05, 5.0, 5.0, 0.98, 1.0, dyn.NO_CAP, dyn.NO_EVENT, 1.0]
+        pc = [MU, 0.05, 5.0, 5.0, 0.98, 1.0, kernels.NO_CAP, kernels.NO_EVENT, 1.0]
         pe = [MU, 0.05, 5.0, 5.0, 0.98, 0.0, 1.0, 1.0]
-        np.testing.assert_allclose(dyn.evaluate_rhs(True, spatial, s, y, pe),
-                                   dyn.evaluate_rhs(False, spatial, s, y, pc), rtol=1e-13, atol=1e-16)
+        np.testing.assert_allclose(kernels.evaluate_rhs(True, spatial, s, y, pe),
+                                   kernels.evaluate_rhs(False, spatial, s, y, pc), rtol=1e-13, atol=1e-16)
 
 
 def test_elliptic_run_reduces_to_circular_at_zero_eccentricity():
@@ -66,8 +67,8 @@ def test_pulsating_aep_is_an_equilibrium_with_feedforward():
     e = 0.0167086
     f = np.linspace(0, 2 * np.pi, 13)
     y = np.tile([a.x0, 0.0, 0.0, 0.0], (13, 1))
-    on = dyn.evaluate_rhs(True, False, f, y, [MU, a.beta0, 5.0, 5.0, a.x0, e, 1.0, 1.0])
-    off = dyn.evaluate_rhs(True, False, f, y, [MU, a.beta0, 5.0, 5.0, a.x0, e, 0.0, 1.0])
+    on = kernels.evaluate_rhs(True, False, f, y, [MU, a.beta0, 5.0, 5.0, a.x0, e, 1.0, 1.0])
+    off = kernels.evaluate_rhs(True, False, f, y, [MU, a.beta0, 5.0, 5.0, a.x0, e, 0.0, 1.0])
     assert np.max(np.abs(on)) < 1e-13
     # without it the point is forced at the orbital frequency, about beta0 e (1 - mu) / rho0
     assert np.max(np.abs(off[:, 2])) == pytest.approx(a.beta0 * e * (1 - MU) / a.rho_sun0, rel=0.05)

@@ -57,11 +57,11 @@ def test_a_wrong_model_is_detected_by_the_jacobi_check(aep):
     """The same uncontrolled run with the thrust law changed drifts far beyond the tolerance."""
     sc = synodic_scales(aep.mass_ratio)
     y0 = [aep.x0 + 1e-5, 1e-5, 0.0, 0.0]
-    pars = [aep.mass_ratio, aep.beta0, 0.0, 0.0, aep.x0, 1.0, dyn.NO_CAP, dyn.NO_EVENT, 100.0]
+    pars = [aep.mass_ratio, aep.beta0, 0.0, 0.0, aep.x0, 1.0, kernels.NO_CAP, kernels.NO_EVENT, 100.0]
     t1 = 10 * YEAR / sc.time
     grid = np.linspace(0.0, t1, 2001)
-    wrong = Propagator(OdeSystem("test_aep_wrong_thrust_law", ("x", "y", "vx", "vy"), dyn.CIRCULAR_PARS, _wrong_rhs),
-                       events=dyn.events_for(False, False))
+    wrong = Propagator(OdeSystem("test_aep_wrong_thrust_law", ("x", "y", "vx", "vy"), kernels.CIRCULAR_PARS, _wrong_rhs),
+                       events=kernels.events_for(False, False))
     right = dyn.propagator(False, False)
     bad = wrong.propagate(y0, 0.0, t1, pars, t_eval=grid)
     good = right.propagate(y0, 0.0, t1, pars, t_eval=grid)

@@ -7,7 +7,7 @@ from esail.constants import MASS_RATIO_SUN_EARTH_MOON
 from esail.equilibria import (aep_at_distance, closed_loop_eigenvalues, closed_loop_matrix, control_matrix,
                               critical_gain, eigenvalue_curves, out_of_plane_frequency, state_matrix,
                               unstable_eigenvalue)
-from esail.equilibria.dynamics import NO_CAP, NO_EVENT, circular_system
+from esail.equilibria.kernels import NO_CAP, NO_EVENT, circular_system
 from esail.errors import InputError
 
 MU = MASS_RATIO_SUN_EARTH_MOON

@@ -19,8 +19,7 @@ import numpy as np
 from ..constants import AU, GM_SUN
 from ..core.propagate import Propagator
 from ..scales import Scales
-from .kernels import (CIRCULAR_PARS, ELLIPTIC_PARS, NO_CAP, NO_EVENT, circular_system,  # noqa: F401  (used here and by callers)
-                      elliptic_system, evaluate_rhs, events_for)
+from .kernels import circular_system, elliptic_system, events_for
 
 __all__ = ["propagator", "synodic_scales", "jacobi_constant", "jacobi_drift", "pulsating_distance_factor",
            "true_to_mean_anomaly", "mean_to_true_anomaly"]
