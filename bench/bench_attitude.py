@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from esail.attitude import SpinningSail, from_case, simulate_attitude, simulate_torque_removal, tether_loads
-from esail.attitude import kernels as k
+from esail.attitude import frames as fr
 from esail.attitude.loads import tether_azimuths
 from esail.constants import RPH
 from esail.papers.att import NUM_SAIL1, NUM_SAIL5, SPAN_SAIL1, SPAN_SAIL5
@@ -67,7 +67,7 @@ def main() -> None:
     rng = np.random.default_rng(2)
     sk = sail.sigma * rng.uniform(0.99, 1.01, sail.N)
     a, d = 0.17, 1.3
-    r_b = k.rhat_body(a, d)
+    r_b = fr.rhat_body(a, d)
     ref = loop_over_tethers(sail, shape, sk, r_b)
     vec = tether_loads(sail, a, d, sigma_k=sk, shape=shape).torque
     vnp = tether_loads(sail, a, d, sigma_k=sk, shape=shape, method="direct-numpy").torque

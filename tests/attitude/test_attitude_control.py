@@ -10,6 +10,7 @@ from esail.attitude import (
     SpinningSail, from_case, half_sail_sigma, partition_average, simulate_torque_removal, toivanen_janhunen,
     torque_balance_root, torque_removal, tether_loads, zero_drift_clock_angle,
 )
+from esail.attitude import frames as fr
 from esail.attitude import kernels as k
 from esail.attitude.closed_loop import modulated_loads
 from esail.attitude.control import law_ratio, symmetric_clock_angle
@@ -113,7 +114,7 @@ def test_closed_form_of_the_modulated_loads_equals_the_quadrature():
         K = d + k.partition_phase(d, s.N)
         sk = half_sail_sigma(s, d, (1 - dr) * s.sigma, (1 + dr) * s.sigma)
         q = tether_loads(s, a, d, sigma_k=sk)
-        f, t = modulated_loads(s, ints, k.rhat_body(a, d)[None, :], np.array([K]), dr)
+        f, t = modulated_loads(s, ints, fr.rhat_body(a, d)[None, :], np.array([K]), dr)
         np.testing.assert_allclose(f[0], q.force, rtol=0, atol=1e-13 * np.linalg.norm(q.force))
         np.testing.assert_allclose(t[0], q.torque, rtol=0, atol=1e-12 * s.sigma * s.u * s.L**2)
 

@@ -9,7 +9,7 @@ import pytest
 from esail.attitude import (
     SpinningSail, compact_loads, from_case, heavy_top_periods, linear_periods, measure_periods, simulate_attitude,
 )
-from esail.attitude import kernels as k
+from esail.attitude import frames as fr
 from esail.attitude.dynamics import _SYSTEMS, initial_state
 from esail.constants import DEG, RPH
 from esail.core.propagate import Propagator
@@ -19,9 +19,9 @@ from esail.errors import InputError
 def _inertial_momentum(form, y, lam):
     """Angular momentum in T_I over I_t omega0 (non-dimensional state rows)."""
     if form == "quaternion":
-        rot = k.dcm_from_quat(y[:, :4])
+        rot = fr.dcm_from_quat(y[:, :4])
     else:
-        rot = np.swapaxes(np.array([k.dcm_euler312(ps, ph, th) for ph, th, ps in y[:, :3]]), -1, -2)
+        rot = np.swapaxes(np.array([fr.dcm_euler312(ps, ph, th) for ph, th, ps in y[:, :3]]), -1, -2)
     hb = np.stack([y[:, -3], y[:, -2], (1 - lam) * y[:, -1]], axis=-1)
     return np.einsum("nij,nj->ni", rot, hb)
 
@@ -48,7 +48,7 @@ def test_energy_and_momentum_about_the_sun_line_are_kept_under_the_eq10_torque(n
     s = from_case(name)
     h = simulate_attitude(s, 400.0, num=801)
     assert h.success, h.message
-    r = k.rhat_body(h.alpha_n, h.delta_n)
+    r = fr.rhat_body(h.alpha_n, h.delta_n)
     hz = s.I_t * (h.rates[:, 0] * r[:, 0] + h.rates[:, 1] * r[:, 1]) + s.I_z * h.rates[:, 2] * r[:, 2]
     e = 0.5 * s.I_t * (h.rates[:, 0] ** 2 + h.rates[:, 1] ** 2) - s.torque_coefficient * np.cos(h.alpha_n)
     assert np.ptp(hz) < 1e-10 * abs(hz[0])
@@ -72,7 +72,7 @@ def test_bassetto2019_eqs18_20_pitch_clock_from_euler_angles():
     rng = np.random.default_rng(5)
     for _ in range(20):
         a, d = rng.uniform(0.01, 1.5), rng.uniform(0, 2 * math.pi)
-        phi, theta = k.euler312_from_pitch_clock(a, d)
+        phi, theta = fr.euler312_from_pitch_clock(a, d)
         assert math.cos(a) == pytest.approx(math.cos(phi) * math.cos(theta), abs=1e-14)          # Eq. 18
         assert math.sin(a) * math.sin(d) == pytest.approx(math.sin(phi), abs=1e-14)               # Eq. 19
         assert math.sin(a) * math.cos(d) == pytest.approx(-math.cos(phi) * math.sin(theta), abs=1e-14)  # Eq. 20

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from esail.attitude import from_case, simulate_attitude
+from esail.attitude import frames as fr
 from esail.attitude import kernels as k
 from esail.attitude.dynamics import _inertial_momentum, initial_state
 from esail.constants import DEG
@@ -51,7 +52,7 @@ def _wrong_sign_rhs(t, y, p, ops):
     """Eq. (10) made wrong: the sign of the torque's first component flipped (T_x = +h r_y)."""
     out = k.rhs_free_quaternion(t, y, p, ops)
     q0, q1, q2, q3 = y[:4]
-    _, ry, _ = k.rhat_quat(q0, q1, q2, q3)
+    _, ry, _ = fr.rhat_quat(q0, q1, q2, q3)
     out[4] = out[4] + 2.0 * p[0] * ry
     return out
 

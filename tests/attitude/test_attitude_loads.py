@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from esail.attitude import (
     SpinningSail, TetherShape, compact_loads, from_case, half_sail_sigma, tether_azimuths, tether_loads,
 )
+from esail.attitude import frames as fr
 from esail.attitude import kernels as k
 from esail.constants import DEG, KV, RPH
 from esail.errors import InputError
@@ -69,7 +70,7 @@ def test_bassetto2019_eq8_is_the_small_slope_limit_of_the_log_shape(name):
 def test_bassetto2019_eq10_equals_eq6_with_eq8():
     s = from_case("att-sail-3")
     _, t = compact_loads(s, 7 * DEG, 2.0)
-    r = k.rhat_body(7 * DEG, 2.0)
+    r = fr.rhat_body(7 * DEG, 2.0)
     np.testing.assert_allclose(t, s.torque_coefficient * np.cross([0, 0, 1.0], r), rtol=1e-14)
     assert s.h == pytest.approx(math.log(2) * s.N * s.L * (s.sigma * s.u) ** 2 / (s.rho * s.omega**4 * s.I_t), rel=1e-14)
 
@@ -105,7 +106,7 @@ def test_vectorised_sum_equals_a_python_loop_over_tethers_with_per_tether_shapes
     full = tether_loads(s, 0.3, 1.1, sigma_k=sk, shape=shapes)
     zeta = tether_azimuths(8)
     for i, sh in enumerate(shapes):
-        f, t = k.tether_loads_direct(sh.x, sh.w, sh.f, sh.fp, zeta[i:i + 1], sk[i:i + 1], k.rhat_body(0.3, 1.1), s.u,
+        f, t = k.tether_loads_direct(sh.x, sh.w, sh.f, sh.fp, zeta[i:i + 1], sk[i:i + 1], fr.rhat_body(0.3, 1.1), s.u,
                                      s.rho * s.omega**2)
         np.testing.assert_allclose(full.force_k[i], f[0], rtol=1e-14)
         np.testing.assert_allclose(full.torque_k[i], t[0], rtol=1e-13, atol=1e-25)

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..core.propagate import Event, OdeSystem, Propagator
 from ..errors import InputError, check_choice, check_finite, check_range
+from . import frames as fr
 from . import kernels as k
 from .control import LAWS, TorqueRemoval, _pitch, law_ratio, torque_removal
 from .dynamics import SimulationOptions, initial_state
@@ -263,7 +264,7 @@ def _switching_run(sail: SpinningSail, setup: _Removal, y: np.ndarray, grid: np.
             ok, message = False, f"integration failed at t = {res.t_final / w0:.6g} s: {res.message}"
             break
         y, t_cur = res.y_final, res.t_final
-        rx, ry, _ = k.rhat_quat(*y[:4])
+        rx, ry, _ = fr.rhat_quat(*y[:4])
         delta = math.atan2(ry, rx)
         if res.terminal_event == "switch":
             K += -leg if math.sin(0.5 * N * (K - delta)) > 0 else leg
@@ -321,7 +322,7 @@ def simulate_torque_removal(sail: SpinningSail, duration: float | None = None, *
     setup = _removal_setup(sail, duration, alpha_n, delta_n0, law, shape, opts.num)
     w0, N = sail.omega, sail.N
     y = initial_state("quaternion", setup.alpha, setup.delta0, 0.0, (0.0, 0.0, 1.0))
-    r0 = k.rhat_quat(*y[:4])
+    r0 = fr.rhat_quat(*y[:4])
     delta_start = math.atan2(r0[1], r0[0])
     start_phase = k.partition_phase(delta_start, N)
     grid = np.linspace(0.0, setup.duration * w0, int(opts.num))
@@ -334,7 +335,7 @@ def _history(sail: SpinningSail, setup: _Removal, run: dict[str, Any], start_pha
     """The :class:`ClosedLoopHistory` of a switching run: loads, thrust and drift measures."""
     t, yy, kv = run["t"], run["y"], run["K"]
     w0, a, ints, dr = sail.omega, setup.alpha, setup.ints, setup.dr
-    rot = k.dcm_from_quat(yy[:, :4]) if len(yy) else np.zeros((0, 3, 3))
+    rot = fr.dcm_from_quat(yy[:, :4]) if len(yy) else np.zeros((0, 3, 3))
     r_b = np.swapaxes(rot, -1, -2)[:, :, 2]
     alpha = np.arctan2(np.hypot(r_b[:, 0], r_b[:, 1]), r_b[:, 2])
     f_b, _ = modulated_loads(sail, ints, r_b, kv, dr)

@@ -27,6 +27,7 @@ import numpy as np
 
 from ..core.propagate import Event, OdeSystem, Propagator
 from ..errors import InputError, check_choice, check_finite, check_range
+from . import frames as fr
 from . import kernels as k
 from .sail import SpinningSail
 from .periods import linear_periods
@@ -256,10 +257,10 @@ def initial_state(form: str, alpha_n0: float, delta_n0: float, psi0: float, rate
     numpy.ndarray
         The state (6 Euler or 7 quaternion components).
     """
-    phi, theta = k.euler312_from_pitch_clock(alpha_n0, delta_n0)
+    phi, theta = fr.euler312_from_pitch_clock(alpha_n0, delta_n0)
     if form == "euler312":
         return np.array([phi, theta, psi0, *rates_nd])
-    q = k.quat_from_dcm(k.dcm_euler312(psi0, phi, theta).T)
+    q = fr.quat_from_dcm(fr.dcm_euler312(psi0, phi, theta).T)
     return np.concatenate([q, rates_nd])
 
 
@@ -365,7 +366,7 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     duration = float(check_range("duration", duration, 0.0, 1e9, lo_open=True, unit="s"))
     a0, d0, p0, om = _check_start(alpha_n0, delta_n0, psi0, Omega0)
     _check_num(opts.num)
-    if form == "euler312" and math.cos(k.euler312_from_pitch_clock(a0, d0)[0]) <= 2 * k.EULER312_COS_PHI_MIN:
+    if form == "euler312" and math.cos(fr.euler312_from_pitch_clock(a0, d0)[0]) <= 2 * k.EULER312_COS_PHI_MIN:
         raise InputError(f"alpha_n0 = {a0!r}, delta_n0 = {d0!r}: the 3-1-2 angle phi starts next to its singularity "
                          "(|phi| near 90 deg); use form = 'quaternion'")
     y0 = initial_state(form, a0, d0, p0, (om[0] / w0, om[1] / w0, 1.0))
@@ -386,7 +387,7 @@ def _history(sail: SpinningSail, res: Any, duration: float, form: str, torque: s
     success, status, message = _outcome(res, duration, w0)
     y = res.y
     euler, r_b, k_i = _attitude_of(form, y)
-    alpha, delta = k.pitch_clock(r_b)
+    alpha, delta = fr.pitch_clock(r_b)
     _, _, k_ev = _attitude_of(form, res.y_events["alpha_max"]) if len(res.t_events["alpha_max"]) else (None, None, np.zeros((0, 3)))
     energy = sail.I_t * w0**2 * (0.5 * (y[:, -3] ** 2 + y[:, -2] ** 2 + (1.0 - sail.lam) * y[:, -1] ** 2)
                                  - h * np.cos(alpha))
@@ -403,9 +404,9 @@ def _inertial_momentum(form: str, y: np.ndarray, lam: float) -> np.ndarray:
     """Angular momentum in T_I over I_t omega0, (n, 3), of non-dimensional states (n, n_state)."""
     y = np.atleast_2d(y)
     if form == "euler312":
-        rot = np.array([k.dcm_euler312(ps, ph, th).T for ph, th, ps in y[:, :3]]).reshape(-1, 3, 3)
+        rot = np.array([fr.dcm_euler312(ps, ph, th).T for ph, th, ps in y[:, :3]]).reshape(-1, 3, 3)
     else:
-        rot = k.dcm_from_quat(y[:, :4]) if len(y) else np.zeros((0, 3, 3))
+        rot = fr.dcm_from_quat(y[:, :4]) if len(y) else np.zeros((0, 3, 3))
     hb = np.stack([y[:, -3], y[:, -2], (1.0 - lam) * y[:, -1]], axis=-1)
     return np.einsum("nij,nj->ni", rot, hb)
 
@@ -415,15 +416,15 @@ def _attitude_of(form: str, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.n
     y = np.atleast_2d(y)
     if form == "euler312":
         phi, theta, psi = y[:, 0], y[:, 1], y[:, 2]
-        rx, ry, rz = k.rhat_euler312(phi, theta)
+        rx, ry, rz = fr.rhat_euler312(phi, theta)
         r_b = np.stack([rx, ry, rz], axis=-1)
         sp, cp, st, ct, ss, cs = np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi)
         k_i = np.stack([st * cs + ct * sp * ss, st * ss - ct * sp * cs, ct * cp], axis=-1)
         euler = np.stack([psi, phi, theta], axis=-1)
         return euler, r_b, k_i
-    rot = k.dcm_from_quat(y[:, :4])          # T_B -> T_I
+    rot = fr.dcm_from_quat(y[:, :4])          # T_B -> T_I
     m = np.swapaxes(rot, -1, -2)             # T_I -> T_B
-    psi, phi, theta = k.euler312_from_dcm(m)
+    psi, phi, theta = fr.euler312_from_dcm(m)
     euler = np.stack([np.unwrap(psi) if len(psi) > 1 else psi, phi, theta], axis=-1)
     return euler, m[:, :, 2], rot[:, :, 2]
 

@@ -1,5 +1,5 @@
 """Float kernels of the attitude analysis: tether loads and equations of motion (the frames are in
-:mod:`.frames`, imported here).
+:mod:`.frames`).
 
 Plain numpy / float code, no validation (the domain modules check their inputs). Sources:
 Bassetto, Mengali & Quarta (2019), "Attitude dynamics of an electric sail model with a realistic
@@ -26,8 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .frames import (dcm_euler312, dcm_from_quat, euler312_from_dcm, euler312_from_pitch_clock,  # noqa: F401
-                     k_inertial_quat, pitch_clock, quat_from_dcm, rhat_body, rhat_euler312, rhat_quat)
+from .frames import rhat_euler312, rhat_quat
 
 __all__ = [
     "tether_loads_direct", "tether_loads_appendix", "shape_integrals", "tether_loads_separable",

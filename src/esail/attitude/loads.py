@@ -24,6 +24,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InputError, check_finite, check_range
+from . import frames as fr
 from . import kernels as k
 from .sail import SpinningSail
 from .shape import TetherShape
@@ -89,7 +90,7 @@ class TetherLoads:
 
     @property
     def r_hat(self) -> np.ndarray:
-        return k.rhat_body(self.alpha_n, self.delta_n)
+        return fr.rhat_body(self.alpha_n, self.delta_n)
 
 
 def _angles(alpha_n: Any, delta_n: Any) -> tuple[float, float]:
@@ -165,7 +166,7 @@ def tether_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, sigma_k:
     a, d = _angles(alpha_n, delta_n)
     s = _sigma_k(sail, sigma_k)
     zeta = tether_azimuths(sail.N)
-    r_b = k.rhat_body(a, d)
+    r_b = fr.rhat_body(a, d)
     rw2 = sail.rho * sail.omega**2 if centrifugal else 0.0
     x, w, f, fp, common = _shape_arrays(sail, shape)
     if method in ("direct", "direct-numpy"):
@@ -216,7 +217,7 @@ def compact_loads(sail: SpinningSail, alpha_n: float, delta_n: float, *, coeffic
         P, M = ints.P, ints.M
     else:
         raise InputError(f"coefficients = {coefficients!r}: valid values are 'eq8' and 'shape'")
-    r = k.rhat_body(a, d)
+    r = fr.rhat_body(a, d)
     kk = np.array([0.0, 0.0, 1.0])
     base = 0.5 * sail.N * sail.L * sail.sigma * sail.u
     force = base * ((2.0 - P) * r + (3.0 * P - 2.0) * r[2] * kk)
