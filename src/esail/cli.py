@@ -174,7 +174,19 @@ _add_analysis_commands()
 
 # --- entry point -------------------------------------------------------------------------
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit status (user errors: one line on stderr)."""
+    """Run the ``esail`` command; return its exit status.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``esail``; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        0 on success, 2 for a user error (one line on stderr), 1 for a failed run, 130 when
+        interrupted.
+    """
     try:
         cli.main(args=list(argv) if argv is not None else None, prog_name="esail", standalone_mode=False)
     except click.exceptions.Exit as exc:

@@ -10,7 +10,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # numpy is imported where an array is met, so the command starts without it
+    import numpy as np
 
 __all__ = ["EsailError", "InputError", "check_finite", "check_range", "check_choice"]
 
@@ -32,6 +35,8 @@ class InputError(EsailError, ValueError):
 
 
 def _fmt(value: Any) -> str:
+    import numpy as np
+
     arr = np.asarray(value)
     if arr.ndim == 0:
         return repr(arr.item()) if arr.dtype.kind in "fiub" else repr(value)
@@ -64,6 +69,8 @@ def check_finite(name: str, value: Any) -> np.ndarray | float:
         if value - value == 0.0:  # False for NaN and for +-infinity
             return value
         raise InputError(f"{name} = {value!r}: must be finite (not NaN or infinity)")
+    import numpy as np
+
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -117,12 +124,19 @@ def check_range(
         ``x = 5.0 m: outside the valid range (0, 1] m``.
     """
     v = check_finite(name, value)
-    arr = np.asarray(v)
-    low_bad = arr <= lo if lo_open else arr < lo
-    high_bad = arr >= hi if hi_open else arr > hi
-    bad = low_bad | high_bad
-    if np.any(bad):
-        first = arr[bad].ravel()[0] if arr.ndim else arr.item()
+    if type(v) is float:  # a scalar, without numpy
+        bad = (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi)
+        first = v
+    else:
+        import numpy as np
+
+        arr = np.asarray(v)
+        low_bad = arr <= lo if lo_open else arr < lo
+        high_bad = arr >= hi if hi_open else arr > hi
+        mask = low_bad | high_bad
+        bad = bool(np.any(mask))
+        first = arr[mask].ravel()[0] if bad else None
+    if bad:
         left = "(" if lo_open else "["
         right = ")" if hi_open else "]"
         u = f" {unit}" if unit else ""

@@ -11,7 +11,7 @@ from typing import Any
 
 import click
 
-from .scenario import BRANCH, OMEGA_DEG_DAY, PERIOD_DAYS, PSI_DEG, R_AU
+from .quantities import BRANCH, OMEGA_DEG_DAY, PERIOD_DAYS, PSI_DEG, R_AU
 
 
 def _spec(scenario: Path | None, orbit_opts: dict[str, Any], model_name: str | None, do_map: bool) -> Any:

@@ -13,7 +13,7 @@ from typing import Any
 import click
 
 from ..params import A_C_MM_S2
-from .scenario import model_options
+from .models import model_options
 
 #: Flags kept under their earlier spelling (the option of key ``P`` is ``--shape-p``).
 FLAGS = {"P": ("--shape-p",)}
@@ -22,7 +22,7 @@ _MODEL_KEYS: set[str] = set()
 
 
 def _model_option_params() -> list[click.Option]:
-    """One click option per declared model option (:func:`esail.thrust.scenario.model_options`)."""
+    """One click option per declared model option (:func:`esail.thrust.models.model_options`)."""
     def holder() -> None:
         pass
 

@@ -41,6 +41,7 @@ from ..params import ALPHA_MAX_DEG, EXPONENT, GAMMA_90, SHAPE_P, Quantity
 from . import kernels as k
 
 __all__ = [
+    "model_options",
     "ThrustModel",
     "RadialModel",
     "ClassicalModel",
@@ -580,3 +581,19 @@ class ShapeModel(ThrustModel):
         c = np.sum(r_hat * n_u, axis=-1, keepdims=True)
         scale = (self.a_c / (2.0 * self.P) * (AU / rn) * tau)[..., None]
         return scale * ((2.0 - self.P) * r_hat + (3.0 * self.P - 2.0) * c * n_u)
+
+
+def model_options() -> dict[str, Quantity]:
+    """Every option of the registered models, by scenario key.
+
+    Returns
+    -------
+    dict of str to Quantity
+        Key -> quantity, keys in case-insensitive alphabetical order (the order of the
+        ``[model]`` fields).
+    """
+    found: dict[str, Quantity] = {}
+    for cls in REGISTRY.values():
+        for q in cls.OPTIONS:
+            found.setdefault(q.key, q)
+    return {key: found[key] for key in sorted(found, key=str.lower)}

@@ -12,27 +12,11 @@ from typing import Annotated, Any, Literal
 from pydantic import AfterValidator, field_validator, model_validator
 from pydantic.fields import FieldInfo
 
-from ..params import A_C_MM_S2, Quantity
+from ..params import A_C_MM_S2
 from ..scenario import ScenarioModel, register_scenario
-from .models import REGISTRY, get_model, model_names
+from .models import REGISTRY, get_model, model_names, model_options
 
-__all__ = ["ThrustModelSpec", "ThrustTableSpec", "ThrustScenario", "model_options", "refresh_model_options"]
-
-
-def model_options() -> dict[str, Quantity]:
-    """Every option of the registered models, by scenario key.
-
-    Returns
-    -------
-    dict of str to Quantity
-        Key -> quantity, keys in case-insensitive alphabetical order (the order of the
-        ``[model]`` fields).
-    """
-    found: dict[str, Quantity] = {}
-    for cls in REGISTRY.values():
-        for q in cls.OPTIONS:
-            found.setdefault(q.key, q)
-    return {key: found[key] for key in sorted(found, key=str.lower)}
+__all__ = ["ThrustModelSpec", "ThrustTableSpec", "ThrustScenario", "refresh_model_options"]
 
 
 _SPEC_DOC = """``[model]``: a registered thrust model and its options (each model accepts only its own).

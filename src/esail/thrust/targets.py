@@ -12,7 +12,7 @@ from ..constants import AU, DEG
 from ..params import A_C_MM_S2, Quantity
 from ..sweep.targets import Target, register_target
 from .models import model_names
-from .scenario import model_options
+from .models import model_options
 
 __all__ = ["thrust_point", "ThrustParams"]
 

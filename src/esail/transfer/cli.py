@@ -12,7 +12,7 @@ from typing import Any
 
 import click
 
-from .scenario import QUANTITIES as Q
+from .quantities import QUANTITIES as Q
 
 __all__ = ["command"]
 

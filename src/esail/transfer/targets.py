@@ -13,7 +13,7 @@ from typing import Any
 from ..constants import AU
 from ..sweep import STATUS_FAILED, PointResult
 from ..sweep.targets import Target, register_target
-from .scenario import QUANTITIES
+from .quantities import QUANTITIES
 
 __all__ = ["transfer_point", "prior_transfer_point"]
 
