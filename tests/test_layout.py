@@ -115,7 +115,7 @@ def _imports_after(code: str) -> set[str]:
 
 def test_the_command_starts_without_the_solvers() -> None:
     loaded = _imports_after("import esail.cli")
-    heavy = {"heyoka", "scipy", "casadi", "dask", "pandas", "matplotlib", "esail.transfer.solve",
+    heavy = {"heyoka", "scipy", "casadi", "dask", "pandas", "matplotlib", "pydantic", "esail.transfer.solve",
              "esail.core.propagate", "esail.sweep.engine"}
     assert not heavy & loaded, f"import esail.cli loads {sorted(heavy & loaded)}"
 
