@@ -127,7 +127,7 @@ def _thrust_figures(ctx: PartContext, refined, circle, opt) -> None:
 # --- minimum-time transfers (Secs. 3-5) -----------------------------------------------------
 
 # Tolerance of the H drift (docs/design.md, "Invariants in the report"): the transfer solver's own
-# acceptance bound for an indirect extremal (H_DRIFT_ACCEPT of esail.transfer.solve). The direct
+# acceptance bound for an indirect extremal (SearchSettings.h_drift_accept of esail.transfer.settings). The direct
 # collocation cross-check is not a propagation and has no invariant here.
 H_TOL = 1e-8
 H_NAME = "H (maximised Hamiltonian, H/H(t0) - 1)"

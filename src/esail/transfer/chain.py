@@ -41,6 +41,9 @@ class _Link:
 
 @dataclass
 class _ChainState:
+    """What the chain carries from orbit to orbit: the last seed and link, the trial's search
+    and radius, the orbits solved, and the step control's memory around a grazing switch."""
+
     prev: Seed | None = None
     last: _Link | None = None
     q: Search | None = None
