@@ -27,8 +27,8 @@ from typing import Mapping
 from ..errors import check_range
 from ..scales import HELIO, Scales
 
-__all__ = ["Effort", "SearchSettings", "StructureSteps", "EFFORTS", "EFFORT_PRESETS", "DEFAULT_MAX_WORK", "DEFAULT_TIME_LIMIT",
-           "DEFAULT_SETTINGS"]
+__all__ = ["Effort", "SearchSettings", "StructureSteps", "EFFORTS", "EFFORT_PRESETS", "DEFAULT_MAX_WORK",
+           "DEFAULT_TIME_LIMIT", "DEFAULT_SETTINGS"]
 
 EFFORTS = ("quick", "normal", "thorough")
 # the budget of a search in work units: the longest cold start of the surveys (classical, Earth
