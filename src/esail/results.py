@@ -12,7 +12,7 @@ from __future__ import annotations
 from enum import IntEnum
 from typing import Any, Protocol, runtime_checkable
 
-__all__ = ["Outcome", "outcome_row", "is_outcome"]
+__all__ = ["Outcome", "OutcomeOf", "outcome_row", "is_outcome"]
 
 
 @runtime_checkable
@@ -32,6 +32,32 @@ class Outcome(Protocol):
     success: bool
     status: Any
     message: str
+
+
+class OutcomeOf:
+    """Mixin of a run that reports the outcome of one of its parts.
+
+    A class using it defines ``outcome`` (a property giving the part's result, e.g. the study
+    when there is one, else the single solve); ``success``, ``status`` and ``message`` are that
+    result's.
+    """
+
+    outcome: Any
+
+    @property
+    def success(self) -> bool:
+        """Whether the part reported succeeded."""
+        return bool(self.outcome.success)
+
+    @property
+    def status(self) -> Any:
+        """The status of the part reported."""
+        return self.outcome.status
+
+    @property
+    def message(self) -> str:
+        """How the part reported ended."""
+        return self.outcome.message
 
 
 def is_outcome(obj: Any) -> bool:

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..registry import Analysis
+from ..results import OutcomeOf
 
 __all__ = ["ANALYSIS", "EquilibriaRun", "run", "write_outputs"]
 
@@ -24,7 +25,7 @@ ANALYSIS = Analysis(name="equilibria", package="esail.equilibria",
 
 
 @dataclass(frozen=True, kw_only=True)
-class EquilibriaRun:
+class EquilibriaRun(OutcomeOf):
     """What :func:`run` computed for an equilibria scenario.
 
     Parameters
@@ -64,21 +65,6 @@ class EquilibriaRun:
     def outcome(self) -> Any:
         """The result whose success, status and message this run reports (the Monte Carlo or the run)."""
         return self.monte_carlo if self.monte_carlo is not None else self.result
-
-    @property
-    def success(self) -> bool:
-        """Whether the run (or the Monte Carlo) succeeded."""
-        return bool(self.outcome.success)
-
-    @property
-    def status(self) -> Any:
-        """The status of the run or the Monte Carlo."""
-        return self.outcome.status
-
-    @property
-    def message(self) -> str:
-        """How it ended."""
-        return self.outcome.message
 
 
 def _aep_summary(plan: Any) -> dict[str, Any]:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..registry import Analysis
+from ..results import OutcomeOf
 
 __all__ = ["ANALYSIS", "TransferRun", "run", "write_outputs"]
 
@@ -23,7 +24,7 @@ ANALYSIS = Analysis(name="transfer", package="esail.transfer",
 
 
 @dataclass(frozen=True, kw_only=True)
-class TransferRun:
+class TransferRun(OutcomeOf):
     """What :func:`run` computed for a transfer scenario.
 
     Parameters
@@ -47,21 +48,6 @@ class TransferRun:
     def outcome(self) -> Any:
         """The result whose success, status and message this run reports (the study or the transfer)."""
         return self.study if self.study is not None else self.result
-
-    @property
-    def success(self) -> bool:
-        """Whether the transfer (or every point of the study) converged."""
-        return bool(self.outcome.success)
-
-    @property
-    def status(self) -> Any:
-        """The status of the transfer or the study."""
-        return self.outcome.status
-
-    @property
-    def message(self) -> str:
-        """One line on how it ended."""
-        return self.outcome.message
 
 
 def _alpha_max(t: Any) -> float | None:
