@@ -18,13 +18,20 @@ Conventions (stated once, used everywhere)
 Map of the package
 ------------------
 ``constants``, ``scales``, ``errors``   values with units and sources; canonical units; errors
-``core``                             float kernels (thrust kernels, propagation layer)
-``thrust``                           thrust-model registry and design-level sail quantities
-``cases``                            the papers' scenarios as named presets
-``scenario``                         TOML scenario files validated by pydantic
+``params``, ``results``, ``registry``   inputs declared once; the result contract; the analyses
+``core``                             the propagation layer (``core.propagate``), shared by every analysis
+``thrust``                           thrust models (each declares its options and its control law), sail design
+``transfer``, ``displaced``,          the analyses, each a package of one shape: model modules,
+``equilibria``, ``attitude``          ``kernels``, ``quantities``/``scenario``, ``targets``, ``cli``, ``analysis``
+``sweep``                            parameter sweeps and Monte Carlo, serial or on a Dask cluster
+``solarwind``                        solar-wind pressure models and the shipped OMNI data
+``cases``, ``scenario``, ``io``       named presets; TOML scenario files (pydantic); output files
 ``papers``                           the reproduction report, one module per paper
 ``plotting``                         matplotlib figures drawn from result objects
-``cli``                              the ``esail`` command
+``cli``, ``cli_common``               the ``esail`` command group and what its commands share
+
+Where a new analysis, thrust model, command or backend goes: docs/design.md ("Layout") and
+docs/extending.md.
 """
 
 __version__ = "0.1.0"
