@@ -136,9 +136,9 @@ def test_scenario_of_another_analysis_is_refused(name, tmp_path, capsys):
     """``esail thrust examples/dnko.toml`` (no options) was an AssertionError traceback at scale 2.5
     (example 151 of ``test_fuzz_command[thrust]``): thrust did not check the file's analysis. Every
     command given an example of another analysis now refuses it in one line naming both."""
-    from esail.cli_common import analysis_of
+    from esail.registry import resolve_name
 
-    others = [p for p in EXAMPLES if analysis_of(_analysis(p)) != name]
+    others = [p for p in EXAMPLES if resolve_name(_analysis(p)) != name]
     assert others
     for path in others:
         out = tmp_path / "out"

@@ -11,7 +11,7 @@ from types import MappingProxyType
 from typing import Any, Mapping
 
 from .constants import AU, DEG, KM, KV, MASS_RATIO_SUN_EARTH_MOON, MM_S2, RPH, YEAR
-from .errors import InputError, check_choice
+from .errors import check_choice
 
 __all__ = ["Case", "CASES", "get_case", "case_names"]
 
@@ -115,12 +115,9 @@ def case_names(kind: str | None = None) -> tuple[str, ...]:
         The names, in the order of definition.
     """
     if kind is not None:
-        from .registry import canonical_name
+        from .registry import resolve_name
 
-        try:  # an analysis's older name (``aep``) selects its cases too
-            kind = canonical_name(kind)
-        except InputError:
-            pass
+        kind = resolve_name(kind)  # an analysis's older name (``aep``) selects its cases too
     return tuple(name for name, c in CASES.items() if kind is None or c.kind == kind)
 
 

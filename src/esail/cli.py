@@ -113,13 +113,10 @@ def _case_kinds() -> list[str]:
 @click.option("--kind", type=click.Choice(_case_kinds()), help="Only this analysis (its name or an older alias).")
 def cases(kind: str | None) -> None:
     """List the named presets taken from the papers (for --case)."""
-    from .cases import CASES
-    from .registry import canonical_name
+    from .cases import CASES, case_names
 
-    want = None if kind is None else canonical_name(kind)
-    for c in CASES.values():
-        if want is None or canonical_name(c.kind) == want:
-            click.echo(f"{c.name:22s} {c.kind:10s} {c.title}  [{c.source}]")
+    for c in (CASES[name] for name in case_names(kind)):
+        click.echo(f"{c.name:22s} {c.kind:10s} {c.title}  [{c.source}]")
 
 
 @cli.command()

@@ -16,7 +16,7 @@ from typing import Any, Callable, Mapping
 
 from .errors import InputError
 
-__all__ = ["scenario_data", "scenario_spec", "needs_analysis", "analysis_of", "analysis_as_written"]
+__all__ = ["scenario_data", "scenario_spec", "needs_analysis", "analysis_as_written"]
 
 
 def needs_analysis(path: Path | str, found: Any, command: str, name: str) -> InputError:
@@ -78,6 +78,7 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
     InputError
         When the file cannot be read or validated, is of another analysis, or the case is unknown.
     """
+    from .registry import resolve_name
     from .scenario import load_scenario
 
     command = command or _invoked_as() or analysis
@@ -85,7 +86,7 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
     source = "command line"
     if scenario is not None:
         loaded = load_scenario(scenario)
-        if analysis_of(loaded.analysis) != analysis:
+        if resolve_name(loaded.analysis) != analysis:
             raise needs_analysis(scenario, analysis_as_written(scenario, loaded.analysis), command, analysis)
         data = loaded.model_dump(exclude_none=True)
         data["analysis"] = analysis
@@ -110,28 +111,6 @@ def scenario_data(analysis: str, scenario: Path | None, case: str | None, option
         data.setdefault(where, {})[key] = value
         source = "command line"
     return data, source
-
-
-def analysis_of(name: str) -> str:
-    """The analysis name of an ``analysis =`` value.
-
-    Parameters
-    ----------
-    name : str
-        The value: an analysis name, an older alias (read as its analysis), or another kind
-        (``sweep``), returned as it is.
-
-    Returns
-    -------
-    str
-        The registered name, or ``name`` itself.
-    """
-    from .registry import canonical_name
-
-    try:
-        return canonical_name(name)
-    except InputError:
-        return name
 
 
 def analysis_as_written(path: Path, loaded: str) -> str:

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Callable
 
 from .constants import DEG, MM_S2
-from .errors import InputError
+from .errors import InputError, check_range
 
 __all__ = ["Quantity", "A_C_MM_S2", "ALPHA_MAX_DEG", "EXPONENT", "GAMMA_90", "SHAPE_P"]
 
@@ -134,9 +134,8 @@ class Quantity:
             raise InputError(f"{label} = {value!r}: must be a number")
         if self.integer and int(value) != value:
             raise InputError(f"{label} = {value!r}: must be an integer")
-        if not self.contains(float(value)):
-            unit = f" {self.unit}" if self.unit else ""
-            raise InputError(f"{label} = {value!r}{unit}: outside the valid range {self.range_text()}")
+        check_range(label, float(value), self.lo, self.hi, lo_open=self.lo_open, hi_open=self.hi_open,
+                    unit=self.unit)
         return int(value) if self.integer else float(value)
 
     # --- conversions -----------------------------------------------------------------------

@@ -22,7 +22,7 @@ from types import ModuleType
 
 from .errors import check_choice
 
-__all__ = ["Analysis", "ENTRY_POINT_GROUP", "BUILTIN", "analyses", "get_analysis", "canonical_name",
+__all__ = ["Analysis", "ENTRY_POINT_GROUP", "BUILTIN", "analyses", "get_analysis", "canonical_name", "resolve_name",
            "analysis_module"]
 
 ENTRY_POINT_GROUP = "esail.analyses"
@@ -125,6 +125,26 @@ def canonical_name(name: str) -> str:
             return a.name
     check_choice("analysis", name, tuple(table))
     raise AssertionError("unreachable")  # check_choice raised
+
+
+def resolve_name(name: str) -> str:
+    """:func:`canonical_name` of an analysis's name or alias; any other name unchanged.
+
+    Parameters
+    ----------
+    name : str
+        An ``analysis =`` value or a case kind: an analysis name, an older alias, or a name
+        that is not an analysis (``"sweep"``).
+
+    Returns
+    -------
+    str
+        The analysis name for a name or alias, else ``name`` itself.
+    """
+    table = analyses()
+    if name in table:
+        return name
+    return next((a.name for a in table.values() if name in a.aliases), name)
 
 
 def get_analysis(name: str) -> Analysis:

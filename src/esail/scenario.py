@@ -8,7 +8,6 @@ the valid range. Each analysis registers its scenario model with :func:`register
 
 from __future__ import annotations
 
-import math
 import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Callable
@@ -18,7 +17,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError
 from .errors import InputError
 
 __all__ = [
-    "ScenarioError", "ScenarioModel", "ranged", "register_scenario", "SCENARIO_TYPES",
+    "ScenarioError", "ScenarioModel", "register_scenario", "SCENARIO_TYPES",
     "load_scenario", "parse_scenario", "RangeSpec",
 ]
 
@@ -31,38 +30,6 @@ class ScenarioModel(BaseModel):
     """Base of every scenario table: no unknown keys, no type coercion, no NaN or infinity."""
 
     model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
-
-
-def ranged(lo: float = -math.inf, hi: float = math.inf, unit: str = "", *, lo_open: bool = False,
-           hi_open: bool = False) -> Any:
-    """A float type limited to [lo, hi] (open ends as asked); the error states the range.
-
-    Parameters
-    ----------
-    lo, hi : float
-        The bounds, in the key's unit.
-    unit : str
-        The key's unit, written after the range in the message.
-    lo_open, hi_open : bool
-        Whether the lower / upper bound is excluded.
-
-    Returns
-    -------
-    typing.Annotated
-        ``float`` with a validator. A quantity used by more than one front end is better
-        declared as an :class:`esail.params.Quantity` (its :meth:`~esail.params.Quantity.field`).
-    """
-
-    def check(v: float) -> float:
-        bad = (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi)
-        if bad:
-            u = f" {unit}" if unit else ""
-            raise ValueError(
-                f"outside the valid range {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}{u}"
-            )
-        return float(v)
-
-    return Annotated[float, AfterValidator(check)]
 
 
 SCENARIO_TYPES: dict[str, type[ScenarioModel]] = {}
@@ -171,7 +138,7 @@ def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
     ScenarioError
         With one line naming the key, the value and the valid range (or the valid keys).
     """
-    from .registry import analyses, analysis_module, canonical_name
+    from .registry import analyses, analysis_module, resolve_name
 
     import esail.sweep.scenario  # noqa: F401  (registers analysis = "sweep")
 
@@ -183,14 +150,9 @@ def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
     if "analysis" not in data:
         raise ScenarioError(f"{source}: analysis: missing (required); valid values are {kinds}")
     kind = data["analysis"]
-    if isinstance(kind, str) and kind not in SCENARIO_TYPES:
-        try:  # an older name of an analysis (``aep``, ``dnko``) still reads
-            canonical = canonical_name(kind)
-        except InputError:
-            canonical = kind
-        if canonical in SCENARIO_TYPES:
-            kind = canonical
-            data = {**data, "analysis": kind}
+    if isinstance(kind, str) and kind not in SCENARIO_TYPES and resolve_name(kind) in SCENARIO_TYPES:
+        kind = resolve_name(kind)  # an older name of an analysis (``aep``, ``dnko``) still reads
+        data = {**data, "analysis": kind}
     if not isinstance(kind, str) or kind not in SCENARIO_TYPES:
         raise ScenarioError(f"{source}: analysis = {kind!r}: unknown; valid values are {kinds}")
     cls = SCENARIO_TYPES[kind]
