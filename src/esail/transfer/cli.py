@@ -69,21 +69,23 @@ def command(scenario: Path | None, case: str | None, direct: bool, out: Path, **
 
     spec = _spec(scenario, case, options)
     result = run(spec, direct=direct)
-    if result.study is not None:
-        _print_study(result, out)
-        return
-    res, t = result.result, spec.transfer
-    if not res.success:
+    if result.study is None and not result.success:
+        res, t = result.result, spec.transfer
         tried = "; ".join(f"{a.start}: {a.note or ('converged' if a.converged else 'no')}"
                           for a in res.attempts[:6])
         raise EsailError(f"transfer r0 = {t.r0_au:g} au -> r1 = {t.r1_au:g} au, a_c = {t.a_c_mm_s2:g} mm/s^2 "
                          f"({res.law}): status {res.status}, {res.message}. Tried: {tried}")
-    with atomic_output_dir(out) as tmp:
+    with atomic_output_dir(out) as tmp:  # a study that missed points still writes its table
         write_outputs(result, tmp)
-    _print_transfer(result, out)
+    if result.study is not None:
+        _print_study(result, out)
+    else:
+        _print_transfer(result, out)
 
 
 def _print_transfer(result: Any, out: Path) -> None:
+    from .analysis import summary
+
     res, t, d = result.result, result.spec.transfer, result.direct
     click.echo(f"{res.law}: r0 = {t.r0_au:g} au -> r1 = {t.r1_au:g} au, a_c = {t.a_c_mm_s2:g} mm/s^2")
     click.echo(f"minimum flight time {res.tof_days:.2f} days ({res.revolutions:.3f} revolutions, "
@@ -98,18 +100,15 @@ def _print_transfer(result: Any, out: Path) -> None:
         click.echo(f"checks: residual {res.residual:.1e}, H drift {res.h_drift:.1e}, switching structure "
                    f"{'consistent' if res.structure_ok else 'INCONSISTENT'}")
     if d is not None:
-        click.echo(f"direct collocation: {d.tof_days:.2f} days ({(d.tof - res.tof) / res.tof if d.success else float('nan'):+.2e})")
+        click.echo(f"direct collocation: {d.tof_days:.2f} days "
+                   f"({summary(result)['direct']['relative_difference']:+.2e})")
     click.echo(f"wrote {out}/summary.json, history.csv, trajectory.png, diagnostics.png")
 
 
 def _print_study(result: Any, out: Path) -> None:
     from ..errors import EsailError
-    from ..io import atomic_output_dir
-    from .analysis import write_outputs
 
     st, s = result.study, result.spec.study
-    with atomic_output_dir(out) as tmp:
-        write_outputs(result, tmp)
     click.echo(f"study over {s.param}: {st.message} in {st.seconds:.1f} s")
     click.echo(f"wrote {out}/study.csv, study.png, summary.json")
     if not st.success:
