@@ -21,6 +21,10 @@ Map of the package
   (Eq. 42), :func:`removal_curves` (Fig. 9), :func:`partition_average` (residual over the switching
   cycle); :mod:`.closed_loop` -- :func:`simulate_torque_removal` (closed loop with the voltages
   switching tether by tether), :func:`zero_drift_clock_angle`.
+* :mod:`.averaged` -- spin-averaged dynamics dH/dt = T for months (:func:`averaged_sail`, refusing a spin
+  too slow for it; :func:`with_tether_inertia`; :func:`compare_averaging` against the full model);
+  :mod:`.steering` -- the generalised Eq. (40) (:func:`commanded_modulation`) and the tracking
+  controller (:class:`SteeringLaw`, :func:`simulate_steering` on the averaged or the full dynamics).
 * :mod:`.kernels` -- the float kernels (loads, equations of motion written once for heyoka and
   numpy); :mod:`.frames` -- pitch/clock angles, Euler angles, quaternions.
 * :mod:`.quantities` -- the inputs, each declared once (range, unit, help); :mod:`.scenario`, :mod:`.cli`,
@@ -50,5 +54,8 @@ __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
                 "linear_periods", "measure_periods"],
     "loads": ["TetherLoads", "compact_loads", "half_sail_sigma", "tether_azimuths", "tether_loads"],
     "sail": ["SpinningSail", "from_case"],
+    "averaged": ["AveragedSail", "AveragedHistory", "AveragingCheck", "averaged_sail", "compare_averaging",
+                 "simulate_averaged", "with_tether_inertia"],
+    "steering": ["SteeringLaw", "SteeringHistory", "SteeringStatus", "commanded_modulation", "simulate_steering"],
     "shape": ["ShapeIntegrals", "TetherShape"],
 })
