@@ -61,7 +61,7 @@ class SteeringLaw:
     """
 
     m_max: float = 0.05
-    time_constant: float = 6.0 * 3600.0
+    time_constant: float = 86400.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "m_max", float(check_range("m_max", self.m_max, 0.0, 1.0, lo_open=True,

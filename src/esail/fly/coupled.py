@@ -1,0 +1,243 @@
+"""Fly a transfer: the orbit under the thrust of the sail's actual attitude, the attitude under the steering law.
+
+The orbit is propagated in heliocentric Cartesian coordinates (the transfer's plane is z = 0)
+with the refined model's thrust for the *actual* spin axis k (the circle form of Quarta & Mengali
+2016, Eqs. 37-41, written for any axis: a = a_c (r_E/r)^n [(d - R) r_hat + 2 R (r_hat . k) k], which
+is (d + R cos 2 alpha_n) r_hat + R sin 2 alpha_n t_hat in the plane of r_hat and k). The attitude
+follows the spin-averaged dynamics dH/dt = T of :mod:`esail.attitude.averaged` under the tracking
+law of :mod:`esail.attitude.steering`, whose command is the transfer's optimal pitch
+(:mod:`.schedule`) in the sail's actual local frame, with its rate as feedforward.
+
+On coast arcs the voltage is off: no thrust, no bending torque, no control torque; with
+``coast="hold"`` (the default) the spin axis keeps its inertial direction and the local frame turns
+under it, so the thrust resumes with a pointing error that the law then removes. With
+``coast="actuator"`` the user allows another actuator that keeps the axis on the command during the
+coast (an ideal one: the torque the law asks for, unbounded, no thrust).
+
+:func:`fly_transfer` returns a :class:`~esail.fly.results.FlightResult`: pointing error, modulation and
+voltage histories, the arrival miss and the flight-time penalty against the ideal law. The flight
+time of the flown trajectory is where it comes closest to the target orbit (position and velocity
+scaled by r1 and its circular speed), searched within ``window`` of the ideal flight time with the
+last commanded pitch held beyond it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..attitude.averaged import AveragedSail, averaged_sail, pointing_angle
+from ..attitude.sail import SpinningSail
+from ..attitude.steering import SteeringLaw, steer
+from ..constants import AU, GM_SUN
+from ..errors import InputError, check_choice, check_range
+from .results import FlightHistory, FlightResult, flight_outcome
+from .schedule import Arc, AttitudeSchedule, attitude_schedule
+
+__all__ = ["FlightOptions", "fly_transfer", "COAST_MODES"]
+
+COAST_MODES = ("hold", "actuator")
+
+
+@dataclass(frozen=True)
+class FlightOptions:
+    """How a flight is integrated and sampled.
+
+    Parameters
+    ----------
+    coast : str
+        ``"hold"`` (voltage off: the axis keeps its direction) or ``"actuator"`` (another actuator
+        keeps it on the command during coasts).
+    rtol : float
+        Relative tolerance of DOP853, in [1e-13, 1e-6] [-].
+    num : int
+        Output samples over the flight, in [10, 1000001].
+    window : float
+        Half-width of the search for the flown flight time, over the ideal one, in (0, 0.5] [-].
+    """
+
+    coast: str = "hold"
+    rtol: float = 1e-11
+    num: int = 2001
+    window: float = 0.1
+
+    def __post_init__(self) -> None:
+        check_choice("coast", self.coast, COAST_MODES)
+        object.__setattr__(self, "rtol", float(check_range("rtol", self.rtol, 1e-13, 1e-6)))
+        if isinstance(self.num, bool) or not isinstance(self.num, (int, np.integer)) or not 10 <= self.num <= 1_000_001:
+            raise InputError(f"num = {self.num!r}: the number of samples must be an integer in [10, 1000001]")
+        object.__setattr__(self, "window", float(check_range("window", self.window, 0.0, 0.5, lo_open=True)))
+
+
+class _Flight:
+    """The right-hand side of one flight and its diagnostics (plain floats)."""
+
+    def __init__(self, sched: AttitudeSchedule, avg: AveragedSail, law: SteeringLaw, coast: str) -> None:
+        self.sched, self.avg, self.law, self.coast = sched, avg, law, coast
+        self.arc: Arc = sched.arcs[0]
+        self.k_thrust = sched.a_c * AU ** sched.exponent
+
+    def command(self, t: float, y: Any) -> tuple:
+        """(r_hat, r_E/r, n_c, n_c', r) of the schedule in the sail's actual local frame."""
+        px, py, pz, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
+        r = math.sqrt(px * px + py * py + pz * pz)
+        rx, ry, rz = px / r, py / r, pz / r
+        rho = math.hypot(rx, ry)
+        tx, ty = -ry / rho, rx / rho                       # theta_hat = z x r_hat (normalised)
+        vr = vx * rx + vy * ry + vz * rz
+        dx, dy, dz = (vx - vr * rx) / r, (vy - vr * ry) / r, (vz - vr * rz) / r   # d r_hat / dt
+        a, ad = self.arc.pitch(t)
+        ca, sa = math.cos(a), math.sin(a)
+        n_c = (ca * rx + sa * tx, ca * ry + sa * ty, ca * rz)
+        nd = (ad * (-sa * rx + ca * tx) + ca * dx - sa * dy, ad * (-sa * ry + ca * ty) + ca * dy + sa * dx,
+              ad * (-sa * rz) + ca * dz)
+        return (rx, ry, rz), AU / r, n_c, nd, r
+
+    def rhs(self, t: float, y: Any) -> list:
+        """d/dt of (position, velocity, angular momentum)."""
+        rh, s, n_c, nd, r = self.command(t, y)
+        H = (y[6], y[7], y[8])
+        g = -GM_SUN / r**2
+        if self.arc.on:
+            dh, _, _, _ = steer(self.avg, self.law, H, rh, s, n_c, nd)
+            h = math.sqrt(H[0] ** 2 + H[1] ** 2 + H[2] ** 2)
+            kx, ky, kz = H[0] / h, H[1] / h, H[2] / h
+            c = rh[0] * kx + rh[1] * ky + rh[2] * kz
+            f = self.k_thrust / r ** self.sched.exponent
+            p, q = f * (self.sched.d - self.sched.R), f * 2.0 * self.sched.R * c
+            acc = (g * rh[0] + p * rh[0] + q * kx, g * rh[1] + p * rh[1] + q * ky, g * rh[2] + p * rh[2] + q * kz)
+        else:
+            dh = self._coast_torque(H, n_c, nd)
+            acc = (g * rh[0], g * rh[1], g * rh[2])
+        return [y[3], y[4], y[5], acc[0], acc[1], acc[2], dh[0], dh[1], dh[2]]
+
+    def _coast_torque(self, H: tuple, n_c: tuple, nd: tuple) -> tuple:
+        """Torque on a coast: none (``"hold"``), or what the law asks for, unbounded (``"actuator"``)."""
+        if self.coast == "hold":
+            return (0.0, 0.0, 0.0)
+        h = math.sqrt(H[0] ** 2 + H[1] ** 2 + H[2] ** 2)
+        k = (H[0] / h, H[1] / h, H[2] / h)
+        sg = 1.0 if n_c[0] * k[0] + n_c[1] * k[1] + n_c[2] * k[2] >= 0.0 else -1.0
+        cn = sg * (n_c[0] * k[0] + n_c[1] * k[1] + n_c[2] * k[2])
+        cd = sg * (nd[0] * k[0] + nd[1] * k[1] + nd[2] * k[2])
+        g = 1.0 / self.law.time_constant
+        return tuple(h * (sg * nd[i] - cd * k[i] + g * (sg * n_c[i] - cn * k[i])) for i in range(3))
+
+    def diagnostics(self, t: float, y: np.ndarray) -> tuple:
+        """(pointing error [rad], m, m requested, m needed on the command, alpha_n actual [rad], n_c)."""
+        rh, s, n_c, nd, r = self.command(t, y)
+        H = y[6:9]
+        k = H / np.linalg.norm(H)
+        err = float(pointing_angle(k, np.array(n_c)))
+        alpha = math.acos(min(1.0, abs(float(np.dot(k, rh)))))
+        if not self.arc.on:
+            return err, 0.0, 0.0, 0.0, alpha
+        _, m, m_req, _ = steer(self.avg, self.law, H, rh, s, n_c, nd)
+        nc = np.array(n_c) * (1.0 if np.dot(n_c, k) >= 0 else -1.0)
+        _, _, m_need, _ = steer(self.avg, self.law, np.linalg.norm(H) * nc, rh, s, tuple(nc), nd)
+        return err, m, m_req, m_need, alpha
+
+
+def _check(transfer: Any, sail: Any, law: Any) -> tuple[AttitudeSchedule, AveragedSail, SteeringLaw]:
+    sched = attitude_schedule(transfer)
+    law = SteeringLaw() if law is None else law
+    if not isinstance(law, SteeringLaw):
+        raise InputError(f"law = {law!r}: must be a SteeringLaw")
+    if not isinstance(sail, SpinningSail):
+        raise InputError(f"sail = {sail!r}: must be a SpinningSail")
+    r_min = float(np.min(transfer.history.r))
+    return sched, averaged_sail(sail, m_max=law.m_max, r_min=r_min), law
+
+
+def _propagate(fl: _Flight, y0: np.ndarray, grid: np.ndarray, t_end: float, rtol: float) -> dict[str, Any]:
+    """Arc by arc to ``t_end`` (the last arc extended with its pitch held); samples on ``grid``."""
+    from scipy.integrate import solve_ivp
+
+    sched = fl.sched
+    scale = np.array([sched.r0] * 3 + [math.sqrt(GM_SUN / sched.r0)] * 3 + [fl.avg.H0] * 3)
+    ts, ys, ons, dense, nfev, y = [], [], [], [], 0, y0
+    ok, msg = True, ""
+    starts = []
+    for i, arc in enumerate(sched.arcs):
+        last = i == len(sched.arcs) - 1
+        t0, t1 = arc.t0, (t_end if last else arc.t1)
+        if t1 <= t0:
+            continue
+        fl.arc = arc
+        starts.append((t0, y.copy()))
+        sel = grid[(grid >= t0) & ((grid <= t1) if last else (grid < t1))]
+        extra = not (len(sel) and sel[-1] == t1)
+        sol = solve_ivp(fl.rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=rtol * scale,
+                        t_eval=np.append(sel, t1) if extra else sel, dense_output=last)
+        nfev += sol.nfev
+        if not sol.success:
+            ok, msg = False, f"integration failed at t = {sol.t[-1] / 86400.0:.6g} days: {sol.message}"
+            break
+        n = len(sol.t) - 1 if extra else len(sol.t)
+        ts.append(sol.t[:n])
+        ys.append(sol.y.T[:n])
+        ons.append(np.full(n, arc.on))
+        dense, y = sol.sol, sol.y[:, -1]
+    return {"t": np.concatenate(ts) if ts else np.zeros(0), "y": np.vstack(ys) if ys else np.zeros((0, 9)),
+            "on": np.concatenate(ons) if ons else np.zeros(0, bool), "dense": dense, "nfev": nfev, "ok": ok,
+            "message": msg, "starts": starts}
+
+
+def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = None,
+                 options: FlightOptions | None = None) -> FlightResult:
+    """Fly a converged 2-D minimum-time transfer with a real spinning sail (see the module docstring).
+
+    Parameters
+    ----------
+    transfer : TransferResult
+        A converged free-angle transfer of the refined model (:func:`esail.transfer.min_time_transfer`).
+    sail : SpinningSail
+        The sail; its spin must pass the averaging check of
+        :func:`~esail.attitude.averaged.averaged_sail` at the transfer's smallest radius (a Table 1
+        sail of ATT needs its tethers' inertia: :func:`~esail.attitude.averaged.with_tether_inertia`).
+    law : SteeringLaw or None
+        The controller (modulation bound, time constant); default ``SteeringLaw()`` (5%, 1 day).
+    options : FlightOptions or None
+        Coast mode, tolerance, samples, flight-time window.
+
+    Returns
+    -------
+    FlightResult
+        Histories, arrival miss, flight-time penalty; ``status`` NOT_FLYABLE when the law needs more
+        modulation than the bound somewhere on a thrust arc even with the axis on the command.
+
+    Raises
+    ------
+    InputError
+        When the transfer did not converge (or is not of the refined model, has a fixed final angle),
+        the spin is too slow for the averaging, or the modulation bound is outside (0, 1).
+    """
+    opts = FlightOptions() if options is None else options
+    if not isinstance(opts, FlightOptions):
+        raise InputError(f"options = {options!r}: must be a FlightOptions")
+    sched, avg, law = _check(transfer, sail, law)
+    fl = _Flight(sched, avg, law, opts.coast)
+    a0, _ = sched.arcs[0].pitch(0.0)
+    v0 = math.sqrt(GM_SUN / sched.r0)
+    y0 = np.array([sched.r0, 0.0, 0.0, 0.0, v0, 0.0, avg.H0 * math.cos(a0), avg.H0 * math.sin(a0), 0.0])
+    tof = sched.tof
+    grid = np.linspace(0.0, tof, int(opts.num))
+    run = _propagate(fl, y0, grid, tof * (1.0 + opts.window), opts.rtol)
+    diag = np.array([_diag(fl, t, y) for t, y in zip(run["t"], run["y"])]) if len(run["t"]) else np.zeros((0, 5))
+    v_lo, v_hi = avg.voltages(diag[:, 1]) if len(diag) else (np.zeros(0), np.zeros(0))
+    hist = FlightHistory(t=run["t"], position=run["y"][:, :3], velocity=run["y"][:, 3:6],
+                         spin_axis=run["y"][:, 6:9] / np.linalg.norm(run["y"][:, 6:9], axis=1, keepdims=True),
+                         omega=np.linalg.norm(run["y"][:, 6:9], axis=1) / avg.I_z, thrust_on=run["on"],
+                         pointing_error=diag[:, 0], modulation=diag[:, 1], modulation_request=diag[:, 2],
+                         modulation_needed=diag[:, 3], alpha_n=diag[:, 4], V_low=v_lo, V_high=v_hi)
+    switches = [(t0, _diag(fl, t0, y)[0]) for (t0, y), arc in zip(run["starts"], sched.arcs) if arc.on and t0 > 0.0]
+    return flight_outcome(sched, law, opts.coast, hist, run, (opts.window, switches))
+
+
+def _diag(fl: _Flight, t: float, y: np.ndarray) -> tuple:
+    fl.arc = next((a for a in fl.sched.arcs if a.t0 <= t < a.t1), fl.sched.arcs[-1])
+    return fl.diagnostics(t, y)
+

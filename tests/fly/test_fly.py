@@ -1,0 +1,71 @@
+"""Flying a transfer's optimal attitude with a spinning sail (issue 19, part 3)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from esail.attitude import from_case
+from esail.attitude.averaged import with_tether_inertia
+from esail.attitude.steering import SteeringLaw
+from esail.constants import AU, DEG, MM_S2
+from esail.errors import InputError
+from esail.fly import FlightOptions, FlightStatus, fly_transfer
+from esail.transfer import TransferStatus, min_time_transfer
+
+
+@pytest.fixture(scope="module")
+def earth_mars():
+    """MT's Earth-Mars transfer at a_c = 1 mm/s^2 (refined model): thrust, coast, thrust."""
+    tr = min_time_transfer(AU, 1.524 * AU, 1.0 * MM_S2)
+    assert tr.success and len(tr.coast_arcs) == 1
+    return tr
+
+
+@pytest.fixture(scope="module")
+def sail3():
+    return with_tether_inertia(from_case("att-sail-3"))
+
+
+def test_large_bound_reproduces_the_ideal_transfer(earth_mars, sail3):
+    """m_max = 0.9 and an actuator that keeps the axis on the command on the coast: the flown
+    trajectory is the ideal one (flight time to 1e-4, arrival state to the solver's tolerance)."""
+    fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.9), FlightOptions(coast="actuator"))
+    assert fl.success and fl.status == FlightStatus.OK
+    assert abs(fl.tof_penalty) < 1e-4 * earth_mars.tof
+    # the solver's boundary residual is ~1e-11 (relative radius and velocity); DOP853 at rtol 1e-11
+    assert fl.final_position_error < 1e-9 * earth_mars.r1
+    assert fl.final_velocity_error < 1e-9 * math.sqrt(1.32712440018e20 / earth_mars.r1)
+    assert fl.max_pointing_error < 1e-6 * DEG
+    hist = fl.history
+    assert np.allclose(hist.V_high + hist.V_low, 2 * sail3.V, rtol=1e-12)       # sigma (1 -+ m)
+    assert np.allclose(hist.V_high - hist.V_low, 2 * hist.modulation * (sail3.V - sail3.V_w), rtol=1e-12)
+
+
+def test_holding_the_axis_on_the_coast_costs_flight_time(earth_mars, sail3):
+    """Voltage off on the coast: the axis keeps its inertial direction while the local frame turns,
+    and the thrust resumes far off the command; with 5% the law does not follow it there."""
+    fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.05))
+    assert fl.status in (FlightStatus.OK, FlightStatus.NOT_FLYABLE)
+    assert len(fl.switch_errors) == 1 and fl.switch_errors[0] > 10 * DEG
+    assert fl.max_modulation <= 0.05 + 1e-15
+    assert fl.tof_penalty > 0.0 and fl.miss_position > 1e3
+    assert fl.message
+
+
+def test_a_transfer_that_did_not_converge_is_refused(earth_mars, sail3):
+    bad = dataclasses.replace(earth_mars, success=False, status=TransferStatus.NOT_CONVERGED, message="no")
+    with pytest.raises(InputError, match="did not converge"):
+        fly_transfer(bad, sail3)
+
+
+def test_a_spin_too_slow_for_the_averaging_is_refused(earth_mars):
+    with pytest.raises(InputError, match="too slow"):
+        fly_transfer(earth_mars, from_case("att-sail-5"))     # ATT's I_t = 1000 kg m^2
+
+
+@pytest.mark.parametrize("m_max", [0.0, 1.0])
+def test_a_modulation_bound_outside_zero_one_is_refused(earth_mars, sail3, m_max):
+    with pytest.raises(InputError, match="m_max"):
+        fly_transfer(earth_mars, sail3, SteeringLaw(m_max=m_max))
