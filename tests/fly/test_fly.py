@@ -43,15 +43,39 @@ def test_large_bound_reproduces_the_ideal_transfer(earth_mars, sail3):
     assert np.allclose(hist.V_high - hist.V_low, 2 * hist.modulation * (sail3.V - sail3.V_w), rtol=1e-12)
 
 
-def test_holding_the_axis_on_the_coast_costs_flight_time(earth_mars, sail3):
+@pytest.fixture(scope="module")
+def held(earth_mars, sail3):
+    """5%, axis held on the coast (voltage off), spin held by an ideal actuator."""
+    return fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.05), FlightOptions(spin="held"))
+
+
+def test_holding_the_axis_on_the_coast_costs_flight_time(held):
     """Voltage off on the coast: the axis keeps its inertial direction while the local frame turns,
-    and the thrust resumes far off the command; with 5% the law does not follow it there."""
-    fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.05))
-    assert fl.status in (FlightStatus.OK, FlightStatus.NOT_FLYABLE)
+    and the thrust resumes far off the command, which the law takes days to remove."""
+    fl = held
+    assert fl.status == FlightStatus.OK and fl.spin == "held" and fl.spin_ratio == pytest.approx(1.0, abs=1e-9)
+    assert 0.0 < fl.recovery_times[0] < 30 * 86400.0
     assert len(fl.switch_errors) == 1 and fl.switch_errors[0] > 10 * DEG
     assert fl.max_modulation <= 0.05 + 1e-15
     assert fl.tof_penalty > 0.0 and fl.miss_position > 1e3
     assert fl.message
+
+
+def test_a_free_spin_runs_away_under_the_steering(earth_mars, sail3):
+    """The modulation's axial torque: turning the axis with the local frame spins the sail up, so
+    the modulation the law needs grows with the spin (docs/fly.md)."""
+    fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.5), FlightOptions(coast="actuator"))
+    assert fl.spin == "free" and fl.spin_ratio > 10.0
+    on = fl.history.thrust_on
+    assert fl.history.modulation_needed[on][-1] > 2 * fl.history.modulation_needed[on][0]
+
+
+def test_plots_draw_the_flight(held):
+    from esail.plotting.fly import plot_modulation, plot_pointing_error, plot_spin, plot_voltages
+
+    for plot in (plot_pointing_error, plot_modulation, plot_voltages, plot_spin):
+        ax = plot(held)
+        assert ax.get_lines()
 
 
 def test_a_transfer_that_did_not_converge_is_refused(earth_mars, sail3):
@@ -69,3 +93,13 @@ def test_a_spin_too_slow_for_the_averaging_is_refused(earth_mars):
 def test_a_modulation_bound_outside_zero_one_is_refused(earth_mars, sail3, m_max):
     with pytest.raises(InputError, match="m_max"):
         fly_transfer(earth_mars, sail3, SteeringLaw(m_max=m_max))
+
+
+@pytest.mark.slow
+def test_flyability_of_sail1_within_one_percent(earth_mars):
+    from esail.fly import flyability
+
+    row = flyability(earth_mars, with_tether_inertia(from_case("att-sail-1")), bounds=(0.01,), label="sail 1")
+    assert 0.0 < row.modulation_needed < 0.01 and row.flyable(0.01) and not row.flyable(0.5 * row.modulation_needed)
+    assert row.flights[0].status == FlightStatus.OK
+    assert row.spin_ratio_free > 10.0

@@ -8,6 +8,7 @@ command is the transfer's optimal pitch. SI units.
 
 * :mod:`.schedule` -- :func:`attitude_schedule`: the optimal pitch of a TransferResult per arc.
 * :mod:`.coupled` -- :func:`fly_transfer`, :class:`FlightOptions` (coast mode, tolerance, samples).
+* :mod:`.study` -- :func:`flyability`: the modulation a sail needs on a transfer, its flights per bound.
 * :mod:`.results` -- :class:`FlightResult`, :class:`FlightStatus`, :class:`FlightHistory`.
 
 Example::
@@ -27,4 +28,5 @@ __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
     "coupled": ["COAST_MODES", "FlightOptions", "fly_transfer"],
     "results": ["FlightHistory", "FlightResult", "FlightStatus", "RECOVERED"],
     "schedule": ["Arc", "AttitudeSchedule", "attitude_schedule"],
+    "study": ["FlyabilityRow", "UNCONSTRAINED", "flyability"],
 })

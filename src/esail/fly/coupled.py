@@ -19,6 +19,12 @@ voltage histories, the arrival miss and the flight-time penalty against the idea
 time of the flown trajectory is where it comes closest to the target orbit (position and velocity
 scaled by r1 and its circular speed), searched within ``window`` of the ideal flight time with the
 last commanded pitch held beyond it.
+
+The modulation's torque has an axial part, -m (r_E/r) X1 sign(r_hat . k)(tau_hat . r_hat): a torque
+that turns the axis towards or away from the Sun line also spins the sail up or down. Following the
+optimal law the command turns with the local frame, and the spin changes by orders of magnitude
+over a transfer (docs/fly.md). ``spin="free"`` (default) keeps that in the model; ``spin="held"``
+assumes an ideal spin-rate actuator that removes it (the model then says so: FlightResult.spin).
 """
 
 from __future__ import annotations
@@ -37,9 +43,10 @@ from ..errors import InputError, check_choice, check_range
 from .results import FlightHistory, FlightResult, flight_outcome
 from .schedule import Arc, AttitudeSchedule, attitude_schedule
 
-__all__ = ["FlightOptions", "fly_transfer", "COAST_MODES"]
+__all__ = ["FlightOptions", "fly_transfer", "COAST_MODES", "SPIN_MODES"]
 
 COAST_MODES = ("hold", "actuator")
+SPIN_MODES = ("free", "held")
 
 
 @dataclass(frozen=True)
@@ -57,15 +64,20 @@ class FlightOptions:
         Output samples over the flight, in [10, 1000001].
     window : float
         Half-width of the search for the flown flight time, over the ideal one, in (0, 0.5] [-].
+    spin : str
+        ``"free"`` (the modulation's axial torque changes the spin) or ``"held"`` (an ideal spin-rate
+        actuator cancels it: the spin stays at its nominal value).
     """
 
     coast: str = "hold"
     rtol: float = 1e-11
     num: int = 2001
     window: float = 0.1
+    spin: str = "free"
 
     def __post_init__(self) -> None:
         check_choice("coast", self.coast, COAST_MODES)
+        check_choice("spin", self.spin, SPIN_MODES)
         object.__setattr__(self, "rtol", float(check_range("rtol", self.rtol, 1e-13, 1e-6)))
         if isinstance(self.num, bool) or not isinstance(self.num, (int, np.integer)) or not 10 <= self.num <= 1_000_001:
             raise InputError(f"num = {self.num!r}: the number of samples must be an integer in [10, 1000001]")
@@ -75,8 +87,9 @@ class FlightOptions:
 class _Flight:
     """The right-hand side of one flight and its diagnostics (plain floats)."""
 
-    def __init__(self, sched: AttitudeSchedule, avg: AveragedSail, law: SteeringLaw, coast: str) -> None:
-        self.sched, self.avg, self.law, self.coast = sched, avg, law, coast
+    def __init__(self, sched: AttitudeSchedule, avg: AveragedSail, law: SteeringLaw, opts: FlightOptions) -> None:
+        self.sched, self.avg, self.law, self.coast = sched, avg, law, opts.coast
+        self.spin_held = opts.spin == "held"
         self.arc: Arc = sched.arcs[0]
         self.k_thrust = sched.a_c * AU ** sched.exponent
 
@@ -105,6 +118,9 @@ class _Flight:
             dh, _, _, _ = steer(self.avg, self.law, H, rh, s, n_c, nd)
             h = math.sqrt(H[0] ** 2 + H[1] ** 2 + H[2] ** 2)
             kx, ky, kz = H[0] / h, H[1] / h, H[2] / h
+            if self.spin_held:
+                ax = dh[0] * kx + dh[1] * ky + dh[2] * kz
+                dh = (dh[0] - ax * kx, dh[1] - ax * ky, dh[2] - ax * kz)
             c = rh[0] * kx + rh[1] * ky + rh[2] * kz
             f = self.k_thrust / r ** self.sched.exponent
             p, q = f * (self.sched.d - self.sched.R), f * 2.0 * self.sched.R * c
@@ -219,7 +235,7 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
     if not isinstance(opts, FlightOptions):
         raise InputError(f"options = {options!r}: must be a FlightOptions")
     sched, avg, law = _check(transfer, sail, law)
-    fl = _Flight(sched, avg, law, opts.coast)
+    fl = _Flight(sched, avg, law, opts)
     a0, _ = sched.arcs[0].pitch(0.0)
     v0 = math.sqrt(GM_SUN / sched.r0)
     y0 = np.array([sched.r0, 0.0, 0.0, 0.0, v0, 0.0, avg.H0 * math.cos(a0), avg.H0 * math.sin(a0), 0.0])
@@ -234,7 +250,7 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
                          pointing_error=diag[:, 0], modulation=diag[:, 1], modulation_request=diag[:, 2],
                          modulation_needed=diag[:, 3], alpha_n=diag[:, 4], V_low=v_lo, V_high=v_hi)
     switches = [(t0, _diag(fl, t0, y)[0]) for (t0, y), arc in zip(run["starts"], sched.arcs) if arc.on and t0 > 0.0]
-    return flight_outcome(sched, law, opts.coast, hist, run, (opts.window, switches))
+    return flight_outcome(sched, law, (opts.coast, opts.spin), hist, run, (opts.window, switches))
 
 
 def _diag(fl: _Flight, t: float, y: np.ndarray) -> tuple:

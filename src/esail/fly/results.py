@@ -99,6 +99,10 @@ class FlightResult:
         The modulation bound [-].
     coast : str
         ``"hold"`` or ``"actuator"``.
+    spin : str
+        ``"free"`` or ``"held"`` (an ideal spin-rate actuator).
+    spin_ratio : float
+        Spin rate at the ideal arrival over the nominal one [-].
     tof_ideal : float
         The transfer's flight time [s].
     tof : float
@@ -130,6 +134,8 @@ class FlightResult:
     message: str
     m_max: float
     coast: str
+    spin: str
+    spin_ratio: float
     tof_ideal: float
     tof: float
     miss_position: float
@@ -158,12 +164,20 @@ class FlightResult:
             Name to value.
         """
         return {"success": self.success, "status": int(self.status), "message": self.message, "m_max": self.m_max,
-                "coast": self.coast, "tof_ideal_days": self.tof_ideal / DAY, "tof_days": self.tof / DAY,
+                "coast": self.coast, "spin": self.spin, "spin_ratio": self.spin_ratio, "tof_ideal_days": self.tof_ideal / DAY, "tof_days": self.tof / DAY,
                 "tof_penalty_days": self.tof_penalty / DAY, "miss_position_km": self.miss_position / 1e3,
                 "miss_velocity_m_s": self.miss_velocity, "max_pointing_error_deg": self.max_pointing_error / DEG,
                 "max_modulation": self.max_modulation, "modulation_needed": self.modulation_needed,
                 "switch_errors_deg": [e / DEG for e in self.switch_errors],
                 "recovery_times_days": [t / DAY for t in self.recovery_times]}
+
+
+def _spin_ratio(hist: FlightHistory, tof: float) -> float:
+    """omega at the ideal arrival over omega at the start."""
+    if not len(hist.t):
+        return math.nan
+    i = int(np.searchsorted(hist.t, tof, side="right")) - 1
+    return float(hist.omega[max(i, 0)] / hist.omega[0])
 
 
 def _miss(sched: Any, y: np.ndarray) -> tuple[float, float]:
@@ -190,7 +204,7 @@ def _closest(sched: Any, dense: Any, lo: float, hi: float) -> float:
     return float(res.x)
 
 
-def flight_outcome(sched: Any, law: Any, coast: str, hist: FlightHistory, run: dict, extra: tuple) -> FlightResult:
+def flight_outcome(sched: Any, law: Any, modes: tuple, hist: FlightHistory, run: dict, extra: tuple) -> FlightResult:
     """The :class:`FlightResult` of a propagated flight (``extra``: the search window, the switch errors).
 
     Parameters
@@ -199,8 +213,8 @@ def flight_outcome(sched: Any, law: Any, coast: str, hist: FlightHistory, run: d
         The transfer's schedule.
     law : SteeringLaw
         The controller.
-    coast : str
-        The coast mode.
+    modes : tuple of str
+        The coast and spin modes.
     hist : FlightHistory
         The samples.
     run : dict
@@ -214,6 +228,7 @@ def flight_outcome(sched: Any, law: Any, coast: str, hist: FlightHistory, run: d
         The result.
     """
     window, switches = extra
+    coast, spin = modes
     tof = sched.tof
     on = hist.thrust_on & (hist.t <= tof)
     m_need = float(np.max(hist.modulation_needed[on])) if np.any(on) else 0.0
@@ -243,6 +258,7 @@ def flight_outcome(sched: Any, law: Any, coast: str, hist: FlightHistory, run: d
         after = (hist.t >= t0) & (hist.pointing_error < RECOVERED)
         rec.append(float(hist.t[after][0] - t0) if np.any(after) else nan)
     return FlightResult(success=status == FlightStatus.OK, status=status, message=msg, m_max=law.m_max, coast=coast,
+                        spin=spin, spin_ratio=_spin_ratio(hist, tof),
                         tof_ideal=tof, tof=t_star, miss_position=dp, miss_velocity=dv, final_position_error=e_pos,
                         final_velocity_error=e_vel,
                         max_pointing_error=float(np.max(hist.pointing_error[on])) if np.any(on) else 0.0,
