@@ -39,8 +39,10 @@ def test_large_bound_reproduces_the_ideal_transfer(earth_mars, sail3):
     assert fl.final_velocity_error < 1e-9 * math.sqrt(1.32712440018e20 / earth_mars.r1)
     assert fl.max_pointing_error < 1e-6 * DEG
     hist = fl.history
-    assert np.allclose(hist.V_high + hist.V_low, 2 * sail3.V, rtol=1e-12)       # sigma (1 -+ m)
-    assert np.allclose(hist.V_high - hist.V_low, 2 * hist.modulation * (sail3.V - sail3.V_w), rtol=1e-12)
+    on = hist.thrust_on
+    assert np.allclose(hist.V_high[on] + hist.V_low[on], 2 * sail3.V, rtol=1e-12)       # sigma (1 -+ m)
+    assert np.allclose(hist.V_high[on] - hist.V_low[on], 2 * hist.modulation[on] * (sail3.V - sail3.V_w), rtol=1e-12)
+    assert np.all(hist.V_high[~on] == 0.0) and np.any(~on)                              # voltage off on the coast
 
 
 @pytest.fixture(scope="module")
@@ -68,6 +70,15 @@ def test_a_free_spin_runs_away_under_the_steering(earth_mars, sail3):
     assert fl.spin == "free" and fl.spin_ratio > 10.0
     on = fl.history.thrust_on
     assert fl.history.modulation_needed[on][-1] > 2 * fl.history.modulation_needed[on][0]
+
+
+def test_a_low_voltage_coast_steers_the_axis_at_the_price_of_thrust(earth_mars, sail3, held):
+    fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.05), FlightOptions(spin="held", coast="low-voltage",
+                                                                                coast_level=0.05))
+    assert fl.switch_errors[0] < 0.1 * held.switch_errors[0]
+    off = ~fl.history.thrust_on
+    assert np.all(fl.history.V_high[off] > sail3.V_w) and np.all(fl.history.V_high[off] < sail3.V)
+    assert fl.miss_position > 0.0
 
 
 def test_plots_draw_the_flight(held):

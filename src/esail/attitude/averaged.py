@@ -124,20 +124,22 @@ class AveragedSail:
         s = AU / r
         return self.C1 * s * s + m_max * (self.G1 + self.X1) * s
 
-    def voltages(self, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The two tether voltages of a relative modulation ``m`` (sigma (1 -+ m), ATT Eq. 5).
+    def voltages(self, m: np.ndarray, level: np.ndarray | float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """The two tether voltages of a relative modulation ``m`` (sigma level (1 -+ m), ATT Eq. 5).
 
         Parameters
         ----------
         m : numpy.ndarray
             Relative modulation [-].
+        level : numpy.ndarray or float
+            sigma over its nominal value (0: voltage off, the tethers at V_w) [-].
 
         Returns
         -------
         tuple of numpy.ndarray
             (V_low, V_high) [V].
         """
-        dv = self.V - self.V_w
+        dv = (self.V - self.V_w) * np.asarray(level, dtype=float)
         m = np.asarray(m, dtype=float)
         return self.V_w + (1.0 - m) * dv, self.V_w + (1.0 + m) * dv
 

@@ -12,7 +12,10 @@ On coast arcs the voltage is off: no thrust, no bending torque, no control torqu
 ``coast="hold"`` (the default) the spin axis keeps its inertial direction and the local frame turns
 under it, so the thrust resumes with a pointing error that the law then removes. With
 ``coast="actuator"`` the user allows another actuator that keeps the axis on the command during the
-coast (an ideal one: the torque the law asks for, unbounded, no thrust).
+coast (an ideal one: the torque the law asks for, unbounded, no thrust). With ``coast="low-voltage"``
+the tethers stay at a fraction ``coast_level`` of sigma (V = V_w + level (V - V_w)) on the coasts: the
+thrust falls by that fraction, the bending torque by its square and the modulation's authority by
+it, and the same law steers the axis, at the price of the thrust the ideal transfer did not have.
 
 :func:`fly_transfer` returns a :class:`~esail.fly.results.FlightResult`: pointing error, modulation and
 voltage histories, the arrival miss and the flight-time penalty against the ideal law. The flight
@@ -45,7 +48,7 @@ from .schedule import Arc, AttitudeSchedule, attitude_schedule
 
 __all__ = ["FlightOptions", "fly_transfer", "COAST_MODES", "SPIN_MODES"]
 
-COAST_MODES = ("hold", "actuator")
+COAST_MODES = ("hold", "actuator", "low-voltage")
 SPIN_MODES = ("free", "held")
 
 
@@ -56,8 +59,8 @@ class FlightOptions:
     Parameters
     ----------
     coast : str
-        ``"hold"`` (voltage off: the axis keeps its direction) or ``"actuator"`` (another actuator
-        keeps it on the command during coasts).
+        ``"hold"`` (voltage off: the axis keeps its direction), ``"actuator"`` (another actuator
+        keeps it on the command during coasts) or ``"low-voltage"`` (sigma at ``coast_level`` on coasts).
     rtol : float
         Relative tolerance of DOP853, in [1e-13, 1e-6] [-].
     num : int
@@ -67,6 +70,8 @@ class FlightOptions:
     spin : str
         ``"free"`` (the modulation's axial torque changes the spin) or ``"held"`` (an ideal spin-rate
         actuator cancels it: the spin stays at its nominal value).
+    coast_level : float
+        sigma on the coasts over its nominal value with ``coast="low-voltage"``, in (0, 1] [-].
     """
 
     coast: str = "hold"
@@ -74,10 +79,13 @@ class FlightOptions:
     num: int = 2001
     window: float = 0.1
     spin: str = "free"
+    coast_level: float = 0.01
 
     def __post_init__(self) -> None:
         check_choice("coast", self.coast, COAST_MODES)
         check_choice("spin", self.spin, SPIN_MODES)
+        object.__setattr__(self, "coast_level", float(check_range("coast_level", self.coast_level, 0.0, 1.0,
+                                                                  lo_open=True)))
         object.__setattr__(self, "rtol", float(check_range("rtol", self.rtol, 1e-13, 1e-6)))
         if isinstance(self.num, bool) or not isinstance(self.num, (int, np.integer)) or not 10 <= self.num <= 1_000_001:
             raise InputError(f"num = {self.num!r}: the number of samples must be an integer in [10, 1000001]")
@@ -90,6 +98,7 @@ class _Flight:
     def __init__(self, sched: AttitudeSchedule, avg: AveragedSail, law: SteeringLaw, opts: FlightOptions) -> None:
         self.sched, self.avg, self.law, self.coast = sched, avg, law, opts.coast
         self.spin_held = opts.spin == "held"
+        self.coast_level = opts.coast_level if opts.coast == "low-voltage" else 0.0
         self.arc: Arc = sched.arcs[0]
         self.k_thrust = sched.a_c * AU ** sched.exponent
 
@@ -114,15 +123,16 @@ class _Flight:
         rh, s, n_c, nd, r = self.command(t, y)
         H = (y[6], y[7], y[8])
         g = -GM_SUN / r**2
-        if self.arc.on:
-            dh, _, _, _ = steer(self.avg, self.law, H, rh, s, n_c, nd)
+        level = 1.0 if self.arc.on else self.coast_level
+        if level > 0.0:
+            dh, _, _, _ = steer(self.avg, self.law, H, rh, s * level, n_c, nd)
             h = math.sqrt(H[0] ** 2 + H[1] ** 2 + H[2] ** 2)
             kx, ky, kz = H[0] / h, H[1] / h, H[2] / h
             if self.spin_held:
                 ax = dh[0] * kx + dh[1] * ky + dh[2] * kz
                 dh = (dh[0] - ax * kx, dh[1] - ax * ky, dh[2] - ax * kz)
             c = rh[0] * kx + rh[1] * ky + rh[2] * kz
-            f = self.k_thrust / r ** self.sched.exponent
+            f = level * self.k_thrust / r ** self.sched.exponent
             p, q = f * (self.sched.d - self.sched.R), f * 2.0 * self.sched.R * c
             acc = (g * rh[0] + p * rh[0] + q * kx, g * rh[1] + p * rh[1] + q * ky, g * rh[2] + p * rh[2] + q * kz)
         else:
@@ -143,18 +153,19 @@ class _Flight:
         return tuple(h * (sg * nd[i] - cd * k[i] + g * (sg * n_c[i] - cn * k[i])) for i in range(3))
 
     def diagnostics(self, t: float, y: np.ndarray) -> tuple:
-        """(pointing error [rad], m, m requested, m needed on the command, alpha_n actual [rad], n_c)."""
+        """(pointing error [rad], m, m requested, m needed on the command, alpha_n actual [rad], sigma level)."""
         rh, s, n_c, nd, r = self.command(t, y)
         H = y[6:9]
         k = H / np.linalg.norm(H)
         err = float(pointing_angle(k, np.array(n_c)))
         alpha = math.acos(min(1.0, abs(float(np.dot(k, rh)))))
-        if not self.arc.on:
-            return err, 0.0, 0.0, 0.0, alpha
-        _, m, m_req, _ = steer(self.avg, self.law, H, rh, s, n_c, nd)
+        level = 1.0 if self.arc.on else self.coast_level
+        if level == 0.0:
+            return err, 0.0, 0.0, 0.0, alpha, 0.0
+        _, m, m_req, _ = steer(self.avg, self.law, H, rh, s * level, n_c, nd)
         nc = np.array(n_c) * (1.0 if np.dot(n_c, k) >= 0 else -1.0)
-        _, _, m_need, _ = steer(self.avg, self.law, np.linalg.norm(H) * nc, rh, s, tuple(nc), nd)
-        return err, m, m_req, m_need, alpha
+        _, _, m_need, _ = steer(self.avg, self.law, np.linalg.norm(H) * nc, rh, s * level, tuple(nc), nd)
+        return err, m, m_req, m_need, alpha, level
 
 
 def _check(transfer: Any, sail: Any, law: Any) -> tuple[AttitudeSchedule, AveragedSail, SteeringLaw]:
@@ -242,8 +253,10 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
     tof = sched.tof
     grid = np.linspace(0.0, tof, int(opts.num))
     run = _propagate(fl, y0, grid, tof * (1.0 + opts.window), opts.rtol)
-    diag = np.array([_diag(fl, t, y) for t, y in zip(run["t"], run["y"])]) if len(run["t"]) else np.zeros((0, 5))
-    v_lo, v_hi = avg.voltages(diag[:, 1]) if len(diag) else (np.zeros(0), np.zeros(0))
+    diag = np.array([_diag(fl, t, y) for t, y in zip(run["t"], run["y"])]) if len(run["t"]) else np.zeros((0, 6))
+    v_lo, v_hi = avg.voltages(diag[:, 1], diag[:, 5]) if len(diag) else (np.zeros(0), np.zeros(0))
+    off = diag[:, 5] == 0.0 if len(diag) else np.zeros(0, bool)
+    v_lo, v_hi = np.where(off, 0.0, v_lo), np.where(off, 0.0, v_hi)      # voltage off
     hist = FlightHistory(t=run["t"], position=run["y"][:, :3], velocity=run["y"][:, 3:6],
                          spin_axis=run["y"][:, 6:9] / np.linalg.norm(run["y"][:, 6:9], axis=1, keepdims=True),
                          omega=np.linalg.norm(run["y"][:, 6:9], axis=1) / avg.I_z, thrust_on=run["on"],
