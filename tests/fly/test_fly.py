@@ -63,6 +63,7 @@ def test_holding_the_axis_on_the_coast_costs_flight_time(held):
     assert fl.message
 
 
+@pytest.mark.slow
 def test_a_free_spin_runs_away_under_the_steering(earth_mars, sail3):
     """The modulation's axial torque: turning the axis with the local frame spins the sail up, so
     the modulation the law needs grows with the spin (docs/fly.md)."""
@@ -72,6 +73,7 @@ def test_a_free_spin_runs_away_under_the_steering(earth_mars, sail3):
     assert fl.history.modulation_needed[on][-1] > 2 * fl.history.modulation_needed[on][0]
 
 
+@pytest.mark.slow
 def test_a_low_voltage_coast_steers_the_axis_at_the_price_of_thrust(earth_mars, sail3, held):
     fl = fly_transfer(earth_mars, sail3, SteeringLaw(m_max=0.05), FlightOptions(spin="held", coast="low-voltage",
                                                                                 coast_level=0.05))
