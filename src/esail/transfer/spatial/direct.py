@@ -184,6 +184,10 @@ class DirectResult3D:
         IPOPT's final constraint violation (canonical) [-].
     seconds : float
         Wall time [s] (information only; the budget is in iterations).
+    costates_nd : numpy.ndarray
+        The multipliers of the Simpson defects (6, nodes - 1), canonical: estimates of the
+        costates (lam_r, lam_v) at the segments' midpoints up to one common factor (a discrete
+        adjoint, Betts 2010, Sec. 4.11); the seed of an indirect method.
     """
 
     success: bool
@@ -205,6 +209,7 @@ class DirectResult3D:
     nu1: float = math.nan
     max_violation: float = math.nan
     seconds: float = 0.0
+    costates_nd: np.ndarray = field(default_factory=lambda: np.zeros((6, 0)), repr=False)
 
     @property
     def tof_days(self) -> float:
@@ -386,6 +391,7 @@ class _Nlp:
     nu0: Any = None          # a variable (free phase), a parameter (a symmetry fixes it) or None
     nu1: Any = None
     nu0_free: bool = False
+    simpson: Any = None      # the Simpson defects' constraint (its multipliers: the costates)
     keep: list = field(default_factory=list)   # CasADi callbacks, alive while the NLP is
 
     @property
@@ -410,7 +416,8 @@ def _build(thrust: _Thrust, departure: Any, arrival: Any, s: np.ndarray) -> _Nlp
     h = ca.repmat(ca.DM(np.diff(s)).T, 6, 1) * t1
     xa, xm, xb = X[:, 0:m - 1:2], X[:, 1:m:2], X[:, 2:m:2]
     fa, fm, fb = FX[:, 0:m - 1:2], FX[:, 1:m:2], FX[:, 2:m:2]
-    opti.subject_to(xb - xa - h / 6.0 * (fa + 4.0 * fm + fb) == 0)
+    nlp.simpson = xb - xa - h / 6.0 * (fa + 4.0 * fm + fb) == 0
+    opti.subject_to(nlp.simpson)
     opti.subject_to(xm - 0.5 * (xa + xb) - h / 8.0 * (fa - fb) == 0)
     thrust.constrain(opti, X, U)
     opti.subject_to(t1 >= 1e-3)
@@ -562,7 +569,7 @@ def _solve(nlp: _Nlp, o: DirectOptions3D, iterations: int, t_start: float, warm:
                           acc.T, tau, direction, float(np.min(np.linalg.norm(xs[0:3], axis=0))) * _L,
                           iterations + int(stats.get("iter_count", 0)), ret, nlp.s.size,
                           tau_switches(t, tau), nu0, nu1, _violation(stats),
-                          time.perf_counter() - t_start)
+                          time.perf_counter() - t_start, np.asarray(val(opti.dual(nlp.simpson))).reshape(6, -1))
 
 
 def _fixed_nu(departure: Any) -> float:

@@ -32,9 +32,10 @@ from ..hamiltonian import thrust_scale_nd
 from ..results import Attempt, TransferStatus
 from ..shooting import lm_solve
 from ..work import SearchTimeout, WorkMeter
-from .boundary import OrbitArrival, OrbitDeparture, check_goal
+from .boundary import EscapeGoal, OrbitArrival, OrbitDeparture, check_goal
 from .laws import SpatialLaw, spatial_law
 from .orbits import Orbit
+from .polish import direct_polish, polishable
 from .results import SpatialTransferResult
 from .shooting import SpatialProblem, newton_solve
 from .verify import build_result
@@ -111,7 +112,11 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     Returns
     -------
     SpatialTransferResult
-        The transfer; ``success`` False (with the reason) when no start converged.
+        The transfer; ``success`` False (with the reason) when no start converged. An
+        :class:`~.boundary.EscapeGoal` whose ``min_radius`` lies inside the departure orbit is a
+        state constraint: it is solved by :func:`~.escape_bounded.bounded_escape` (the multi-arc
+        indirect method seeded by collocation; circular departures, refined and classical models)
+        and comes back in this shape, ``solver`` naming it.
 
     Raises
     ------
@@ -128,13 +133,27 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     name = model if isinstance(model, str) else model.name
     t0 = time.perf_counter()
     attempts: list[Attempt] = []
+    from .escape_route import bounded_transfer, is_bounded_escape
+
+    if is_bounded_escape(departure, arrival):    # a state constraint: the multi-arc method
+        res = bounded_transfer(law, a_c, name, departure, arrival, max_work=max_work, time_limit=time_limit)
+        return replace(res, seconds=time.perf_counter() - t0)
     try:
         found = _search(law, a_nd, departure, arrival, guess, meter, attempts)
     except SearchTimeout as exc:
         found = None
         attempts.append(Attempt("wall-clock guard", False, False, math.inf, math.nan, 0, str(exc)))
-    return build_result(found, law, a_c, name, departure, arrival, attempts, meter,
-                        time.perf_counter() - t0, samples)
+    res = build_result(found, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0, samples)
+    if res.success and guess is None and polishable(law, departure, arrival):   # the direct second opinion
+        shorter = direct_polish(res, law, a_nd, model, alpha_max, departure, arrival, meter, attempts)
+        res = (build_result(shorter, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0,
+                            samples) if shorter else replace(res, attempts=tuple(attempts), work=meter.spent,
+                                                             seconds=time.perf_counter() - t0))
+    if res.success and isinstance(arrival, EscapeGoal) and arrival.min_radius is None:
+        res = replace(res, message=f"{res.message}: a local extremal, never inside {res.min_radius / AU:.4g} au; "
+                      "without a bound on the solar distance an escape may have no minimum (to 100 au it has "
+                      "none: docs/transfer.md, 'Escapes to 100 au'), so give min_radius, the tethers' limit")
+    return res
 
 
 # --------------------------------------------------------------------------------------------
@@ -211,6 +230,15 @@ def _orbit_to_orbit(law: SpatialLaw, a_nd: float, departure: OrbitDeparture, arr
             return make(arr.i, 1.0), z, Q
     if arr.i < 1e-12 and dep.e == 0.0 and arr.e == 0.0:
         return _coplanar_circles(law, a_nd, dep, arr, meter, attempts, Q, planar)
+    if dep.e == 0.0 and arr.e == 0.0 and abs(arr.a / dep.a - 1.0) < 1e-12:
+        from .orbit_search import plane_change_search
+
+        found = plane_change_search(law, a_nd, arr, meter, attempts, make(arr.i, 1.0))
+        if found:
+            t1, label, z = found[0]
+            attempts.append(Attempt(f"{label} (the shortest of {len(found)})", True, True, 0.0, t1 * HELIO.time, 0,
+                                    "verified"))
+            return make(arr.i, 1.0), z, Q
     same_size = abs(arr.a / dep.a - 1.0) < 0.03
     best = None
     for label, z_start, i_start, a_start in _starts(law, a_nd, dep, arr, same_size, meter, attempts):

@@ -84,12 +84,7 @@ def plane_change_starts(law: SpatialLaw, a_nd: float, dep: Orbit, arr: Orbit, me
         (label, z, inclination, a_c r_E^n at which z solves the problem).
     """
     from .solve import _try
-    from .symmetric import symmetric_candidates
 
-    full = SpatialProblem(law, a_nd, OrbitDeparture(Orbit(dep.a)), OrbitArrival(arr), meter=meter)
-    for _t1, label, z in (symmetric_candidates(law, a_nd, arr, meter, attempts, full)
-                          if dep.e == 0.0 and arr.e == 0.0 else []):
-        yield label, z, arr.i, a_nd
     a = dep.a / HELIO.length
     n, v = a ** -1.5, a ** -0.5
     a_rev = 0.5 * math.pi * v * arr.i * n / (2.0 * math.pi * max(law.transverse_max, 0.05)) * a ** law.exponent

@@ -31,7 +31,7 @@ from .laws import SpatialLaw
 from .orbits import Orbit
 from .shooting import SpatialProblem
 
-__all__ = ["KINDS", "bisector_frame", "Midpoint", "half_problem", "half_guess", "unfold"]
+__all__ = ["KINDS", "bisector_frame", "Midpoint", "FullNormHalf", "half_problem", "half_guess", "unfold"]
 
 KINDS = ("antinode", "node")
 
@@ -105,8 +105,59 @@ class Midpoint:
         return f"mid-flight symmetry ({self.kind})"
 
 
+class FullNormHalf(SpatialProblem):
+    """The half problem with the mid-flight costates scaled by the whole vector, |lam| = 1,
+    instead of |lam_v| = 1: along a family the mid-flight primer of the antinode kind passes
+    through zero (measured: 0.3 mm/s^2 from 3 deg, lam_r grew past 100 with |lam_v| = 1).
+
+    Parameters
+    ----------
+    law : SpatialLaw
+        The control law.
+    a_c_nd : float
+        a_c r_E^n, canonical.
+    departure : Midpoint
+        The mid-flight condition.
+    arrival : OrbitArrival
+        The arrival condition.
+    rtol : float
+        Integration tolerance [-].
+    meter : WorkMeter or None
+        The search's work meter.
+    fd_jacobian : bool
+        Central differences of the residual instead of the variational equations.
+    """
+
+    def evaluate(self, z: np.ndarray, jacobian: bool = True):
+        """(F, J, extremal) as :meth:`SpatialProblem.evaluate`, the first residual 0.5 (|lam|^2 - 1).
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            The unknowns.
+        jacobian : bool
+            Whether to compute J.
+
+        Returns
+        -------
+        tuple
+            (F, J or None, extremal).
+        """
+        F, J, ex = super().evaluate(z, jacobian)
+        if F is None:
+            return F, J, ex
+        lam = np.asarray(z[self.nd:self.nd + 6], dtype=float)
+        F = F.copy()
+        F[0] = 0.5 * (lam @ lam - 1.0)
+        if J is not None:
+            J = J.copy()
+            J[0, :] = 0.0
+            J[0, self.nd:self.nd + 6] = lam
+        return F, J, ex
+
+
 def half_problem(law: SpatialLaw, a_nd: float, arr: Orbit, incl: float, kind: str,
-                 meter: WorkMeter | None) -> SpatialProblem:
+                 meter: WorkMeter | None, full_norm: bool = False) -> SpatialProblem:
     """The half problem at relative inclination ``incl`` (arrival orbit ``arr`` otherwise).
 
     Parameters
@@ -123,6 +174,8 @@ def half_problem(law: SpatialLaw, a_nd: float, arr: Orbit, incl: float, kind: st
         One of :data:`KINDS`.
     meter : WorkMeter or None
         The work meter.
+    full_norm : bool
+        Scale the mid-flight costates by |lam| = 1 (:class:`FullNormHalf`) instead of |lam_v| = 1.
 
     Returns
     -------
@@ -130,7 +183,8 @@ def half_problem(law: SpatialLaw, a_nd: float, arr: Orbit, incl: float, kind: st
         Unknowns (q (3), lam_mid (6), ln tau, nu1).
     """
     mid = Midpoint(kind, tuple(map(tuple, bisector_frame(incl, arr.raan))))
-    return SpatialProblem(law, a_nd, mid, OrbitArrival(Orbit(arr.a, 0.0, incl, arr.raan, arr.argp)), meter=meter)
+    cls = FullNormHalf if full_norm else SpatialProblem
+    return cls(law, a_nd, mid, OrbitArrival(Orbit(arr.a, 0.0, incl, arr.raan, arr.argp)), meter=meter)
 
 
 def half_guess(kind: str, incl: float, arr: Orbit, rho: float, tau: float, slope: float,

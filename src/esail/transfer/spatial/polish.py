@@ -1,0 +1,201 @@
+"""A second opinion on an orbit-to-orbit extremal: the direct method from it, and the indirect
+method again from the direct optimum where that is shorter.
+
+The indirect cold start carries each of its starts' released phases through continuations in
+the inclination and the eccentricities, and keeps the shortest extremal; a continuation can end
+on another family than the minimum (measured, refined model at 1 mm/s^2, Earth's circularised
+mean orbit to Mars's mean orbit: 575.32 days, where the collocation started from that extremal
+reaches 464.5 days on 101 nodes, and the one from the crude guess 462.7). Started from the
+extremal, IPOPT may leave such a local family (the NLP has no costates to hold it there), and
+from the crude guess it finds its own; each optimum that is shorter seeds the indirect method
+again. (The optimum from the extremal, 464.5 days, has no extremal near it that Newton reaches
+from either seed: |F| stalls at 2e-4; the crude guess's gives 462.0229 days, verified.)
+
+The seed of the costates comes from the collocation's control: for the refined model the
+thrust-control vector lies along the primer (nu* = delta, Quarta & Mengali 2016, Eq. 38 with
+the circle form), so lam_v(t0) = e(t0) (the normalisation |lam_v(t0)| = 1). With lam_v = p e,
+the costate equation lam_r = -d(lam_v)/dt gives lam_r(t0) = -(p' e + e') at t0; e' is the
+slope of the collocation's control at the departure, and p' follows from the departure's
+transversality condition lam(t0) . dx0/dnu0 = 0 (a linear equation in p'). Measured on the case
+above: from the 462.7-day collocation this seed does not converge (|F| 0.08), but the seed
+from the collocation's multipliers (:func:`seed_from_costates`, a discrete adjoint) does, to a
+verified extremal of 462.0229 days; both seeds are tried, multipliers first.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ...scales import HELIO
+from ..results import Attempt
+from .boundary import OrbitArrival, OrbitDeparture, orbit_state_nd
+from .laws import SpatialLaw
+from .shooting import SpatialProblem
+
+__all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates"]
+
+#: The relative margin by which the collocation's optimum must be shorter to be re-solved.
+SHORTER = 1e-4
+
+
+def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
+    """Whether an extremal of this problem gets the direct second opinion: orbit to orbit with
+    free phases that changes the size (the pure plane change and coplanar circles have their own
+    searches), for the refined law (whose control gives the primer).
+
+    Parameters
+    ----------
+    law : SpatialLaw
+        The law.
+    departure, arrival : object
+        The boundary conditions.
+
+    Returns
+    -------
+    bool
+        True where :func:`direct_polish` applies.
+    """
+    if not (isinstance(departure, OrbitDeparture) and isinstance(arrival, OrbitArrival) and departure.nu is None):
+        return False
+    if law.planar is None or law.planar.name != "refined":
+        return False
+    dep, arr = departure.orbit, arrival.orbit
+    coplanar = float(dep.normal @ arr.normal) > 1.0 - 1e-12
+    circles = dep.e == 0.0 and arr.e == 0.0
+    return abs(arr.a / dep.a - 1.0) >= 0.03 and not (coplanar and circles)
+
+
+def seed_from_direct(prob: SpatialProblem, direct: Any) -> np.ndarray:
+    """The unknowns (nu0, lam0, ln t1, nu1) of ``prob`` seeded from a collocation (module notes).
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The orbit-to-orbit problem (ecliptic frame, free phases).
+    direct : DirectResult3D
+        A successful collocation of the same problem (refined model).
+
+    Returns
+    -------
+    numpy.ndarray
+        The seed.
+    """
+    tn = np.asarray(direct.t) / HELIO.time
+    e = np.asarray(direct.direction, dtype=float)
+    e = e / np.linalg.norm(e, axis=1)[:, None]
+    k = min(5, tn.size)
+    slope = np.polyfit(tn[:k], e[:k], 2)[1]          # de/dt at t0 (quadratic through the first nodes)
+    e0 = e[0]
+    d1 = orbit_state_nd(prob.departure.orbit, direct.nu0, 1)
+    p_dot = (e0 @ d1[3:] - slope @ d1[:3]) / (e0 @ d1[:3])
+    lam_r = -(p_dot * e0 + slope)
+    return np.concatenate([[direct.nu0], lam_r, e0, [math.log(direct.tof / HELIO.time)], [direct.nu1]])
+
+
+def seed_from_costates(prob: SpatialProblem, direct: Any) -> np.ndarray | None:
+    """The unknowns of ``prob`` seeded from the collocation's defect multipliers (its discrete
+    costates), extrapolated from the first two segments' midpoints to the departure and scaled
+    to |lam_v(t0)| = 1 with the primer along the control; None without multipliers.
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The orbit-to-orbit problem (ecliptic frame, free phases).
+    direct : DirectResult3D
+        A successful collocation of the same problem.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The seed.
+    """
+    mu = np.asarray(direct.costates_nd, dtype=float)
+    if mu.ndim != 2 or mu.shape[1] < 2 or not np.all(np.isfinite(mu[:, :2])):
+        return None
+    t = np.asarray(direct.t) / HELIO.time
+    mid = 0.5 * (t[:-1] + t[1:])
+    lam0 = mu[:, 0] - (mu[:, 1] - mu[:, 0]) * mid[0] / (mid[1] - mid[0])
+    norm = np.linalg.norm(lam0[3:])
+    if not norm > 0.0:
+        return None
+    lam0 = lam0 / norm
+    if lam0[3:] @ np.asarray(direct.direction[0], dtype=float) < 0.0:
+        lam0 = -lam0
+    return np.concatenate([[direct.nu0], lam0, [math.log(direct.tof / HELIO.time)], [direct.nu1]])
+
+
+def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max: float | None,
+                  departure: OrbitDeparture, arrival: OrbitArrival, meter: Any,
+                  attempts: list[Attempt]) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
+    """The indirect extremal from the collocation's optimum, started from ``res`` and from the
+    crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
+    converges to a verified extremal; None otherwise (``res`` stands).
+
+    Parameters
+    ----------
+    res : SpatialTransferResult
+        The verified extremal of the cold start.
+    law : SpatialLaw
+        The law.
+    a_nd : float
+        a_c r_E^n, canonical.
+    model : str or ThrustModel
+        The model (for the collocation).
+    alpha_max : float or None
+        The classical cone limit (unused by the refined law).
+    departure, arrival : OrbitDeparture, OrbitArrival
+        The boundary conditions (ecliptic).
+    meter : WorkMeter
+        The work meter.
+    attempts : list of Attempt
+        Appended with the collocation and the re-solve.
+
+    Returns
+    -------
+    tuple or None
+        (problem, z, identity) of the shorter verified extremal, or None.
+    """
+    from . import direct as dm
+    from .solve import _try
+
+    if not dm.available():
+        return None
+    prob, best, t_best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None, res.tof
+    for where, guess in (("from the extremal", res), ("from the crude guess", None)):
+        d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=guess)
+        shorter = d.success and d.tof < t_best * (1.0 - SHORTER)
+        note = f"{d.message}; {d.tof_days:.6g} days" if d.success else d.message
+        attempts.append(Attempt(f"collocation {where}", d.success, False, 0.0 if d.success else math.inf, d.tof, 0,
+                                note + ("" if not d.success else ", shorter: re-solved from it" if shorter else
+                                        ", not shorter")))
+        if not shorter:
+            continue
+        for label, z0 in (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d))):
+            z = None if z0 is None else _try(prob, z0, f"the collocation's optimum {where} (costates from {label})",
+                                             attempts)
+            if z is not None and prob.split(z)[2] * HELIO.time < t_best:
+                best, t_best = z, prob.split(z)[2] * HELIO.time
+                break
+    return None if best is None else (prob, best, np.eye(3))
+    d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=res)
+    if not d.success:
+        attempts.append(Attempt("collocation from the extremal", False, False, math.inf, math.nan, 0, d.message))
+        return None
+    shorter = d.tof < res.tof * (1.0 - SHORTER)
+    attempts.append(Attempt("collocation from the extremal", True, False, 0.0, d.tof, 0,
+                            f"{d.message}; {d.tof_days:.6g} days, " + ("shorter: re-solved from it" if shorter else
+                                                                       "not shorter: the extremal stands")))
+    if not shorter:
+        return None
+    prob = SpatialProblem(law, a_nd, departure, arrival, meter=meter)
+    seeds = (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d)))
+    for label, z0 in seeds:
+        if z0 is None:
+            continue
+        z = _try(prob, z0, f"the collocation's optimum (costates from {label})", attempts)
+        if z is not None and prob.split(z)[2] * HELIO.time < res.tof:
+            return prob, z, np.eye(3)
+    return None
