@@ -106,6 +106,7 @@ def full_report(tmp_path_factory):
     return code, out
 
 
+@pytest.mark.slow  # the whole report (its fixture): 4-7 min on two cores; tests/test_report.py::test_reproduce_one_paper runs by default
 def test_every_published_number_matches_or_is_explained(full_report):
     code, out = full_report
     assert code == 0, "a report part failed"
@@ -117,6 +118,7 @@ def test_every_published_number_matches_or_is_explained(full_report):
     assert all(r["reason"] for r in rows if r["verdict"] == "explained")
 
 
+@pytest.mark.slow  # the whole report (its fixture): 4-7 min on two cores; tests/test_report.py::test_reproduce_one_paper runs by default
 def test_reproduce_writes_the_report(full_report):
     code, out = full_report
     html = (out / "index.html").read_text()
@@ -180,6 +182,7 @@ def test_the_csv_files_do_not_depend_on_timings(tmp_path):
     assert (outs[0] / "index.html").read_text() != (outs[1] / "index.html").read_text()
 
 
+@pytest.mark.slow  # the whole report (its fixture): 4-7 min on two cores; tests/test_report.py::test_reproduce_one_paper runs by default
 def test_every_long_propagation_keeps_its_invariant(full_report):
     """Issue 14, point 5: each paper's long propagations declare their invariant (or that they have
     none, with the control experiment that checks the integration), and every drift is within its

@@ -99,3 +99,14 @@ def test_window_dates_continue_each_other() -> None:
     assert "the guess given" in w.best.transfer.method or w.best.success
     assert w.best.tof <= np.nanmin(w.tof) * (1.0 + 1e-9)
     assert len(w.table()["departure_date"]) == 4
+
+
+def test_window_chains_cover_the_dates_in_order_and_share_short_scans():
+    from esail.transfer.spatial.window import CHAIN_LENGTH, SPLIT_FROM, _chains
+
+    for n in (2, 9, 10, 37, 100, 1001):
+        chains = _chains(n)
+        assert [i for c in chains for i in c] == list(range(n))
+        assert max(len(c) for c in chains) <= CHAIN_LENGTH
+        assert (len(chains) >= 2) == (n >= SPLIT_FROM)
+        assert max(len(c) for c in chains) - min(len(c) for c in chains) <= 1     # balanced

@@ -119,6 +119,7 @@ def test_sweep_target_transfer(tmp_path, capsys):
     assert list(table["tof_days"].round(2)) == [307.96, 373.63]
 
 
+@pytest.mark.slow  # 95 s on two cores
 def test_sweep_chain_carries_a_singular_arc_structure(tmp_path):
     # beyond 1.7 au at 1 mm/s^2 (refined) the optima have singular arcs; the chain passes the
     # multi-arc structure on, so only the first point is a cold start

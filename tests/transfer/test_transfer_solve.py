@@ -135,6 +135,7 @@ def test_unreachable_fixed_angle_is_a_result_not_an_exception(em_pair):
     assert res.work == pytest.approx(FIXED_ANGLE_WORK, rel=0.5)
 
 
+@pytest.mark.slow  # 100-135 s on two cores
 def test_rendezvous_with_a_moving_target(em_pair):
     free = em_pair[0]
     n1 = math.sqrt(1.32712440018e20 / MARS**3)
@@ -285,6 +286,7 @@ def singular_case(em_pair):
     return free, min_time_transfer(AU, MARS, 1.0 * MM_S2, "refined", theta1=(free.theta_final + 1.0) % (2 * math.pi))
 
 
+@pytest.mark.slow  # the singular-arc case (its fixture 100 s, the three tests 250 s on two cores)
 def test_fixed_angle_beyond_the_bang_off_family_has_a_singular_arc(singular_case):
     free, res = singular_case
     assert res.success, res.message
@@ -310,6 +312,7 @@ def test_fixed_angle_beyond_the_bang_off_family_has_a_singular_arc(singular_case
     assert abs(y1[2]) < 2e-3 * v1 and y1[3] == pytest.approx(v1, rel=2e-3)
 
 
+@pytest.mark.slow  # the singular-arc case (its fixture 100 s, the three tests 250 s on two cores)
 def test_singular_extremal_agrees_with_direct_collocation(singular_case):
     # the direct method knows nothing of singular arcs. Its fixed-angle NLP has local optima
     # (from the extremal as guess, meshes of 80-240 segments end at 573.9-583.4 days) and is
@@ -334,6 +337,7 @@ def test_fixed_angle_minimum_time_grows_with_the_phase_lag(em_pair):
     assert free.tof < times[0] < times[1]
 
 
+@pytest.mark.slow  # the singular-arc case (its fixture 100 s, the three tests 250 s on two cores)
 def test_direct_solution_is_returned_where_the_multi_arc_shooting_fails(singular_case, monkeypatch):
     # the last resort of the fixed-angle search, forced here by switching the multi-arc
     # shooting off: the 240-segment collocation, checked against the 80-segment one

@@ -26,6 +26,10 @@ __all__ = ["WindowResult", "launch_window", "window_point", "utc_datetimes"]
 
 #: Dates per chain at most (a chain is one task: its dates run one after the other).
 CHAIN_LENGTH = 25
+#: Scans of this many dates or more are cut into two chains at least, so that two workers share
+#: even a short scan (the cut depends on the number of dates only, never on the workers: the
+#: same dates give the same chains, so the same answer, on any cluster).
+SPLIT_FROM = 10
 
 
 @dataclass(frozen=True)
@@ -181,7 +185,8 @@ def window_point(departure_epoch: float, departure_body: str, target: Any, a_c: 
 
 
 def _chains(n: int) -> tuple[tuple[int, ...], ...]:
-    k = max(1, math.ceil(n / CHAIN_LENGTH))
+    """Contiguous chains of the n dates: at most CHAIN_LENGTH each, two at least from SPLIT_FROM."""
+    k = max(1 if n < SPLIT_FROM else 2, math.ceil(n / CHAIN_LENGTH))
     bounds = np.linspace(0, n, k + 1).round().astype(int)
     return tuple(tuple(range(bounds[j], bounds[j + 1])) for j in range(k))
 
