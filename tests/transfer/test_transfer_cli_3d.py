@@ -38,12 +38,15 @@ def test_venus_example_converges(tmp_path, capsys):
     assert s["success"] and 100.0 < s["tof_days"] < 800.0
 
 
-@pytest.mark.slow  # the escape search continues in the escape radius out to 100 au: 30 s to minutes
+@pytest.mark.slow  # the bounded escape (collocations, then multi-arc shooting): a minute or more
 def test_escape_example(tmp_path, capsys):
     out = tmp_path / "esc"
     assert main(["transfer", str(EXAMPLES / "transfer_escape.toml"), "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())
-    assert s["success"] and s["min_radius_au"] >= 0.5 - 1e-6
+    assert s["success"] and s["min_radius_au"] >= 0.5 * (1 - 1e-6)
+    # the bounded minimum (bounded_escape: 17.9643 y), not the 23.03 y spiral-out extremal
+    assert 17.9 < s["tof_years"] < 18.05 and s["min_radius_au"] < 0.51
+    assert "bounded escape" in s["solver"]
     assert (out / "trajectory.png").exists()
 
 
