@@ -116,3 +116,23 @@ def test_flyability_of_sail1_within_one_percent(earth_mars):
     assert 0.0 < row.modulation_needed < 0.01 and row.flyable(0.01) and not row.flyable(0.5 * row.modulation_needed)
     assert row.flights[0].status == FlightStatus.OK
     assert row.spin_ratio_free > 10.0
+
+
+@pytest.mark.slow
+def test_guidance_reaches_the_target_orbit_after_the_coast(earth_mars, sail3, held):
+    """Re-plans of the rest of the schedule (point 4): the held-axis flight that misses the target
+    orbit by 1e5 km open loop reaches it, at the price of a longer flight."""
+    from esail.fly import GuidanceOptions, GuidanceStatus, guided_flight
+
+    g = guided_flight(earth_mars, sail3, SteeringLaw(m_max=0.05), FlightOptions(spin="held"),
+                      GuidanceOptions(replans=(0.5,)))
+    assert g.status == GuidanceStatus.OK and len(g.replans) == 2      # at half-way and at the switch back
+    assert g.miss_position < 1e-3 * held.miss_position
+    assert g.tof_penalty > 0.0
+
+
+def test_guidance_options_are_checked():
+    from esail.fly import GuidanceOptions
+
+    with pytest.raises(InputError, match="replans"):
+        GuidanceOptions(replans=(1.2,))

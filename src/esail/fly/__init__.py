@@ -8,6 +8,8 @@ command is the transfer's optimal pitch. SI units.
 
 * :mod:`.schedule` -- :func:`attitude_schedule`: the optimal pitch of a TransferResult per arc.
 * :mod:`.coupled` -- :func:`fly_transfer`, :class:`FlightOptions` (coast mode, tolerance, samples).
+* :mod:`.guidance` -- :func:`guided_flight`: re-plans of the rest of the schedule that still reach the
+  target orbit (point 4 of the issue), with the extra flight time they cost.
 * :mod:`.study` -- :func:`flyability`: the modulation a sail needs on a transfer, its flights per bound.
 * :mod:`.results` -- :class:`FlightResult`, :class:`FlightStatus`, :class:`FlightHistory`.
 
@@ -25,7 +27,8 @@ Example::
 import lazy_loader
 
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
-    "coupled": ["COAST_MODES", "FlightOptions", "fly_transfer"],
+    "coupled": ["COAST_MODES", "SPIN_MODES", "FlightOptions", "fly_transfer"],
+    "guidance": ["GuidanceOptions", "GuidanceStatus", "GuidedFlight", "guided_flight"],
     "results": ["FlightHistory", "FlightResult", "FlightStatus", "RECOVERED"],
     "schedule": ["Arc", "AttitudeSchedule", "attitude_schedule"],
     "study": ["FlyabilityRow", "UNCONSTRAINED", "flyability"],
