@@ -242,7 +242,7 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
     f0 = float(check_finite("f0", f0))
     sc = scales(aep.mass_ratio)
     y0 = _initial_state(aep, perturbation, run.spatial)
-    prop = dyn.propagator(elliptic, run.spatial, opts.rtol, opts.backend)
+    prop = dyn.propagator(elliptic, run.spatial, opts.rtol, opts.backend, merge_event=False)
     tau_end = run.duration / sc.time
     tau = sample_grid(tau_end, run.sample_interval / sc.time)
     r_lost2 = (run.lost_distance / AU) ** 2

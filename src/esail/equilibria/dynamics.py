@@ -46,10 +46,14 @@ def synodic_scales(mass_ratio: float) -> Scales:
 _LOCAL = threading.local()
 
 
-def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str = "heyoka") -> Propagator:
+def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str = "heyoka",
+               merge_event: bool = True) -> Propagator:
     """A Propagator for the system, kept per thread and reused.
 
     Building one costs ~2 ms from the compiled-code cache; a Monte Carlo run costs less than that.
+    A run whose legs share no cap (every constant-wind run) leaves out the ``merge`` event: it
+    never fires there, and locating its arctangent costs ~40 % of the integration (measured,
+    docs/propagation.md). Events do not change heyoka's steps, so the run is the same.
 
     Parameters
     ----------
@@ -61,6 +65,8 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
         Relative tolerance [-].
     backend : str
         ``"heyoka"`` or ``"scipy"``.
+    merge_event : bool
+        Circular problem: compile the ``merge`` event (the guard of merged legs) with ``lost``.
 
     Returns
     -------
@@ -70,11 +76,13 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
     cache = getattr(_LOCAL, "cache", None)
     if cache is None:
         cache = _LOCAL.cache = {}
-    key = (elliptic, spatial, float(rtol), backend)
+    merge_event = bool(merge_event) and not elliptic
+    key = (elliptic, spatial, float(rtol), backend, merge_event)
     prop = cache.get(key)
     if prop is None:
         system = elliptic_system(spatial) if elliptic else circular_system(spatial)
-        prop = cache[key] = Propagator(system, rtol=rtol, events=events_for(elliptic, spatial), backend=backend)
+        events = [ev for ev in events_for(elliptic, spatial) if merge_event or ev.name != "merge"]
+        prop = cache[key] = Propagator(system, rtol=rtol, events=events, backend=backend)
     return prop
 
 

@@ -4,7 +4,8 @@ Between two samples of a closed-loop run, a squared quantity (the distance from 
 change of the lightness number) is interpolated by the cubic Hermite polynomial of its values and
 exact time derivatives; :func:`hermite_max` finds the largest value of that interpolant in closed
 form (error ~ h^4 |f''''| / 384), :func:`hermite_integral` integrates it exactly and
-:func:`hermite_sqrt_integral` integrates its square root by Gauss-Legendre.
+:func:`hermite_sqrt_integral` integrates its square root by Gauss-Legendre. The maximum and the
+square-root integral are one compiled pass each (numba, compiled on first use and cached on disk).
 """
 
 from __future__ import annotations
@@ -49,38 +50,55 @@ def hermite_max(t: np.ndarray, f: np.ndarray, fl: np.ndarray, fr: np.ndarray | N
         f0, f1, d0, d1 = f[:-1], f[1:], fl[:-1], fl[1:]
     else:
         f0, f1, d0, d1 = f, fr, fdl, fdr
-    h = np.diff(t)
-    if len(h) == 0:
+    if len(t) < 2:
         return float(f[0]), float(t[0])
-    ends = np.maximum(f0, f1)
-    i_end = int(np.argmax(ends))
-    best_val = float(ends[i_end])
-    best_t = float(t[i_end + 1] if f1[i_end] > f0[i_end] else t[i_end])
-    # Hermite basis: p = f0 H00 + f1 H01 + h (d0 H10 + d1 H11), H00 + H01 = 1, |H10|, |H11| <= 4/27,
-    # so only intervals with max(f0, f1) + 4/27 h (|d0| + |d1|) above the best end value can beat it
-    bound = ends + (4.0 / 27.0) * h * (np.abs(d0) + np.abs(d1))
-    cand = np.nonzero(bound > best_val)[0]
-    cand = cand[np.argsort(-bound[cand])]
-    for k in cand.tolist():      # best bound first, plain floats (a handful of intervals)
-        if bound[k] <= best_val:
-            break
-        y0, y1, hk = float(f0[k]), float(f1[k]), float(h[k])
-        m0, m1 = hk * float(d0[k]), hk * float(d1[k])
+    return _kernels()[0](t, np.asarray(f0, dtype=float), np.asarray(f1, dtype=float), np.asarray(d0, dtype=float),
+                         np.asarray(d1, dtype=float))
+
+
+def _max_py(t, f0, f1, d0, d1):  # pragma: no cover  (compiled by numba; the tests run it as Python too)
+    """:func:`hermite_max` over intervals (f0, f1, d0, d1 per interval), in one pass.
+
+    The largest end value first; then the stationary points of the intervals that can beat it.
+    Hermite basis: p = f0 H00 + f1 H01 + h (d0 H10 + d1 H11), H00 + H01 = 1, |H10|, |H11| <= 4/27,
+    so only intervals with max(f0, f1) + 4/27 h (|d0| + |d1|) above the best value so far can.
+    """
+    n = f0.shape[0]
+    i_end = 0
+    best_val = max(f0[0], f1[0])
+    for k in range(1, n):
+        e = max(f0[k], f1[k])
+        if e > best_val:
+            best_val, i_end = e, k
+    best_t = t[i_end + 1] if f1[i_end] > f0[i_end] else t[i_end]
+    for k in range(n):
+        hk = t[k + 1] - t[k]
+        y0, y1 = f0[k], f1[k]
+        if max(y0, y1) + (4.0 / 27.0) * hk * (abs(d0[k]) + abs(d1[k])) <= best_val:
+            continue
+        m0, m1 = hk * d0[k], hk * d1[k]
         # p(s) = a s^3 + b s^2 + c s + y0 on s in [0, 1]; its stationary points solve 3 a s^2 + 2 b s + c = 0
         a = 2.0 * (y0 - y1) + m0 + m1
         b = 3.0 * (y1 - y0) - 2.0 * m0 - m1
         c = m0
+        n_r = 0
+        r1 = r2 = -1.0
         if abs(a) > 1e-14 * (abs(b) + abs(c)):
             disc = 4.0 * b * b - 12.0 * a * c
-            roots = () if disc < 0 else ((-2.0 * b + math.sqrt(disc)) / (6.0 * a), (-2.0 * b - math.sqrt(disc)) / (6.0 * a))
-        else:
-            roots = (-c / (2.0 * b),) if b != 0 else ()
-        for r in roots:
+            if disc >= 0.0:
+                r1 = (-2.0 * b + math.sqrt(disc)) / (6.0 * a)
+                r2 = (-2.0 * b - math.sqrt(disc)) / (6.0 * a)
+                n_r = 2
+        elif b != 0.0:
+            r1 = -c / (2.0 * b)
+            n_r = 1
+        for j in range(n_r):
+            r = r1 if j == 0 else r2
             if 0.0 < r < 1.0:
                 val = ((a * r + b) * r + c) * r + y0
                 if val > best_val:
-                    best_val, best_t = val, float(t[k]) + r * hk
-    return float(best_val), float(best_t)
+                    best_val, best_t = val, t[k] + r * hk
+    return best_val, best_t
 
 
 def hermite_integral(t: np.ndarray, f: np.ndarray, fd: np.ndarray) -> float:
@@ -130,7 +148,37 @@ def hermite_sqrt_integral(t: np.ndarray, f2: np.ndarray, fd2: np.ndarray) -> flo
     float
         The integral of f over [t[0], t[-1]].
     """
-    h = np.diff(t)
-    H = (np.outer(f2[:-1], _GL_B[0]) + np.outer(h * fd2[:-1], _GL_B[1]) + np.outer(f2[1:], _GL_B[2])
-         + np.outer(h * fd2[1:], _GL_B[3]))
-    return float(np.sum(0.5 * h * (np.sqrt(np.maximum(H, 0.0)) @ _GL_W)))
+    return _kernels()[1](np.asarray(t, dtype=float), np.asarray(f2, dtype=float), np.asarray(fd2, dtype=float),
+                         _GL_B, _GL_W)
+
+
+def _sqrt_integral_py(t, f2, fd2, basis, weights):  # pragma: no cover  (compiled by numba)
+    """:func:`hermite_sqrt_integral` in one pass (``basis`` (4, n_nodes), ``weights`` (n_nodes,))."""
+    total = 0.0
+    for k in range(t.shape[0] - 1):
+        h = t[k + 1] - t[k]
+        a0, a1, a2, a3 = f2[k], h * fd2[k], f2[k + 1], h * fd2[k + 1]
+        acc = 0.0
+        for q in range(weights.shape[0]):
+            v = a0 * basis[0, q] + a1 * basis[1, q] + a2 * basis[2, q] + a3 * basis[3, q]
+            acc += math.sqrt(max(v, 0.0)) * weights[q]
+        total += 0.5 * h * acc
+    return total
+
+
+_COMPILED: list = []
+
+
+def _kernels() -> tuple:
+    """``(max, sqrt integral)`` compiled by numba (once, cached on disk; numba is imported on first
+    use), or the plain-Python functions without numba."""
+    if not _COMPILED:
+        try:
+            from numba import njit
+
+            # the sum of the quadrature may be reassociated (vectorized; 3.7x faster, equal to rounding)
+            _COMPILED.extend((njit(cache=True, nogil=True)(_max_py),
+                              njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})(_sqrt_integral_py)))
+        except ImportError:  # pragma: no cover
+            _COMPILED.extend((_max_py, _sqrt_integral_py))
+    return tuple(_COMPILED)

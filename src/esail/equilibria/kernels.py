@@ -37,6 +37,7 @@ their magnitude (measured here: an event function of size 5e4 halved the number 
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -44,7 +45,7 @@ import numpy as np
 from ..core.propagate import Event, NUMPY_OPS, OdeSystem
 
 __all__ = ["CIRCULAR_PARS", "ELLIPTIC_PARS", "NO_CAP", "NO_EVENT", "circular_system", "elliptic_system", "events_for",
-           "evaluate_rhs"]
+           "evaluate_rhs", "circular_samples"]
 
 CIRCULAR_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "q_ff", "s_cap", "s_event", "r_lost2")
 ELLIPTIC_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "ecc", "feedforward", "r_lost2")
@@ -218,3 +219,109 @@ def evaluate_rhs(elliptic: bool, spatial: bool, s: np.ndarray, y: np.ndarray, pa
     with np.errstate(all="ignore"):
         out = rhs(s, list(y.T), list(pars.T), NUMPY_OPS)
     return np.array(np.broadcast_arrays(*[np.asarray(o, dtype=float) for o in out])).T
+
+
+# --- compiled pass over the samples of a circular-problem run --------------------------------------
+def _circular_samples_py(y, p, acc, scale, conv, b_ref, out, offset):  # pragma: no cover  (compiled by numba)
+    """Distance and lightness number at every sample of a circular run, in one pass.
+
+    The formulas of :func:`esail.equilibria.sampling._distance_squared` and ``_beta_at`` (the
+    numpy versions, which stay the reference): with the offset d = (x - x0, y[, z]) from the AEP,
+    D^2 = |d|^2 l^2, dD^2/dt = 2 (d . v) l^2 / T; beta_cmd = beta0 q - k1 (x - x0) - k2 vx, clipped
+    to [0, beta0 s_cap], and d beta / dt = -(k1 vx + k2 ax) / T inside the clip (0 outside).
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        (m, n_state) canonical states.
+    p : numpy.ndarray
+        (m, n_par) parameter rows (:data:`CIRCULAR_PARS`).
+    acc : numpy.ndarray
+        (m, n_state) right-hand side at the samples, or (0, n_state) when k2 is 0 everywhere.
+    scale : numpy.ndarray
+        (3,) l^2 [m^2], 2 l^2 / T [m^2/s] and l [m] (l = 1 au, T the time unit).
+    conv : float
+        1 / T [1/s].
+    b_ref : float
+        The beta the variation g is measured from.
+    out : numpy.ndarray
+        (7, m) output rows: D^2 [m^2], dD^2/dt [m^2/s], distance [m], beta, beta_nominal,
+        g = (beta - b_ref)^2 and dg/dt [1/s].
+    offset : numpy.ndarray
+        (m, 3) output, the offset from the AEP [m].
+    """
+    m, n = y.shape
+    nv = n // 2
+    with_acc = acc.shape[0] > 0
+    for j in range(m):
+        dx = y[j, 0] - p[j, 4]
+        dy = y[j, 1]
+        dz = y[j, 2] if nv == 3 else 0.0
+        s2 = dx * dx + dy * dy
+        sd = dx * y[j, nv] + dy * y[j, nv + 1]
+        if nv == 3:
+            s2 += dz * dz
+            sd += dz * y[j, nv + 2]
+        d2 = s2 * scale[0]
+        out[0, j] = d2
+        out[1, j] = sd * scale[1]
+        offset[j, 0] = dx * scale[2]
+        offset[j, 1] = dy * scale[2]
+        offset[j, 2] = dz * scale[2]
+        out[2, j] = math.sqrt(d2)
+        b0 = p[j, 1]
+        bnom = b0 * p[j, 5]
+        cap = b0 * p[j, 6]
+        bcmd = bnom - p[j, 2] * dx - p[j, 3] * y[j, nv]
+        dcmd = 0.0 - p[j, 2] * y[j, nv]
+        if with_acc:
+            dcmd = dcmd - p[j, 3] * acc[j, nv]
+        beta = min(max(bcmd, 0.0), cap)
+        dbeta = dcmd * conv if (bcmd > 0.0 and bcmd < cap) else 0.0
+        out[3, j] = beta
+        out[4, j] = bnom
+        out[5, j] = (beta - b_ref) ** 2
+        out[6, j] = 2.0 * (beta - b_ref) * dbeta
+
+
+_COMPILED: list = []
+
+
+def circular_samples(y: np.ndarray, p: np.ndarray, acc: np.ndarray, scale: np.ndarray, conv: float,
+                     b_ref: float) -> tuple[np.ndarray, np.ndarray]:
+    """The distance and lightness number at the samples of a circular run (see
+    :func:`_circular_samples_py`), compiled by numba on first use (cached on disk).
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        (m, n_state) canonical states.
+    p : numpy.ndarray
+        (m, n_par) parameter rows.
+    acc : numpy.ndarray
+        (m, n_state) right-hand side, or (0, n_state) when no derivative gain is used.
+    scale : numpy.ndarray
+        (3,) l^2 [m^2], 2 l^2 / T [m^2/s], l [m].
+    conv : float
+        1 / T [1/s].
+    b_ref : float
+        The reference beta of the variation.
+
+    Returns
+    -------
+    rows : numpy.ndarray
+        (7, m): D^2 [m^2], dD^2/dt [m^2/s], distance [m], beta, beta_nominal, (beta - b_ref)^2
+        and its time derivative [1/s].
+    offset : numpy.ndarray
+        (m, 3) offset from the AEP [m].
+    """
+    if not _COMPILED:
+        try:
+            from numba import njit
+
+            _COMPILED.append(njit(cache=True, nogil=True)(_circular_samples_py))
+        except ImportError:  # pragma: no cover
+            _COMPILED.append(_circular_samples_py)
+    out, offset = np.empty((7, len(y))), np.empty((len(y), 3))
+    _COMPILED[0](y, p, acc, scale, float(conv), float(b_ref), out, offset)
+    return out, offset

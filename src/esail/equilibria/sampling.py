@@ -144,6 +144,22 @@ def _distance_squared(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray
     return D2, dD2, offset, conv
 
 
+def _any_nonzero(col: np.ndarray) -> bool:
+    """Whether a column has a non-zero entry (one look for a broadcast column: stride 0)."""
+    return bool(col[0] != 0) if col.strides[0] == 0 else bool(np.any(col != 0))
+
+
+def _circular_pass(aep: Aep, s: np.ndarray, y: np.ndarray, pars_rows: np.ndarray, need_acc: bool) -> tuple:
+    """:func:`_distance_squared` and :func:`_beta_at` of the circular problem in one compiled pass
+    (:func:`esail.equilibria.kernels.circular_samples`): D^2, dD^2/dt, distance, beta,
+    beta_nominal, g = (beta - beta0)^2, dg/dt and the offset."""
+    sc = scales(aep.mass_ratio)
+    acc = kern.evaluate_rhs(False, y.shape[1] == 6, s, y, pars_rows) if need_acc else np.empty((0, y.shape[1]))
+    rows, offset = kern.circular_samples(np.ascontiguousarray(y, dtype=float), pars_rows, acc,
+                                         np.array([AU**2, 2 * AU**2 / sc.time, AU]), 1.0 / sc.time, aep.beta0)
+    return (*rows, offset)
+
+
 def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: np.ndarray, pars_rows: np.ndarray,
                 t_of: Any, interval_pars: np.ndarray | None = None) -> dict[str, Any]:
     """Distances, beta and their extrema from the samples (see the module docstring).
@@ -175,16 +191,21 @@ def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: n
     """
     t = np.asarray(t_of(s), dtype=float)
     t[0] = 0.0
-    D2, dD2, offset, conv = _distance_squared(aep, problem, s, y)
-    distance = np.sqrt(D2)
-    need_acc = bool(np.any(pars_rows[:, 3] != 0) or (interval_pars is not None and np.any(interval_pars[:, 3] != 0)))
+    need_acc = _any_nonzero(pars_rows[:, 3]) or (interval_pars is not None and _any_nonzero(interval_pars[:, 3]))
+    b_ref = aep.beta0
+    if problem[0]:      # elliptic: numpy
+        D2, dD2, offset, conv = _distance_squared(aep, problem, s, y)
+        distance = np.sqrt(D2)
+        beta, bnom, dbeta = _beta_at(problem, s, y, pars_rows, conv, need_acc)
+        g, gd = (beta - b_ref) ** 2, 2 * (beta - b_ref) * dbeta
+    else:               # circular: one compiled pass
+        conv = None
+        D2, dD2, distance, beta, bnom, g, gd, offset = _circular_pass(aep, s, y, pars_rows, need_acc)
 
     def beta_of(idx: Any, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return _beta_at(problem, s[idx], y[idx], p, conv[idx], need_acc)
+        c = conv[idx] if conv is not None else 1.0 / scales(aep.mass_ratio).time
+        return _beta_at(problem, s[idx], y[idx], p, c, need_acc)
 
-    beta, bnom, dbeta = beta_of(slice(None), pars_rows)
-    b_ref = aep.beta0
-    g, gd = (beta - b_ref) ** 2, 2 * (beta - b_ref) * dbeta
     if len(s) >= 2:
         dmax2, t_dmax = hermite_max(t, D2, dD2)
         if interval_pars is None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import abc
 import importlib
+import math
 from typing import Any, Callable, ClassVar, Sequence
 
 import numpy as np
@@ -76,13 +77,18 @@ class Run:
     rtol : float
         The tolerance; zeros within ``10 rtol max(1, |t0|)`` of ``t0`` or of the previous zero
         of the same event are not reported (the start lies on the surface).
+    n_grid : int, optional
+        The number of grid points asked for (the grid's arrays are allocated once).
     """
 
-    def __init__(self, events: Sequence[Event], n_state: int, t0: float, rtol: float) -> None:
+    def __init__(self, events: Sequence[Event], n_state: int, t0: float, rtol: float,
+                 n_grid: int = 0) -> None:
         self.events = events
         self.n_state = n_state
-        self.grid_t: list[np.ndarray] = []
-        self.grid_y: list[np.ndarray] = []
+        # the grid points, written in place into arrays sized for the whole grid
+        self._gt = np.empty(n_grid)
+        self._gy = np.empty((n_grid, n_state))
+        self._ng = 0
         self.ev_t: dict[str, list[float]] = {ev.name: [] for ev in events}
         self.ev_y: dict[str, list[np.ndarray]] = {ev.name: [] for ev in events}
         self.segments: list[tuple[float, float, Callable]] = []
@@ -104,12 +110,61 @@ class Run:
         ys : numpy.ndarray
             ``(m, n_state)`` states (copied).
         """
-        ys = np.array(ys, dtype=float).reshape(-1, self.n_state)   # a copy, never a view
-        ok = np.all(np.isfinite(ys), axis=1)
-        n = len(ok) if ok.all() else int(np.argmin(ok))   # cut at the first non-finite row
-        if n:
-            self.grid_t.append(np.asarray(ts[:n], dtype=float))
-            self.grid_y.append(ys[:n])
+        ys = np.asarray(ys, dtype=float).reshape(-1, self.n_state)
+        self.grid_rows(len(ys))[:] = ys
+        self.commit_grid(ts)
+
+    def grid_rows(self, m: int) -> np.ndarray:
+        """The next ``m`` rows of the grid's state array, for a backend to write states into
+        directly; :meth:`commit_grid` then adds them.
+
+        Parameters
+        ----------
+        m : int
+            The number of points.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(m, n_state)`` writable view.
+        """
+        need = self._ng + m
+        if need > len(self._gy):                 # more than the grid announced: grow
+            size = max(need, 2 * len(self._gy))
+            self._gt = np.concatenate((self._gt[:self._ng], np.empty(size - self._ng)))
+            self._gy = np.concatenate((self._gy[:self._ng], np.empty((size - self._ng, self.n_state))))
+        return self._gy[self._ng:need]
+
+    def commit_grid(self, ts: np.ndarray) -> None:
+        """Add the grid points at the times ``ts`` whose states were written into
+        :meth:`grid_rows` (``len(ts)`` of them), cut before the first non-finite state.
+
+        Parameters
+        ----------
+        ts : numpy.ndarray
+            ``(m,)`` times.
+        """
+        m = len(ts)
+        ys = self._gy[self._ng:self._ng + m]
+        if math.isfinite(ys.sum()):     # a finite sum: every state finite (the common case)
+            n = m
+        else:
+            ok = np.isfinite(ys).all(axis=1)
+            n = m if ok.all() else int(np.argmin(ok))   # cut at the first non-finite row
+        self._gt[self._ng:self._ng + n] = ts[:n]
+        self._ng += n
+
+    def grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """The grid points recorded, as views (no copy).
+
+        Returns
+        -------
+        t : numpy.ndarray
+            ``(k,)`` times.
+        y : numpy.ndarray
+            ``(k, n_state)`` states.
+        """
+        return self._gt[:self._ng], self._gy[:self._ng]
 
     def n_grid(self) -> int:
         """The number of grid points recorded so far.
@@ -119,7 +174,7 @@ class Run:
         int
             The count.
         """
-        return sum(len(a) for a in self.grid_t)
+        return self._ng
 
     def fail(self, status: PropagationStatus, message: str) -> bool:
         """End the run as a failure.
@@ -191,7 +246,8 @@ class Backend(abc.ABC):
 
        a. count the steps in ``run.n_steps`` and stop with ``run.fail(STATUS_STEP_LIMIT, ...)``
           once they reach ``max_steps`` (all spans together);
-       b. when ``dense`` is false, add the span's ``grid`` points with ``run.add_grid``; when
+       b. when ``dense`` is false, add the span's ``grid`` points with ``run.add_grid`` (or write
+          them into ``run.grid_rows(m)`` and call ``run.commit_grid(ts)``); when
           true, append ``(t_a, t_b, f)`` pieces to ``run.segments`` covering the run, ``f(ts)``
           returning ``(m, n_state)`` rows (set ``dense_rows = False`` for ``(n_state, m)``);
        c. for every zero of ``events[k]`` in its ``direction`` (the sign of ``d fn / dt``,

@@ -6,7 +6,10 @@ high-order Taylor methods for astrodynamics and celestial mechanics"), kept in t
 compiled-integrator cache. Every event is a heyoka *terminal* event without callback, so the
 integrator pickles; the loop here records each stop and, for a non-terminal event, continues.
 Dense output is the per-step Taylor coefficients (``write_tc=True`` and a step callback),
-evaluated by Horner's rule.
+evaluated by Horner's rule (:mod:`.taylor`); so is a long output grid (at least
+:data:`TAYLOR_GRID_MIN` points in a run), while a short one goes through ``propagate_grid``.
+When every event is terminal the legs of a run go through one tight loop (one heyoka call a
+leg); anything unusual there falls back to the general loop, which redoes the run.
 """
 
 from __future__ import annotations
@@ -30,8 +33,15 @@ from .results import (
     PropagationResult,
 )
 from .systems import Event, OdeSystem, as_expr
+from .taylor import TaylorRecorder, TaylorSegment, evaluate
 
-__all__ = ["HeyokaBackend"]
+__all__ = ["HeyokaBackend", "TAYLOR_GRID_MIN"]
+
+TAYLOR_GRID_MIN = 2048
+"""Grid points of a run from which the grid is evaluated from the recorded Taylor polynomials
+instead of ``propagate_grid``: the step callback costs ~1 us a step, ``propagate_grid`` ~0.1 us
+a point more than the compiled evaluation, so the polynomials win above ~10 points a step
+(measured, docs/propagation.md). The choice depends on the input only (same input, same path)."""
 
 _DIR = {1: "positive", -1: "negative", 0: "any"}
 _HY_OK: tuple = ()
@@ -116,59 +126,16 @@ def _get_integrator(system: OdeSystem, events: Sequence[Event], rtol: float,
     return ta, source, members
 
 
-class _TaylorRecorder:
-    """heyoka step callback: keeps each step's Taylor coefficients (``write_tc=True``).
-
-    Used for dense output instead of ``propagate_until(c_output=True)``, which costs a fixed
-    ~1.5-3 ms per call in heyoka 7.13 (measured; it dominates short spans and runs with many
-    event stops), against ~1 us per step for this callback.
-    """
-
-    __slots__ = ("tcs", "ts")
-
-    def __init__(self) -> None:
-        self.tcs: list[np.ndarray] = []
-        self.ts: list[float] = []
-
-    def __call__(self, ta) -> bool:
-        self.tcs.append(ta.tc.copy())
-        self.ts.append(ta.time)
-        return True
-
-    def segment(self, t_start: float, drop_last: bool) -> "_TaylorSegment | None":
-        times = np.array([t_start] + self.ts, dtype=float)
-        tcs = np.array(self.tcs, dtype=float)
-        n = len(self.tcs) - (1 if drop_last else 0)
-        while n > 0 and not (np.all(np.isfinite(tcs[n - 1])) and math.isfinite(times[n])):
-            n -= 1
-        if n <= 0:
-            return None
-        return _TaylorSegment(times[: n + 1], tcs[:n])
-
-
-class _TaylorSegment:
-    """Piecewise Taylor polynomials: step i covers [times[i], times[i+1]] and is expanded
-    about times[i], ``y(t) = sum_k tcs[i, :, k] (t - times[i])**k`` (Horner)."""
-
-    __slots__ = ("times", "tcs", "_asc")
-
-    def __init__(self, times: np.ndarray, tcs: np.ndarray) -> None:
-        self.times, self.tcs = times, tcs
-        self._asc = times[-1] >= times[0]
-
-    def __call__(self, ts: np.ndarray) -> np.ndarray:
-        n_steps = len(self.tcs)
-        if self._asc:
-            idx = np.searchsorted(self.times, ts, side="right") - 1
-        else:   # backward: times decrease
-            idx = len(self.times) - 1 - np.searchsorted(self.times[::-1], ts, side="left")
-        idx = np.clip(idx, 0, n_steps - 1)
-        h = (ts - self.times[idx])[:, None]
-        c = self.tcs[idx]                       # (m, n_state, order + 1)
-        val = c[:, :, -1]
-        for k in range(c.shape[2] - 2, -1, -1):
-            val = val * h + c[:, :, k]
-        return val
+def _taylor_grid(run: Run, seg: TaylorSegment, grid: np.ndarray, reached: bool) -> None:
+    """Add the points of ``grid`` that the recorded steps ``seg`` cover, evaluated in one
+    pass: all of them up to the run's end when it was ``reached``, else those before the time
+    it stopped at."""
+    t_a, t_b = seg.times[0], seg.times[-1]
+    sgn = 1.0 if t_b >= t_a else -1.0
+    k = int(np.searchsorted(sgn * grid, sgn * t_b, side="right" if reached else "left"))
+    if k:
+        evaluate(seg.times, seg.tcs, grid[:k], out=run.grid_rows(k))
+        run.commit_grid(grid[:k])
 
 
 class HeyokaBackend(Backend):
@@ -258,18 +225,83 @@ class HeyokaBackend(Backend):
         ta.state[:] = y0
         if self._members:
             ta.reset_cooldowns()
-        for sp in spans:
-            ta.pars[:] = sp.pars
-            if not self._span(run, sp, dense):
-                break
+        grids = [sp.grid for sp in spans if sp.grid is not None and len(sp.grid)] if not dense else []
+        n_pts = sum(len(g) for g in grids)
+        # the steps' Taylor coefficients are recorded for dense output, and for a long grid
+        # (then evaluated at the end in one pass)
+        rec = TaylorRecorder(ta) if dense or n_pts >= TAYLOR_GRID_MIN else None
+        fast = self._fast is not None
+        if not (fast and self._terminal_legs(run, t0, spans, rec)):
+            if fast:                # the general loop, from the start (the same steps)
+                rec = TaylorRecorder(ta) if rec is not None else None
+                ta.time = t0
+                ta.state[:] = y0
+                if self._members:
+                    ta.reset_cooldowns()
+            for sp in spans:
+                ta.pars[:] = sp.pars
+                if not self._span(run, sp, _NO_POINTS if rec is not None or dense else sp.grid, rec):
+                    break
+        if rec is not None:
+            seg = rec.segment(t0, drop_last=False)
+            if seg is not None and dense:
+                run.segments.append((seg.times[0], seg.times[-1], seg))
+            elif seg is not None:
+                _taylor_grid(run, seg, grids[0] if len(grids) == 1 else np.concatenate(grids),
+                             run.status == STATUS_SUCCESS)
         if not math.isfinite(ta.time):    # a degenerate step: report the last good state
             return run.last_good
         return float(ta.time), ta.state.copy()
 
-    def _span(self, run: Run, sp: Span, dense: bool) -> bool:
-        """Integrate one leg; False when the run must stop (terminal event or failure)."""
+    def _terminal_legs(self, run: Run, t0: float, spans: list[Span], rec: TaylorRecorder | None) -> bool:
+        """The legs in one tight loop, for the usual outcomes, when every event is terminal: each
+        leg one heyoka call (steps recorded by ``rec``, or the leg's grid through
+        ``propagate_grid``), until the last edge or a stop at an event. Anything else (a zero in
+        the start window, a failure, a non-finite state, an exception) gives False before
+        ``run`` is touched: the general loop then redoes the run (heyoka is deterministic: the
+        same steps). Per leg ~3 us of Python, against ~15 us for the general loop (measured: a
+        10-year Monte Carlo run has ~15 legs)."""
         ta = self.ta
-        pts = sp.grid if (sp.grid is not None and not dense) else _NO_POINTS
+        n, out, chunks = 0, None, []
+        try:
+            for sp in spans:
+                ta.pars[:] = sp.pars
+                left = self.max_steps - n
+                if rec is not None:
+                    out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec)
+                elif sp.grid is not None and len(sp.grid):
+                    g = sp.grid
+                    out = ta.propagate_grid(np.concatenate(((float(ta.time),), g, () if g[-1] == sp.t_end
+                                                            else (sp.t_end,))), max_steps=left)
+                    k = min(len(out[5]) - 1, len(g))
+                    chunks.append((g[:k], out[5][1:k + 1]))
+                else:
+                    out = ta.propagate_until(sp.t_end, max_steps=left)
+                n += out[3]
+                if out[0] not in _HY_OK:
+                    break
+        except (ValueError, RuntimeError):
+            return False
+        t_fin = ta.time
+        if out is None or not (math.isfinite(t_fin) and math.isfinite(sum(ta.state.tolist()))):
+            return False
+        if out[0] not in _HY_OK:
+            hit = self._fast.get(int(out[0]))
+            if hit is None or abs(t_fin - t0) <= run.window:
+                return False
+            ye = ta.state.copy()
+            for k in self._members[-int(out[0]) - 1]:
+                run.record_event(k, t_fin, ye)
+        for ts, ys in chunks:
+            run.add_grid(ts, ys)
+        run.n_steps = int(n)
+        return True
+
+    def _span(self, run: Run, sp: Span, pts: np.ndarray | None, rec: TaylorRecorder | None) -> bool:
+        """Integrate one leg, its grid ``pts`` through ``propagate_grid`` or the steps recorded
+        by ``rec``; False when the run must stop (terminal event or failure)."""
+        ta = self.ta
+        pts = _NO_POINTS if pts is None else pts
         gi = 0
         while True:
             left = self.max_steps - run.n_steps
@@ -283,22 +315,24 @@ class HeyokaBackend(Backend):
                 run.add_grid(pts[gi:gi + 1], ta.state[None, :])
                 gi += 1
             try:
-                out, co, gi = self._call(run, sp, pts, gi, dense, left)
+                out, gi = self._call(run, sp, pts, gi, rec, left)
             except (ValueError, RuntimeError) as exc:   # e.g. a NaN time left by a bad step
                 return run.fail(STATUS_SOLVER_FAILED, f"heyoka failed after t = "
                                 f"{t_cur!r}: {exc}")
-            done = self._outcome(run, out, co, t_cur)
+            if rec is not None and out[0] == _NF_STATE:
+                rec.drop_last()
+            done = self._outcome(run, out, t_cur)
             if done is not None:
                 return done
 
-    def _call(self, run: Run, sp: Span, pts: np.ndarray, gi: int, dense: bool,
-              left: int) -> tuple[tuple, _TaylorRecorder | None, int]:
-        """One heyoka call up to the leg's end, the next event or ``left`` steps."""
+    def _call(self, run: Run, sp: Span, pts: np.ndarray, gi: int, rec: TaylorRecorder | None,
+              left: int) -> tuple[tuple, int]:
+        """One heyoka call up to the leg's end, the next event or ``left`` steps: with the
+        steps' Taylor coefficients recorded by ``rec``, through ``propagate_grid`` (the grid
+        ``pts`` from ``gi``), or plain. Returns heyoka's outcome tuple and the next grid index."""
         ta = self.ta
-        if dense:
-            co = _TaylorRecorder()
-            out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=co)
-            return out, co, gi
+        if rec is not None:
+            return ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec), gi
         if gi < len(pts):
             rest = pts[gi:]
             g = np.concatenate(([float(ta.time)], rest, [sp.t_end] if rest[-1] != sp.t_end else []))
@@ -306,19 +340,14 @@ class HeyokaBackend(Backend):
             rows = np.asarray(out[5])[1:]
             k = min(len(rows), len(rest))
             run.add_grid(rest[:k], rows[:k])
-            return out, None, gi + k
-        return ta.propagate_until(sp.t_end, max_steps=left), None, gi
+            return out, gi + k
+        return ta.propagate_until(sp.t_end, max_steps=left), gi
 
-    def _outcome(self, run: Run, out: tuple, co: _TaylorRecorder | None,
-                 t_cur: float) -> bool | None:
+    def _outcome(self, run: Run, out: tuple, t_cur: float) -> bool | None:
         """Handle one call's outcome: True leg done, False stop, None continue (an event)."""
         ta = self.ta
         outcome, n_steps = out[0], out[3]
         run.n_steps += int(n_steps)
-        if co is not None:
-            seg = co.segment(t_cur, drop_last=outcome == _NF_STATE)
-            if seg is not None:
-                run.segments.append((seg.times[0], seg.times[-1], seg))
         if not (math.isfinite(ta.time) and np.isfinite(ta.state).all()) \
                 and outcome != _NF_STATE:
             return run.fail(STATUS_NONFINITE, f"non-finite time or state in a step after "

@@ -25,8 +25,7 @@ __all__ = ["Propagator"]
 def _check_grid(t_eval: Any, t_a: float, t_b: float) -> np.ndarray | None:
     if t_eval is None:
         return None
-    g = np.asarray(check_finite("t_eval", t_eval), dtype=float)
-    g = np.atleast_1d(g)
+    g = np.atleast_1d(np.array(check_finite("t_eval", t_eval), dtype=float))   # a private copy
     if g.ndim != 1:
         raise InputError(f"t_eval has shape {g.shape}: must be 1-D")
     lo, hi = min(t_a, t_b), max(t_a, t_b)
@@ -358,7 +357,7 @@ class Propagator:
     def _run(self, integrator: Backend, y0: np.ndarray, t0: float, spans: list[Span],
              grid: np.ndarray | None, dense: bool) -> PropagationResult:
         """One run: the trivial cases here, the integration by ``integrator``, then the result."""
-        run = Run(self.events, self.system.n_state, t0, self.rtol)
+        run = Run(self.events, self.system.n_state, t0, self.rtol, 0 if grid is None else len(grid))
         t_last = spans[-1].t_end
         if t_last == t0:
             run.message = "t1 == t0: nothing to integrate"
@@ -398,8 +397,7 @@ class Propagator:
             y = np.empty((2, n))
             y[0], y[1] = y0, y_fin
         else:
-            t = np.concatenate(run.grid_t) if run.grid_t else np.zeros(0)
-            y = np.vstack(run.grid_y) if run.grid_y else np.zeros((0, n))
+            t, y = run.grid()
         t_events, y_events = {}, {}
         for k, v in run.ev_t.items():
             t_events[k] = np.array(v, dtype=float)
