@@ -51,6 +51,7 @@ nav:
       - Artificial equilibrium points: equilibria.md
       - Attitude dynamics and torque removal: attitude.md
       - Real bodies, dates and OEM files: bodies.md
+      - Flying the steering law: fly.md
   - Reference:
       - Scenario files: generated/scenarios.md
       - Python API: generated/api.md
