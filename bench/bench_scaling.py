@@ -1,0 +1,150 @@
+"""How cost grows: the Monte Carlo time against the number of runs, the sweep overhead against the number of points.
+
+Run:  python bench/bench_scaling.py [--max-runs 100000] [--max-points 100000] [--workers 2] [--out out/bench]
+
+1. Monte Carlo (AEP Sec. IV-C: 10 years, 1-day legs, OMNI empirical pressure, k1 = 5, total cap):
+   ``run_monte_carlo`` with 10^2 .. ``--max-runs`` runs, serially in this process (up to 10^3 runs)
+   and on a LocalCluster of ``--workers`` processes (started once, its start timed apart, warmed by
+   a small run). Printed per row: wall time, time per run, the time per run over that of the
+   smallest cluster run (1.0 = linear) and the cluster's scheduling overhead, 1 - (runs x serial
+   time per run) / (workers x wall time).
+2. Sweep overhead: a trivial point function over 10^2 .. ``--max-points`` points, serially and on
+   the same cluster: time per point (the sweep layer's own cost, per point).
+
+Each is printed as a table and saved as a log-log plot (``mc_scaling.png``, ``sweep_scaling.png``)
+in ``--out`` (default ``out/bench``, not committed). Targets (issue 18): 10^5 runs under 60 s on a
+2-worker LocalCluster, linear from 10^2 to 10^5, scheduling overhead under 5 %; a serial run at most
+1.0 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "sweep"))
+import sweep_funcs as sf  # noqa: E402
+
+from esail.equilibria import run_monte_carlo  # noqa: E402
+from esail.sweep import grid, run_sweep  # noqa: E402
+
+
+def decades(top: int) -> list[int]:
+    """10^2, 10^3, ... up to ``top``."""
+    out, n = [], 100
+    while n <= top:
+        out.append(n)
+        n *= 10
+    return out
+
+
+def timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def monte_carlo_rows(client, workers: int, max_runs: int, serial_max: int) -> list[dict]:
+    """One row per number of runs: serial and cluster wall times [s]."""
+    run_monte_carlo(runs=10, seed=99)                          # warm this process
+    run_monte_carlo(runs=4 * workers, seed=98, client=client)  # warm the workers
+    rows = []
+    for n in decades(max_runs):
+        serial = timed(lambda: run_monte_carlo(runs=n, seed=1)) if n <= serial_max else float("nan")
+        cluster = timed(lambda: run_monte_carlo(runs=n, seed=1, client=client))
+        rows.append({"n": n, "serial": serial, "cluster": cluster})
+    per_serial = min(r["serial"] / r["n"] for r in rows if r["serial"] == r["serial"])
+    base = rows[0]["cluster"] / rows[0]["n"]
+    print(f"\n## Monte Carlo, 10 years, 1-day legs: time against runs ({workers}-worker LocalCluster)\n")
+    print("| runs | serial [s] | per run, serial [ms] | cluster [s] | per run, cluster [ms] | "
+          "per run / smallest run's | scheduling overhead |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        overhead = 1.0 - r["n"] * per_serial / (workers * r["cluster"])
+        s = f"{r['serial']:.3f} | {r['serial'] / r['n'] * 1e3:.3f}" if r["serial"] == r["serial"] else "- | -"
+        print(f"| {r['n']} | {s} | {r['cluster']:.3f} | {r['cluster'] / r['n'] * 1e3:.3f} | "
+              f"{r['cluster'] / r['n'] / base:.2f} | {overhead:.1%} |")
+    print(f"\nserial cost per run (best row): {per_serial * 1e3:.3f} ms (target <= 1.0 ms)")
+    return rows
+
+
+def sweep_rows(client, max_points: int) -> list[dict]:
+    """One row per number of points of a trivial sweep: serial and cluster wall times [s]."""
+    rows = []
+    for n in decades(max_points):
+        d = grid(x=np.arange(float(n)))
+        serial = timed(lambda: run_sweep(sf.trivial, d, workers=1, progress=False))
+        cluster = timed(lambda: run_sweep(sf.trivial, d, client=client, progress=False))
+        rows.append({"n": n, "serial": serial, "cluster": cluster})
+    print("\n## Sweep overhead: a trivial point function, time against points\n")
+    print("| points | serial [s] | per point, serial [us] | cluster [s] | per point, cluster [us] |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['n']} | {r['serial']:.3f} | {r['serial'] / r['n'] * 1e6:.1f} | {r['cluster']:.3f} | "
+              f"{r['cluster'] / r['n'] * 1e6:.1f} |")
+    return rows
+
+
+def plot(rows: list[dict], path: Path, title: str, xlabel: str) -> None:
+    """Log-log plot of the serial and cluster times with the linear law through the last point."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(5.5, 4.0))
+    ax = fig.add_subplot()
+    n = np.array([r["n"] for r in rows], dtype=float)
+    for key, label in (("serial", "serial"), ("cluster", "LocalCluster")):
+        t = np.array([r[key] for r in rows], dtype=float)
+        ok = np.isfinite(t)
+        if ok.any():
+            ax.loglog(n[ok], t[ok], "o-", label=label)
+    t_last = rows[-1]["cluster"]
+    ax.loglog(n, t_last * n / n[-1], "k--", lw=0.8, label="linear")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("wall time [s]")
+    ax.set_title(title)
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--max-runs", type=int, default=100_000)
+    ap.add_argument("--serial-max", type=int, default=1000, help="largest Monte Carlo also run serially")
+    ap.add_argument("--max-points", type=int, default=100_000)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", default="out/bench")
+    args = ap.parse_args(argv)
+    from dask.distributed import Client, LocalCluster
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"# bench_scaling, {datetime.date.today()}, {platform.machine()} ({os.cpu_count()} CPUs), "
+          f"Python {sys.version.split()[0]}, numpy {np.__version__}")
+    t0 = time.perf_counter()
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                           silence_logs=50)
+    client = Client(cluster)
+    print(f"\ncluster start: {time.perf_counter() - t0:.2f} s (not in the timings below)")
+    try:
+        mc = monte_carlo_rows(client, args.workers, args.max_runs, args.serial_max)
+        plot(mc, out / "mc_scaling.png", "Monte Carlo: 10-year runs, 1-day legs", "runs")
+        sw = sweep_rows(client, args.max_points)
+        plot(sw, out / "sweep_scaling.png", "Sweep overhead: trivial point function", "points")
+    finally:
+        client.close()
+        cluster.close()
+    print(f"\nplots: {out / 'mc_scaling.png'}, {out / 'sweep_scaling.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
