@@ -43,13 +43,12 @@ from ..attitude.sail import SpinningSail
 from ..attitude.steering import SteeringLaw, steer
 from ..constants import AU, GM_SUN
 from ..errors import InputError, check_choice, check_range
+from .kernels import circle_thrust
+from .quantities import COAST_MODES, SPIN_MODES
 from .results import FlightHistory, FlightResult, flight_outcome
 from .schedule import Arc, AttitudeSchedule, attitude_schedule
 
 __all__ = ["FlightOptions", "fly_transfer", "COAST_MODES", "SPIN_MODES"]
-
-COAST_MODES = ("hold", "actuator", "low-voltage")
-SPIN_MODES = ("free", "held")
 
 
 @dataclass(frozen=True)
@@ -131,10 +130,9 @@ class _Flight:
             if self.spin_held:
                 ax = dh[0] * kx + dh[1] * ky + dh[2] * kz
                 dh = (dh[0] - ax * kx, dh[1] - ax * ky, dh[2] - ax * kz)
-            c = rh[0] * kx + rh[1] * ky + rh[2] * kz
             f = level * self.k_thrust / r ** self.sched.exponent
-            p, q = f * (self.sched.d - self.sched.R), f * 2.0 * self.sched.R * c
-            acc = (g * rh[0] + p * rh[0] + q * kx, g * rh[1] + p * rh[1] + q * ky, g * rh[2] + p * rh[2] + q * kz)
+            a = circle_thrust(f, self.sched.d, self.sched.R, rh, (kx, ky, kz))
+            acc = (g * rh[0] + a[0], g * rh[1] + a[1], g * rh[2] + a[2])
         else:
             dh = self._coast_torque(H, n_c, nd)
             acc = (g * rh[0], g * rh[1], g * rh[2])
