@@ -45,6 +45,7 @@ nav:
       - Real bodies on real dates: generated/tutorials/real_bodies.md
       - Equilibrium points and Monte Carlo: generated/tutorials/equilibria.md
       - Attitude dynamics: generated/tutorials/attitude.md
+      - Flying the steering law: generated/tutorials/fly.md
   - Guides:
       - Propagation layer: propagation.md
       - Minimum-time transfers: transfer.md

@@ -30,7 +30,7 @@ ENTRY_POINT_GROUP = "esail.analyses"
 #: esail's own analyses, always registered (also from a source tree that is not installed, where
 #: the entry points are absent). Their order is the order of the report: the papers they implement
 #: are reproduced in this order (ATT, MT, DNKO, AEP).
-BUILTIN = ("thrust", "attitude", "transfer", "displaced", "equilibria")
+BUILTIN = ("thrust", "attitude", "transfer", "displaced", "equilibria", "fly")
 
 
 @dataclass(frozen=True, kw_only=True)
