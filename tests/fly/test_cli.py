@@ -83,3 +83,11 @@ def test_sweep_target_flies_a_design():
     assert ok.outputs["switch_error"] > 45 * DEG and ok.outputs["miss_position"] > 1e3
     tight = fly_point(m_max=0.005, **kw)
     assert not tight.success and tight.outputs["flyable"] == 0.0
+
+
+def test_guidance_from_the_command_line(tmp_path):
+    out = tmp_path / "out"
+    assert main(["fly", "--guidance", "resolve", *QUICK, "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["guidance"]["method"] == "resolve" and s["guidance"]["status"] == 0
+    assert s["guidance"]["miss_position_km"] < 1e-2 * s["flight"]["miss_position_km"]

@@ -10,6 +10,9 @@ command is the transfer's optimal pitch. SI units.
 * :mod:`.coupled` -- :func:`fly_transfer`, :class:`FlightOptions` (coast mode, tolerance, samples).
 * :mod:`.guidance` -- :func:`guided_flight`: re-plans of the rest of the schedule that still reach the
   target orbit (point 4 of the issue), with the extra flight time they cost.
+* :mod:`.resolve` -- :func:`resolved_flight`: the remaining minimum-time transfer re-solved from the
+  flown state at intervals (3-D indirect method from a state), each solve started from the previous
+  extremal carried to that time.
 * :mod:`.study` -- :func:`flyability`: the modulation a sail needs on a transfer, its flights per bound.
 * :mod:`.results` -- :class:`FlightResult`, :class:`FlightStatus`, :class:`FlightHistory`.
 
@@ -29,6 +32,8 @@ import lazy_loader
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
     "coupled": ["COAST_MODES", "SPIN_MODES", "FlightOptions", "fly_transfer"],
     "guidance": ["GuidanceOptions", "GuidanceStatus", "GuidedFlight", "guided_flight"],
+    "resolve": ["ResolveOptions", "ResolveStatus", "ResolvedFlight", "resolved_flight", "carried_guess",
+                "planar_arcs"],
     "results": ["FlightHistory", "FlightResult", "FlightStatus", "RECOVERED"],
     "schedule": ["Arc", "AttitudeSchedule", "attitude_schedule"],
     "study": ["FlyabilityRow", "UNCONSTRAINED", "flyability"],

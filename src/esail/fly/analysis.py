@@ -43,7 +43,7 @@ class FlyRun(OutcomeOf):
         The sail flown.
     flight : FlightResult
         The open-loop flight.
-    guided : GuidedFlight or None
+    guided : GuidedFlight or ResolvedFlight or None
         The flight with the loop closed on the trajectory, with ``[guidance]``.
     """
 
@@ -74,10 +74,13 @@ def _transfer(t: Any) -> Any:
 
 def _guided(spec: Any, tr: Any, sail: Any, law: Any, opts: Any) -> Any:
     from .guidance import GuidanceOptions, guided_flight
+    from .resolve import ResolveOptions, resolved_flight
 
     g = spec.guidance
     if g is None or g.method == "none":
         return None
+    if g.method == "resolve":
+        return resolved_flight(tr, sail, law, opts, ResolveOptions(replans=tuple(g.replans)))
     return guided_flight(tr, sail, law, opts, GuidanceOptions(replans=tuple(g.replans)))
 
 

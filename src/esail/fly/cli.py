@@ -75,7 +75,7 @@ def _print(run_: Any, out: Path, files: list[str]) -> None:
 @_F["spin"].option("--spin", default_text="held")
 @_F["rtol"].option("--rtol", default_text="1e-9")
 @_F["num"].option("--num", default_text="1001")
-@GUIDANCE_QUANTITIES["method"].option("--guidance", default_text="none")
+@GUIDANCE_QUANTITIES["method"].option("--guidance", default_text="none; resolve with a [guidance] table")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-fly"), show_default=True,
               help="Output directory (replaced whole when the command succeeds).")
 def command(scenario: Path | None, case: str | None, out: Path, **options: Any) -> None:

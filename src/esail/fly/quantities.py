@@ -18,7 +18,7 @@ __all__ = ["LAW_QUANTITIES", "FLIGHT_QUANTITIES", "GUIDANCE_QUANTITIES", "TRANSF
 
 COAST_MODES = ("hold", "actuator", "low-voltage")
 SPIN_MODES = ("free", "held")
-GUIDANCE_METHODS = ("none", "replan")
+GUIDANCE_METHODS = ("none", "replan", "resolve")
 
 #: ``[transfer]``: the planar refined-model transfer flown (the transfer analysis's quantities).
 TRANSFER_KEYS = ("r0_au", "r1_au", "a_c_mm_s2", "effort", "max_work", "time_limit_s")
@@ -46,10 +46,11 @@ FLIGHT_QUANTITIES = {
                        doc="Half-width of the search for the flown flight time, over the ideal one"),
 }
 
-#: ``[guidance]``: closing the loop on the trajectory (:mod:`esail.fly.guidance`).
+#: ``[guidance]``: closing the loop on the trajectory (:mod:`esail.fly.guidance`, :mod:`esail.fly.resolve`).
 GUIDANCE_QUANTITIES = {
     "method": Quantity("method", choices=GUIDANCE_METHODS, key="method",
-                       doc="none (open loop) or replan (reshape the rest of the schedule)"),
+                       doc="none (open loop), replan (reshape the rest of the schedule) or resolve "
+                           "(re-solve the remaining minimum-time transfer from the flown state)"),
 }
 
 #: The transfer's quantities used by a flight (their keys, units and ranges).

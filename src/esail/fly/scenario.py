@@ -15,7 +15,7 @@ Keys carry their units. Example (examples/fly.toml)::
     coast = "hold"
     spin = "held"
     [guidance]                 # optional: close the loop on the trajectory
-    method = "replan"
+    method = "resolve"
     replans = [0.25, 0.5, 0.75]
 """
 
@@ -162,14 +162,15 @@ class FlyGuidanceSpec(ScenarioModel):
     Parameters
     ----------
     method : str
-        ``"none"`` or ``"replan"`` (reshape the rest of the schedule, :func:`~esail.fly.guided_flight`);
-        default ``"replan"``.
+        ``"none"``, ``"replan"`` (reshape the rest of the schedule, :func:`~esail.fly.guided_flight`)
+        or ``"resolve"`` (re-solve the remaining minimum-time transfer, :func:`~esail.fly.resolved_flight`);
+        default ``"resolve"``.
     replans : list of float
         When, as fractions of the ideal flight time, each in (0, 1) (the switches back to thrust
         are added); default [0.25, 0.5, 0.75, 0.9].
     """
 
-    method: Annotated[Literal[GUIDANCE_METHODS], Field(description=_G["method"].doc)] = "replan"
+    method: Annotated[Literal[GUIDANCE_METHODS], Field(description=_G["method"].doc)] = "resolve"
     replans: Annotated[list[float], Field(description="Re-plan times as fractions of the ideal flight time, "
                                                       "each in (0, 1)")] = [0.25, 0.5, 0.75, 0.9]
 
