@@ -13,6 +13,9 @@ of each, and their ratio, both measured in this process, interleaved so that loa
 by this thread's CPU time unless ``--wall`` (on a shared machine the wall clock of a millisecond
 call mostly measures the other processes).
 
+``--batch`` adds the Monte Carlo legs three ways (heyoka's batch mode, merged scalar legs, every
+daily leg a stop), the measurement behind the choice of docs/propagation.md.
+
 Targets (issue 18): ``simulate(aep, Feedback(k1=5), 50 * YEAR)`` at most 4x the floor, with
 ``sample_interval = 10 days`` at most 2x; a 10-year Monte Carlo run at most 1.0 ms (serial).
 The transfer solvers are left out (a shooting search makes thousands of calls of a few steps:
@@ -149,6 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=15, help="timings of each call (best taken)")
     ap.add_argument("--quick", action="store_true", help="fewer repeats and Monte Carlo runs")
+    ap.add_argument("--batch", action="store_true", help="also time the Monte Carlo legs in heyoka's batch mode")
     ap.add_argument("--wall", action="store_true",
                     help="time by the wall clock (default: this thread's CPU time, which other processes on a "
                          "shared machine disturb less)")
@@ -171,7 +175,73 @@ def main(argv: list[str] | None = None) -> int:
         steps = _floor_steps(recs)
         print(f"| {label} | {len(recs) // per} | {steps // per} | {t_call / per * 1e3:.3f} | "
               f"{t_floor / per * 1e3:.3f} | {t_call / t_floor:.2f} | {target} |")
+    if args.batch:
+        batch_mode()
     return 0
+
+
+def batch_mode(runs: int = 4, repeat: int = 5) -> None:
+    """The Monte Carlo legs three ways: heyoka batch mode (the runs in SIMD lanes: they share
+    their stops, so every daily edge is one), the scalar integrator with merged legs (the scheme
+    chosen) and the scalar integrator stopping at every daily edge; no events, no output."""
+    import heyoka as hy
+
+    from esail.equilibria import kernels as kern
+    from esail.equilibria import random_wind as rw
+    from esail.equilibria.closed_loop import RunOptions, _initial_state, check_common
+    from esail.equilibria.montecarlo import RandomWindSettings
+    from esail.equilibria.sampling import scales
+    from esail.sweep import point_rng
+
+    st = RandomWindSettings()
+    aep, fb, law, pert, n = st.objects()
+    sc = scales(aep.mass_ratio)
+    run = check_common(aep, fb, DAY * n, pert, RunOptions(sample_interval=st.sample_interval))
+    y0 = _initial_state(aep, pert, False)
+    legs = [rw._legs_of(aep, fb, law, law.V0 * np.sqrt(law.p_mean / st.model().draw(point_rng(1, i), n)),
+                        np.arange(n + 1) * (DAY / sc.time), run.lost_distance) for i in range(runs)]
+    sym = kern.circular_system(False).symbolic()
+    n_par = 7                                   # the equations use the first 7 (the events the rest)
+    rows = np.stack([lg.rows(np.arange(n), lg.s_cap, kern.NO_EVENT)[:, :n_par] for lg in legs], axis=2)
+    bta = hy.taylor_adaptive_batch(sym, np.tile(y0[:, None], (1, runs)), tol=1e-12, pars=np.zeros((n_par, runs)))
+    ta = hy.taylor_adaptive(sym, [0.0] * len(y0), tol=1e-12)
+    merged = []
+    for lg in legs:
+        cap = np.minimum(lg.s_cap, 1.1)
+        keep = np.ones(lg.n, dtype=bool)
+        keep[1:] = (lg.q[1:] != lg.q[:-1]) | (cap[1:] != cap[:-1])
+        idx = np.nonzero(keep)[0]
+        merged.append((np.append(lg.edges[idx], lg.edges[-1])[1:].tolist(), lg.rows(idx, cap, 1.1)[:, :n_par]))
+    edges = legs[0].edges.tolist()
+
+    def batch():
+        bta.set_time(0.0)
+        bta.state[:] = np.tile(y0[:, None], (1, runs))
+        for k in range(n):
+            bta.pars[:] = rows[k]
+            bta.propagate_until(edges[k + 1])
+
+    def scalar(plan):
+        for e_list, r_list in plan:
+            ta.time, ta.state[:] = 0.0, y0
+            for e, r in zip(e_list, r_list):
+                ta.pars[:] = r
+                ta.propagate_until(e)
+
+    daily = [(edges[1:], lg.rows(np.arange(n), lg.s_cap, 1.1)[:, :n_par]) for lg in legs[:1]]
+    print(f"\n## Monte Carlo legs three ways ({runs} runs of 10 years, 1-day legs; no events, no output)\n")
+    print("| scheme | per run [ms] |")
+    print("|---|---|")
+    for label, fn, per in ((f"batch mode ({runs} lanes), a stop at every daily edge", batch, runs),
+                           ("scalar, merged legs (chosen)", lambda: scalar(merged), runs),
+                           ("scalar, a stop at every daily edge", lambda: scalar(daily), 1)):
+        fn()
+        best = math.inf
+        for _ in range(repeat):
+            t0 = time.thread_time()
+            fn()
+            best = min(best, time.thread_time() - t0)
+        print(f"| {label} | {best / per * 1e3:.3f} |")
 
 
 def _floor_steps(records: list[tuple]) -> int:

@@ -31,14 +31,20 @@ def test_compiled_evaluation_equals_the_numpy_formulas(backward):
     ts = np.sort(rng.uniform(lo, hi, 500))
     ts = ts[::-1] if backward else ts
     ts = np.concatenate((ts, times))               # the boundaries too (out of order: unsorted)
+    ts = np.concatenate((ts, np.sort(rng.uniform(lo, hi, taylor.COMPILED_MIN))))   # the compiled pass
     for sample in (ts[:500], ts, rng.permutation(ts)):
         ref = np.empty((len(sample), tcs.shape[1]))
         taylor._evaluate_numpy(times, tcs, sample, ref)
         got = taylor.evaluate(times, tcs, np.ascontiguousarray(sample))
         assert np.max(np.abs(got - ref)) < 1e-13
-    # at a boundary the value is the starting step's constant term, exactly
-    got = taylor.evaluate(times, tcs, times[1:-1].copy())
-    assert np.array_equal(got, tcs[1:, :, 0])
+    # at a boundary the value is the starting step's constant term, exactly (both passes)
+    bounds = np.tile(times[1:-1], taylor.COMPILED_MIN // (len(times) - 2) + 1)
+    bounds = bounds[np.argsort(bounds * (-1 if backward else 1), kind="stable")]
+    assert len(bounds) >= taylor.COMPILED_MIN
+    for b in (times[1:-1].copy(), bounds):
+        got = taylor.evaluate(times, tcs, b)
+        k = np.searchsorted(times[1:-1] * (-1 if backward else 1), b * (-1 if backward else 1))
+        assert np.array_equal(got, tcs[1:, :, 0][k])
 
 
 def _oscillator():

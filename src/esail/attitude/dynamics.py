@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.propagate import Event, OdeSystem, Propagator
+from ..core.propagate import Event, OdeSystem, shared_propagator
 from ..errors import InputError, check_choice, check_finite, check_range
 from . import frames as fr
 from . import kernels as k
@@ -373,7 +373,7 @@ def simulate_attitude(sail: SpinningSail, duration: float | None = None, *, alph
     events = [Event("alpha_max", _TURNING[form], direction=+1), Event("alpha_min", _TURNING[form], direction=-1)]
     if form == "euler312":
         events.append(Event("singularity", k.ev_euler312_singularity, terminal=True, direction=-1))
-    prop = Propagator(_SYSTEMS[form], rtol=opts.rtol, events=events, backend=opts.backend)
+    prop = shared_propagator(_SYSTEMS[form], rtol=opts.rtol, events=events, backend=opts.backend)
     tau1 = duration * w0
     res = prop.propagate(y0, 0.0, tau1, [h, sail.lam], t_eval=np.linspace(0.0, tau1, int(opts.num)))
     return _history(sail, res, duration, form, torque, (h, P, M), opts.label)

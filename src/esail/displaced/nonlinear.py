@@ -152,7 +152,7 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     InputError
         A value outside its range.
     """
-    from ..core.propagate import OdeSystem, Propagator
+    from ..core.propagate import OdeSystem, shared_propagator
 
     psi = float(check_range("psi", psi, 0.0, HALF_PI, hi_open=True, unit="rad"))
     w = float(check_range("w", w, 0.0, 1e3))
@@ -167,8 +167,8 @@ def nonlinear_growth(psi: float, w: float, perturbation: float = 1e-7, duration:
     rho0, z0, om = math.cos(psi), math.sin(psi), math.sqrt(w)
     g_est = max(g_paper, g_corr, 0.05)
     T = duration if duration is not None else min(max(25.0 / g_est, 60.0), 400.0)
-    prop = Propagator(OdeSystem("dnko_meridian", ("x", "y", "z", "vx", "vy", "vz"),
-                                ("K", "cos_alpha", "sin_alpha"), _meridian_rhs), rtol=rtol)
+    prop = shared_propagator(OdeSystem("dnko_meridian", ("x", "y", "z", "vx", "vy", "vz"),
+                                       ("K", "cos_alpha", "sin_alpha"), _meridian_rhs), rtol=rtol)
     d0 = perturbation
     # keep h_z = rho^2 phi_dot at its nominal value: a change of h_z would shift the equilibrium
     # (the constant q of DNKO Eq. 26) and bias the measured rate near the stability boundary

@@ -118,10 +118,11 @@ def _merged_run(prop: Any, y0: np.ndarray, legs: _Legs, run: RunSetup, aep: Aep,
 def _leg_of_samples(s: np.ndarray, edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """The leg of each sample (a sample on a leg edge belongs to the leg before it, as in
     propagate_legs) and the leg of each interval between samples."""
-    leg_of = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n - 1)
+    # np.minimum/np.maximum: np.clip costs ~10 us more a call on these small arrays
+    leg_of = np.minimum(np.maximum(np.searchsorted(edges, s, side="right") - 1, 0), n - 1)
     on_edge = (np.abs(s - edges[leg_of]) <= 1e-12 * max(1.0, edges[-1])) & (leg_of > 0)
     leg_of = np.where(on_edge, leg_of - 1, leg_of)
-    mid_leg = np.clip(np.searchsorted(edges, 0.5 * (s[:-1] + s[1:]), side="right") - 1, 0, n - 1)
+    mid_leg = np.minimum(np.maximum(np.searchsorted(edges, 0.5 * (s[:-1] + s[1:]), side="right") - 1, 0), n - 1)
     return leg_of, mid_leg
 
 

@@ -160,6 +160,33 @@ def _circular_pass(aep: Aep, s: np.ndarray, y: np.ndarray, pars_rows: np.ndarray
     return (*rows, offset)
 
 
+def _interval_ends(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: np.ndarray, pars_rows: np.ndarray,
+                   interval_pars: np.ndarray, g_gd: tuple[np.ndarray, np.ndarray], need_acc: bool,
+                   beta_of: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(beta - beta0)^2 and its derivative at the left and right end of every interval, with the
+    parameters of the leg holding the interval: the circular problem's compiled pass at both ends,
+    else the samples' values where the leg's parameters are the sample's and ``beta_of`` elsewhere."""
+    g, gd = g_gd
+    if not problem[0]:
+        sc = scales(aep.mass_ratio)
+        scale = np.array([AU**2, 2 * AU**2 / sc.time, AU])
+        ends = []
+        for ys, ss in ((y[:-1], s[:-1]), (y[1:], s[1:])):
+            acc = kern.evaluate_rhs(False, problem[1], ss, ys, interval_pars) if need_acc else np.empty((0, y.shape[1]))
+            rows, _ = kern.circular_samples(np.ascontiguousarray(ys), interval_pars, acc, scale, 1.0 / sc.time,
+                                            aep.beta0)
+            ends.append((rows[5], rows[6]))
+        return ends[0][0], ends[0][1], ends[1][0], ends[1][1]
+    b_ref = aep.beta0
+    g_l, gd_l, g_r, gd_r = g[:-1].copy(), gd[:-1].copy(), g[1:].copy(), gd[1:].copy()
+    for side, rows, gg, ggd in (("l", pars_rows[:-1], g_l, gd_l), ("r", pars_rows[1:], g_r, gd_r)):
+        k = np.nonzero((interval_pars[:, 5] != rows[:, 5]) | (interval_pars[:, 6] != rows[:, 6]))[0]
+        if len(k):
+            bb, _, db = beta_of(k if side == "l" else k + 1, interval_pars[k])
+            gg[k], ggd[k] = (bb - b_ref) ** 2, 2 * (bb - b_ref) * db
+    return g_l, gd_l, g_r, gd_r
+
+
 def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: np.ndarray, pars_rows: np.ndarray,
                 t_of: Any, interval_pars: np.ndarray | None = None) -> dict[str, Any]:
     """Distances, beta and their extrema from the samples (see the module docstring).
@@ -211,12 +238,8 @@ def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: n
         if interval_pars is None:
             gmax, _ = hermite_max(t, g, gd)
         else:   # the ends of an interval take the parameters of the leg holding it
-            g_l, gd_l, g_r, gd_r = g[:-1].copy(), gd[:-1].copy(), g[1:].copy(), gd[1:].copy()
-            for side, rows, gg, ggd in (("l", pars_rows[:-1], g_l, gd_l), ("r", pars_rows[1:], g_r, gd_r)):
-                k = np.nonzero((interval_pars[:, 5] != rows[:, 5]) | (interval_pars[:, 6] != rows[:, 6]))[0]
-                if len(k):
-                    bb, _, db = beta_of(k if side == "l" else k + 1, interval_pars[k])
-                    gg[k], ggd[k] = (bb - b_ref) ** 2, 2 * (bb - b_ref) * db
+            g_l, gd_l, g_r, gd_r = _interval_ends(aep, problem, s, y, pars_rows, interval_pars, (g, gd),
+                                                  need_acc, beta_of)
             gmax, _ = hermite_max(t, g_l, gd_l, g_r, gd_l, gd_r)
         mean_d = hermite_sqrt_integral(t, D2, dD2) / (t[-1] - t[0]) if t[-1] > t[0] else float(distance[0])
     else:

@@ -37,8 +37,10 @@ Map of the package
 ``backend``         the :class:`Backend` protocol (its docstring: how to add a backend), the
                     registry of backends, :class:`Run` and :class:`Span`
 ``heyoka_backend``  ``"heyoka"``: compiled adaptive Taylor integrator (the default)
+``taylor``          the steps' Taylor polynomials: recorded by a step callback, evaluated in bulk
 ``scipy_backend``   ``"scipy"``: DOP853 on the numpy ``rhs`` (the cross-check)
-``propagator``      :class:`Propagator`, the public front: input checks, legs, ensembles, results
+``propagator``      :class:`Propagator`, the public front: input checks, legs, ensembles, results;
+                    :func:`shared_propagator` (one kept per thread for the calls that ask for it)
 
 Conventions
 -----------
@@ -80,7 +82,7 @@ from .backend import (
 )
 from .cache import cache_dir, cache_info, clear_cache
 from .ops import NUMPY_OPS, Ops, heyoka_ops
-from .propagator import Propagator
+from .propagator import Propagator, shared_propagator
 from .results import (
     STATUS_NONFINITE,
     STATUS_SOLVER_FAILED,
@@ -103,6 +105,7 @@ __all__ = [
     "PropagationResult",
     "PropagationStatus",
     "Propagator",
+    "shared_propagator",
     "Backend",
     "Run",
     "Span",

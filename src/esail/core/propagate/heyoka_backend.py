@@ -262,19 +262,29 @@ class HeyokaBackend(Backend):
         same steps). Per leg ~3 us of Python, against ~15 us for the general loop (measured: a
         10-year Monte Carlo run has ~15 legs)."""
         ta = self.ta
-        n, out, chunks = 0, None, []
+        n, out, done_ts = 0, None, []
+        n_pts = sum(len(sp.grid) for sp in spans if sp.grid is not None) if rec is None else 0
+        rows = run.grid_rows(n_pts) if n_pts else None    # written here, committed on success
+        off = 0
+        pars = ta.pars          # the view, taken once (each property read builds a new one)
         try:
             for sp in spans:
-                ta.pars[:] = sp.pars
+                pars[:] = sp.pars
                 left = self.max_steps - n
+                gr = sp.grid
                 if rec is not None:
                     out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec)
-                elif sp.grid is not None and len(sp.grid):
-                    g = sp.grid
-                    out = ta.propagate_grid(np.concatenate(((float(ta.time),), g, () if g[-1] == sp.t_end
-                                                            else (sp.t_end,))), max_steps=left)
-                    k = min(len(out[5]) - 1, len(g))
-                    chunks.append((g[:k], out[5][1:k + 1]))
+                elif gr is not None and len(gr):
+                    m = len(gr)
+                    g = np.empty(m + 2)
+                    g[0] = ta.time
+                    g[1:m + 1] = gr
+                    g[m + 1] = sp.t_end
+                    out = ta.propagate_grid(g[:m + 1] if gr[-1] == sp.t_end else g, max_steps=left)
+                    k = min(len(out[5]) - 1, m)
+                    rows[off:off + k] = out[5][1:k + 1]
+                    off += k
+                    done_ts.append(gr[:k])
                 else:
                     out = ta.propagate_until(sp.t_end, max_steps=left)
                 n += out[3]
@@ -292,8 +302,8 @@ class HeyokaBackend(Backend):
             ye = ta.state.copy()
             for k in self._members[-int(out[0]) - 1]:
                 run.record_event(k, t_fin, ye)
-        for ts, ys in chunks:
-            run.add_grid(ts, ys)
+        if off:
+            run.commit_grid(done_ts[0] if len(done_ts) == 1 else np.concatenate(done_ts))
         run.n_steps = int(n)
         return True
 

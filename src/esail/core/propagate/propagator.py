@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import threading
+from collections import OrderedDict
 import time as _time
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Sequence
@@ -19,7 +20,7 @@ from .backend import Backend, Run, Span, get_backend
 from .results import STATUS_SUCCESS, DenseOutput, PropagationResult
 from .systems import Event, OdeSystem
 
-__all__ = ["Propagator"]
+__all__ = ["Propagator", "shared_propagator"]
 
 
 def _check_grid(t_eval: Any, t_a: float, t_b: float) -> np.ndarray | None:
@@ -409,3 +410,54 @@ class Propagator:
             terminal_event=run.terminal, t_events=t_events, y_events=y_events,
             dense=dense_out, n_steps=int(run.n_steps), backend=self.backend,
         )
+
+
+_SHARED = threading.local()
+_SHARED_MAX = 32
+
+
+def shared_propagator(system: OdeSystem, *, rtol: float = 1e-12, events: Sequence[Event] = (),
+                      backend: str = "heyoka", max_steps: int = 10_000_000) -> Propagator:
+    """A :class:`Propagator` kept per thread and reused by the calls that ask for the same one.
+
+    Building a Propagator costs ~2-3 ms even from the compiled-code cache (the symbolic system,
+    the cache key, a copy of the integrator), more than a short run; an analysis that builds one
+    per call gets it here instead. The key is the system and the events themselves (frozen
+    dataclasses: their functions compare by identity, so write them at module level), the
+    tolerance, the backend and the step limit; the last 32 are kept per thread.
+
+    Parameters
+    ----------
+    system : OdeSystem
+        The equations.
+    rtol : float, optional
+        Error tolerance per step (see :class:`Propagator`).
+    events : sequence of Event, optional
+        The events.
+    backend : str, optional
+        The backend's name.
+    max_steps : int, optional
+        Step limit of one run.
+
+    Returns
+    -------
+    Propagator
+        The propagator (the same object on the next call with equal arguments, in this thread).
+
+    Raises
+    ------
+    esail.errors.InputError
+        As :class:`Propagator`.
+    """
+    cache = getattr(_SHARED, "cache", None)
+    if cache is None:
+        cache = _SHARED.cache = OrderedDict()
+    key = (system, tuple(events), float(rtol), backend, max_steps)
+    prop = cache.get(key)
+    if prop is None:
+        prop = cache[key] = Propagator(system, rtol=rtol, events=events, backend=backend, max_steps=max_steps)
+        while len(cache) > _SHARED_MAX:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(key)
+    return prop

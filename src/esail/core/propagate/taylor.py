@@ -9,18 +9,23 @@ work per sample). The backend uses the pass for dense output and for long output
 costs ~20-30 ns a sample against ~110 ns for heyoka's ``propagate_grid`` (measured, see
 docs/propagation.md).
 
-numba compiles the pass on first use (cached on disk); without numba a numpy version of the
-same formulas runs.
+numba compiles the pass on first use (cached on disk); fewer than :data:`COMPILED_MIN` times, or
+no numba, go through a numpy version of the same formulas.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 from typing import Any
 
 import numpy as np
 
-__all__ = ["TaylorRecorder", "TaylorSegment", "evaluate"]
+__all__ = ["TaylorRecorder", "TaylorSegment", "evaluate", "COMPILED_MIN"]
+
+COMPILED_MIN = 2048
+"""Times from which :func:`evaluate` uses the compiled pass; fewer go through numpy (the same
+formulas, equal to rounding), so that a short dense-output evaluation does not import numba."""
 
 
 class TaylorRecorder:
@@ -219,22 +224,25 @@ def _evaluate_numpy(times: np.ndarray, tcs: np.ndarray, ts: np.ndarray, out: np.
 
 
 _COMPILED: list = []
+_COMPILE_LOCK = threading.Lock()
 
 
 def _kernel():
     """The compiled :func:`_evaluate_py` (numba, compiled once and cached on disk; imported on
     first use so that importing the propagation layer stays light), or the numpy version."""
     if not _COMPILED:
-        try:
-            from numba import njit
-
-            # contract: multiply-adds may fuse (FMA), the one liberty taken with IEEE rounding
-            jit = njit(cache=True, nogil=True, fastmath={"contract"})
-            global _evaluate_points_py
-            _evaluate_points_py = jit(_evaluate_points_py)
-            _COMPILED.append(jit(_evaluate_py))
-        except ImportError:  # pragma: no cover
-            _COMPILED.append(_evaluate_numpy)
+        with _COMPILE_LOCK:     # threads of an ensemble may ask at once
+            if not _COMPILED:
+                try:
+                    from numba import njit
+                except ImportError:  # pragma: no cover
+                    _COMPILED.append(_evaluate_numpy)
+                    return _COMPILED[0]
+                # contract: multiply-adds may fuse (FMA), the one liberty taken with IEEE rounding
+                jit = njit(cache=True, nogil=True, fastmath={"contract"})
+                global _evaluate_points_py   # compiled first: _evaluate_py calls it
+                _evaluate_points_py = jit(_evaluate_points_py)
+                _COMPILED.append(jit(_evaluate_py))
     return _COMPILED[0]
 
 
@@ -249,7 +257,7 @@ def evaluate(times: np.ndarray, tcs: np.ndarray, ts: np.ndarray, out: np.ndarray
         ``(n_steps, n_state, order + 1)`` Taylor coefficients of each step about its start.
     ts : numpy.ndarray
         ``(m,)`` float times within ``[times[0], times[-1]]`` (fastest when sorted in the direction
-        of the steps).
+        of the steps); from :data:`COMPILED_MIN` of them the compiled pass, else numpy.
     out : numpy.ndarray, optional
         ``(m, n_state)`` float array to write into.
 
@@ -260,6 +268,8 @@ def evaluate(times: np.ndarray, tcs: np.ndarray, ts: np.ndarray, out: np.ndarray
     """
     if out is None:
         out = np.empty((len(ts), tcs.shape[1]))
-    if len(ts):
+    if len(ts) >= COMPILED_MIN:
         _kernel()(times, tcs, ts, out)
+    elif len(ts):       # a few times: numpy (numba's import alone costs ~0.5 s)
+        _evaluate_numpy(times, tcs, ts, out)
     return out
