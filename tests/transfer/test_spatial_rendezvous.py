@@ -84,6 +84,10 @@ def test_window_inputs_are_checked() -> None:
         launch_window("earth", "mars", "2032-01-01", "2032-03-01", 1, MM_S2)
     with pytest.raises(InputError, match="2053|span"):
         launch_window("earth", "mars", "2052-01-01", "2055-03-01", 4, MM_S2)
+    with pytest.raises(InputError, match="time_limit: unknown option.*valid: v_inf, flyby, max_work, alpha_max"):
+        launch_window("earth", "mars", "2032-01-01", "2032-03-01", 4, MM_S2, time_limit=10.0)
+    with pytest.raises(InputError, match="max_work"):
+        launch_window("earth", "mars", "2032-01-01", "2032-03-01", 4, MM_S2, max_work=0.0)
 
 
 @pytest.mark.slow
@@ -98,6 +102,11 @@ def test_window_dates_continue_each_other() -> None:
     assert np.all(np.abs(np.diff(tof)) < 0.05 * tof[:-1])
     assert "the guess given" in w.best.transfer.method or w.best.success
     assert w.best.tof <= np.nanmin(w.tof) * (1.0 + 1e-9)
+    # without the refinement the best scanned date is solved again (its trajectory for the files)
+    plain = launch_window("earth", "mars", "2032-02-20", "2032-03-10", 4, MM_S2, refine=False)
+    i = int(np.nanargmin(plain.tof))
+    assert plain.best.success and plain.best.tof == pytest.approx(plain.tof[i], rel=1e-9)
+    assert plain.best.departure_epoch == pytest.approx(plain.epochs[i])
     assert len(w.table()["departure_date"]) == 4
 
 

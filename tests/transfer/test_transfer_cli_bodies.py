@@ -1,6 +1,7 @@
 """esail transfer between real bodies on real dates: the examples, the OEM read back, one-line errors."""
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -115,11 +116,30 @@ def test_bad_body_requests_one_line_exit_2_nothing_written(tmp_path, capsys, tab
 
 def test_window_refuses_search_options_it_would_ignore(tmp_path, capsys):
     out = tmp_path / "never"
-    argv = ["transfer", str(EXAMPLES / "window_earth_mars.toml"), "--max-work", "2e5", "--out", str(out)]
+    argv = ["transfer", str(EXAMPLES / "window_earth_mars.toml"), "--time-limit-s", "20", "--out", str(out)]
     assert main(argv) == 2
     err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
-    assert len(err) == 1 and "transfer.max_work: not an option of a [window] scan" in err[0], err
+    assert len(err) == 1 and "transfer.time_limit_s: not an option of a [window] scan" in err[0], err
     assert not out.exists()
+
+
+def test_window_passes_each_date_s_budget_on(monkeypatch):
+    """max_work and alpha_max reach every date's solve (the window scan takes them)."""
+    from esail.transfer import analysis_bodies
+
+    seen = {}
+
+    def fake_window(*args, **kwargs):
+        seen.update(kwargs)
+        return "window"
+
+    monkeypatch.setattr("esail.transfer.spatial.window.launch_window", fake_window)
+    spec = load_scenario(EXAMPLES / "window_earth_mars.toml")
+    spec = spec.model_copy(update={"transfer": spec.transfer.model_copy(update={"max_work": 3e5,
+                                                                                 "alpha_max_deg": 20.0})})
+    assert analysis_bodies.run_bodies(spec, progress=False) == (None, "window")
+    assert seen["max_work"] == 3e5 and seen["alpha_max"] == pytest.approx(20.0 * math.pi / 180)
+    assert "time_limit" not in seen
 
 
 def test_unreached_transfer_is_one_line_exit_1_nothing_written(tmp_path, capsys, monkeypatch):

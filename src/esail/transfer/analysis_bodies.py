@@ -57,9 +57,9 @@ def run_bodies(spec: Any, progress: bool = True) -> tuple[Any, Any]:
     body, tgt = dep.body.strip().lower(), target(arr)
     if win is None:
         return body_transfer(body, tgt, dep.date, a_c, t.model, v_inf=v_inf, flyby=flyby, **_options(spec)), None
-    # the window's own search options (launch_window takes none of max_work, alpha_max)
+    opts = {k: v for k, v in _options(spec).items() if k != "time_limit"}     # each date's budget is in work
     w = launch_window(body, tgt, win.start, win.end, win.dates, a_c, t.model, v_inf=v_inf, flyby=flyby,
-                      photon=win.photon, refine=win.refine, sweep={"progress": progress})
+                      photon=win.photon, refine=win.refine, sweep={"progress": progress}, **opts)
     return None, w
 
 

@@ -190,10 +190,9 @@ def check_bodies(spec: Any) -> None:
     if win is not None and dep.date is not None:
         raise ValueError(f"departure.date = {dep.date!r} and [window]: the window scans the departure dates; "
                          "give one or the other")
-    ignored = [k for k in ("max_work", "time_limit_s", "alpha_max_deg") if k in spec.transfer.model_fields_set]
-    if win is not None and ignored:
-        raise ValueError(f"transfer.{ignored[0]}: not an option of a [window] scan (each date has the window's "
-                         "own search budget); remove it")
+    if win is not None and "time_limit_s" in spec.transfer.model_fields_set:
+        raise ValueError("transfer.time_limit_s: not an option of a [window] scan (each date's budget is "
+                         "transfer.max_work, in work); remove it")
     if win is None and dep.date is None:
         raise ValueError("departure.date: missing (required with departure.body); or give a [window]")
     if not SPATIAL_QUANTITIES["a_c_mm_s2"].contains(spec.transfer.a_c_mm_s2):

@@ -53,7 +53,8 @@ class WindowResult:
     messages : tuple of str
         What happened at each date.
     best : BodyTransferResult or None
-        The refined best departure (None when no date converged).
+        The refined best departure (with ``refine`` False: the best scanned date solved again);
+        None when no date converged.
     photon : WindowResult or None
         The same scan for an ideal photon sail of the same a_c, when asked for.
     seconds : float
@@ -147,7 +148,8 @@ def utc_datetimes(epochs: Any) -> np.ndarray:
 
 
 def window_point(departure_epoch: float, departure_body: str, target: Any, a_c: float, model: str = "refined",
-                 v_inf: float = 0.0, flyby: bool = False, max_work: float = 2.0e7, guess: Any = None) -> PointResult:
+                 v_inf: float = 0.0, flyby: bool = False, max_work: float = 2.0e7, guess: Any = None,
+                 alpha_max: float | None = None) -> PointResult:
     """One departure date of a launch window, as a sweep point (SI arguments).
 
     Parameters
@@ -168,6 +170,8 @@ def window_point(departure_epoch: float, departure_body: str, target: Any, a_c: 
         The search budget (integration work).
     guess : object or None
         The neighbouring date's carry (the sweep layer passes it along a chain).
+    alpha_max : float or None
+        The classical model's cone limit [rad].
 
     Returns
     -------
@@ -177,7 +181,7 @@ def window_point(departure_epoch: float, departure_body: str, target: Any, a_c: 
     from .missions import body_transfer
 
     res = body_transfer(departure_body, target, float(departure_epoch), a_c, model, v_inf=v_inf, flyby=flyby,
-                        guess=guess, max_work=max_work, samples=51)
+                        guess=guess, max_work=max_work, alpha_max=alpha_max, samples=51)
     out = {"tof": res.tof, "tof_days": res.tof_days, "arrival_epoch": res.arrival_epoch, "work": res.transfer.work,
            "method": res.transfer.method}
     return PointResult(out, res.success, 0 if res.success else STATUS_FAILED, res.message,
@@ -211,13 +215,16 @@ def launch_window(departure_body: Any, target: Any, start: Any, end: Any, dates:
     photon : bool
         Also scan an ideal photon sail of the same a_c (its column beside the E-sail's).
     refine : bool
-        Refine the best date by a 1-D search between its neighbours.
+        Refine the best date by a 1-D search between its neighbours (False: the best scanned
+        date is solved again, for its trajectory).
     sweep : dict or None
         Options of :func:`esail.sweep.run_sweep` (``workers``, ``scheduler``, ``progress``,
         ``out``); default in-process without a progress bar.
     **transfer
-        ``v_inf`` (departure excess speed [m/s], direction optimised; default 0) and ``flyby``
-        (position only at arrival; default False: rendezvous).
+        ``v_inf`` (departure excess speed [m/s], direction optimised; default 0), ``flyby``
+        (position only at arrival; default False: rendezvous), ``max_work`` (each date's search
+        budget in integration work; default 2e7) and ``alpha_max`` (the classical model's cone
+        limit [rad]).
 
     Returns
     -------
@@ -243,16 +250,19 @@ def launch_window(departure_body: Any, target: Any, start: Any, end: Any, dates:
     for e in (t_start, t_end):       # the window inside the ephemeris, for both bodies
         BodyTrajectory(departure_body, e).state_si(0.0)
         BodyTrajectory(target, e).state_si(0.0)
-    v_inf, flyby = float(transfer.pop("v_inf", 0.0)), bool(transfer.pop("flyby", False))
+    opts = {"v_inf": float(transfer.pop("v_inf", 0.0)), "flyby": bool(transfer.pop("flyby", False)),
+            "max_work": float(transfer.pop("max_work", 2.0e7)), "alpha_max": transfer.pop("alpha_max", None)}
     if transfer:
-        raise InputError(f"{', '.join(transfer)}: unknown option(s) of launch_window; valid: v_inf, flyby")
+        raise InputError(f"{', '.join(transfer)}: unknown option(s) of launch_window; valid: v_inf, flyby, max_work, "
+                         "alpha_max")
+    check_range("max_work", opts["max_work"], 1.0, lo_open=True)
     t0 = time.perf_counter()
-    res = _scan(departure_body, target, epochs, a_c, model, v_inf, flyby, dict(sweep or {}))
-    best = _refine(res, departure_body, target, epochs, a_c, model, v_inf, flyby) if refine else None
+    res = _scan(departure_body, target, epochs, a_c, model, opts, dict(sweep or {}))
+    best = _refine(res, departure_body, target, epochs, a_c, model, opts, 12 if refine else 0)
     ph = None
     if photon and model != "photon":
         ph = launch_window(departure_body, target, t_start, t_end, dates, a_c, "photon", refine=refine, sweep=sweep,
-                           v_inf=v_inf, flyby=flyby)
+                           v_inf=opts["v_inf"], flyby=opts["flyby"], max_work=opts["max_work"])
     tbl = res.table.sort_index()
     name = model if isinstance(model, str) else model.name
     return WindowResult(str(getattr(departure_body, "name", departure_body)), str(getattr(target, "name", target)),
@@ -261,23 +271,23 @@ def launch_window(departure_body: Any, target: Any, start: Any, end: Any, dates:
                         tbl["work"].to_numpy(float))
 
 
-def _scan(departure_body: Any, target: Any, epochs: np.ndarray, a_c: float, model: str, v_inf: float,
-          flyby: bool, sweep: dict) -> Any:
+def _scan(departure_body: Any, target: Any, epochs: np.ndarray, a_c: float, model: str, opts: dict,
+          sweep: dict) -> Any:
     from ...sweep import point_list, run_sweep
 
     rows = [{"departure_epoch": float(e)} for e in epochs]
     design = point_list(rows, chains=_chains(len(epochs)))
-    fixed = {"departure_body": departure_body, "target": target, "a_c": a_c, "model": model, "v_inf": v_inf,
-             "flyby": flyby}
+    fixed = {"departure_body": departure_body, "target": target, "a_c": a_c, "model": model, **opts}
     sweep.setdefault("workers", 1)
     sweep.setdefault("progress", False)
     return run_sweep(window_point, design, fixed=fixed, **sweep)
 
 
-def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c: float, model: str, v_inf: float,
-            flyby: bool, iterations: int = 12) -> Any:
+def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c: float, model: str, opts: dict,
+            iterations: int = 12) -> Any:
     """Golden-section search on the flight time between the best date's neighbours (a fixed number
-    of iterations: the same input gives the same answer), each solve from the nearest result."""
+    of iterations: the same input gives the same answer), each solve from the nearest result;
+    with no iterations the best scanned date solved again (its trajectory for the files)."""
     from .missions import body_transfer
 
     tbl = scan.table.sort_index()
@@ -290,14 +300,16 @@ def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c
 
     def solve(e: float) -> float:
         near = min(solved.values(), key=lambda r: abs(r.departure_epoch - e), default=None)
-        res = body_transfer(departure_body, target, e, a_c, model, v_inf=v_inf, flyby=flyby,
-                            guess=near.carry() if near is not None else None)
+        res = body_transfer(departure_body, target, e, a_c, model, guess=near.carry() if near is not None else None,
+                            **opts)
         if res.success:
             solved[e] = res
         return res.tof if res.success else math.inf
 
     g = 0.5 * (math.sqrt(5.0) - 1.0)
     solve(float(epochs[i]))
+    if iterations == 0:
+        return solved.get(float(epochs[i]))
     a, b = lo, hi
     c, d = b - g * (b - a), a + g * (b - a)
     fc, fd = solve(c), solve(d)
