@@ -35,10 +35,16 @@ from .boundary import OrbitArrival, OrbitDeparture, orbit_state_nd
 from .laws import SpatialLaw
 from .shooting import SpatialProblem
 
-__all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates"]
+__all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
+#: The collocations of the second opinion: (where from, nodes, IPOPT iterations at most). From the
+#: extremal on 201 nodes: on 101, Earth to Mercury's plane and size wandered for 1167 iterations
+#: (234 s at load 4) to a 1048-day optimum, on 201 it agreed in 35 (1.9 s). From the crude guess
+#: a capped budget: on the Mercury row it failed after IPOPT's default 3000 (133 s); on Mars's mean
+#: orbit it converges in 494.
+COLLOCATIONS = (("from the extremal", 201, 300), ("from the crude guess", 101, 800))
 
 
 def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
@@ -164,8 +170,10 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     if not dm.available():
         return None
     prob, best, t_best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None, res.tof
-    for where, guess in (("from the extremal", res), ("from the crude guess", None)):
-        d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=guess)
+    for where, nodes, iterations in COLLOCATIONS:
+        d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max,
+                                  guess=res if where == "from the extremal" else None,
+                                  options=dm.DirectOptions3D(nodes=nodes, max_iter=iterations))
         shorter = d.success and d.tof < t_best * (1.0 - SHORTER)
         note = f"{d.message}; {d.tof_days:.6g} days" if d.success else d.message
         attempts.append(Attempt(f"collocation {where}", d.success, False, 0.0 if d.success else math.inf, d.tof, 0,

@@ -1,0 +1,68 @@
+"""3-D transfers that change size and plane (issue 16): the cold start's direct second opinion
+(esail.transfer.spatial.polish) returns the shortest extremal found, and the collocation started
+from it agrees to 1e-4 on every row of docs/transfer.md's table."""
+
+import math
+
+import numpy as np
+import pytest
+
+from esail.constants import DAY, MM_S2
+from esail.scales import HELIO
+from esail.transfer.hamiltonian import thrust_scale_nd
+from esail.transfer.spatial import direct, min_time_transfer_3d
+from esail.transfer.spatial.boundary import OrbitArrival, OrbitDeparture
+from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
+from esail.transfer.spatial.laws import spatial_law
+from esail.transfer.spatial.orbits import circular_orbit, planet_orbit
+from esail.transfer.spatial.polish import polishable, seed_from_costates, seed_from_direct
+from esail.transfer.spatial.shooting import SpatialProblem
+from esail.constants import AU, DEG
+
+pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not installed")
+
+EARTH = planet_orbit("earth", circular=True)
+# arrival, circular?, the flight time of docs/transfer.md [days]
+ROWS = {"venus-circle": ("venus", True, 294.84613), "mercury-circle": ("mercury", True, 591.21263),
+        "venus": ("venus", False, 294.73055), "mars-circle": ("mars", True, 520.78159),
+        "mars": ("mars", False, 462.02292)}
+
+
+def test_which_transfers_get_the_second_opinion():
+    law, _ = spatial_law("refined", None, MM_S2)
+    dep = OrbitDeparture(circular_orbit(AU))
+    assert polishable(law, dep, OrbitArrival(planet_orbit("mars")))
+    assert not polishable(law, dep, OrbitArrival(circular_orbit(1.524 * AU)))           # coplanar circles
+    assert not polishable(law, dep, OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3)))     # a pure plane change
+    photon, _ = spatial_law("photon", None, MM_S2)
+    assert not polishable(photon, dep, OrbitArrival(planet_orbit("mars")))
+
+
+@pytest.mark.slow  # a collocation and two shootings: 20-60 s on two cores
+def test_the_collocation_s_multipliers_seed_the_shorter_extremal():
+    arr = planet_orbit("mars")
+    law, _ = spatial_law("refined", None, MM_S2)
+    prob = SpatialProblem(law, thrust_scale_nd(MM_S2, law.exponent, HELIO), OrbitDeparture(EARTH), OrbitArrival(arr))
+    d = direct_transfer_3d(EARTH, arr, MM_S2)                 # the crude guess
+    assert d.success and d.costates_nd.shape == (6, d.nodes - 1)
+    z0 = seed_from_costates(prob, d)
+    assert np.linalg.norm(z0[4:7]) == pytest.approx(1.0) and z0[4:7] @ d.direction[0] > 0
+    from esail.transfer.spatial.solve import _try
+
+    z = _try(prob, z0, "seed", [])
+    assert z is not None
+    assert math.exp(z[7]) * HELIO.time / DAY == pytest.approx(ROWS["mars"][2], abs=0.005)
+    assert seed_from_direct(prob, d).shape == z0.shape
+
+
+@pytest.mark.slow  # each row's cold start with its two collocations, then the 201-node cross-check: minutes
+@pytest.mark.parametrize("row", ROWS)
+def test_size_and_plane_changes_indirect_equals_direct(row):
+    name, circ, tof = ROWS[row]
+    arr = planet_orbit(name, circular=circ)
+    ind = min_time_transfer_3d(EARTH, arr, MM_S2)
+    assert ind.success, ind.message
+    assert ind.tof_days == pytest.approx(tof, abs=0.005)
+    d = direct_transfer_3d(EARTH, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=201))
+    assert d.success, d.message
+    assert d.tof == pytest.approx(ind.tof, rel=1e-4)
