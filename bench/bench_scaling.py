@@ -6,8 +6,8 @@ Run:  python bench/bench_scaling.py [--max-runs 100000] [--max-points 100000] [-
    ``run_monte_carlo`` with 10^2 .. ``--max-runs`` runs, serially in this process (up to 10^3 runs)
    and on a LocalCluster of ``--workers`` processes (started once, its start timed apart, warmed by
    a small run). Printed per row: wall time, time per run, the time per run over that of the
-   smallest cluster run (1.0 = linear) and the cluster's scheduling overhead, 1 - (runs x serial
-   time per run) / (workers x wall time).
+   smallest cluster run (1.0 = linear) and the cluster's overhead, 1 - (the tasks' compute time
+   on the workers, from Dask's task stream) / (workers x wall time).
 2. Sweep overhead: a trivial point function over 10^2 .. ``--max-points`` points, serially and on
    the same cluster: time per point (the sweep layer's own cost, per point).
 
@@ -51,27 +51,40 @@ def timed(fn) -> float:
     return time.perf_counter() - t0
 
 
+def on_cluster(client, fn) -> tuple[float, float]:
+    """Wall time of ``fn()`` [s] and the tasks' compute time on the workers [s] (task stream)."""
+    from dask.distributed import get_task_stream
+
+    client.get_task_stream()            # the first task is missed without it (dask/distributed#9253)
+    with get_task_stream(client=client) as stream:
+        wall = timed(fn)
+    compute = sum(ss["stop"] - ss["start"] for task in stream.data for ss in task["startstops"]
+                  if ss["action"] == "compute")
+    return wall, compute
+
+
 def monte_carlo_rows(client, workers: int, max_runs: int, serial_max: int) -> list[dict]:
-    """One row per number of runs: serial and cluster wall times [s]."""
+    """One row per number of runs: serial and cluster wall times [s], the workers' compute time [s]."""
     run_monte_carlo(runs=10, seed=99)                          # warm this process
     run_monte_carlo(runs=4 * workers, seed=98, client=client)  # warm the workers
     rows = []
     for n in decades(max_runs):
         serial = timed(lambda: run_monte_carlo(runs=n, seed=1)) if n <= serial_max else float("nan")
-        cluster = timed(lambda: run_monte_carlo(runs=n, seed=1, client=client))
-        rows.append({"n": n, "serial": serial, "cluster": cluster})
-    per_serial = min(r["serial"] / r["n"] for r in rows if r["serial"] == r["serial"])
+        cluster, compute = on_cluster(client, lambda: run_monte_carlo(runs=n, seed=1, client=client))
+        rows.append({"n": n, "serial": serial, "cluster": cluster, "compute": compute})
     base = rows[0]["cluster"] / rows[0]["n"]
     print(f"\n## Monte Carlo, 10 years, 1-day legs: time against runs ({workers}-worker LocalCluster)\n")
     print("| runs | serial [s] | per run, serial [ms] | cluster [s] | per run, cluster [ms] | "
-          "per run / smallest run's | scheduling overhead |")
+          "per run / smallest run's | overhead: 1 - compute / (workers x wall) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
-        overhead = 1.0 - r["n"] * per_serial / (workers * r["cluster"])
+        overhead = 1.0 - r["compute"] / (workers * r["cluster"])
         s = f"{r['serial']:.3f} | {r['serial'] / r['n'] * 1e3:.3f}" if r["serial"] == r["serial"] else "- | -"
         print(f"| {r['n']} | {s} | {r['cluster']:.3f} | {r['cluster'] / r['n'] * 1e3:.3f} | "
               f"{r['cluster'] / r['n'] / base:.2f} | {overhead:.1%} |")
-    print(f"\nserial cost per run (best row): {per_serial * 1e3:.3f} ms (target <= 1.0 ms)")
+    per_serial = min(r["serial"] / r["n"] for r in rows if r["serial"] == r["serial"])
+    print(f"\nserial cost per run (best row): {per_serial * 1e3:.3f} ms (target <= 1.0 ms); overhead: the part of "
+          "the workers' time not spent in the tasks (scheduling, transfers, the client's table; target < 5 %)")
     return rows
 
 
