@@ -46,7 +46,7 @@ from ..errors import InputError, check_choice, check_range
 from .kernels import circle_thrust
 from .quantities import COAST_MODES, SPIN_MODES
 from .results import FlightHistory, FlightResult, flight_outcome
-from .schedule import Arc, AttitudeSchedule, attitude_schedule
+from .schedule import Arc, AttitudeSchedule, VectorArc, attitude_schedule
 
 __all__ = ["FlightOptions", "fly_transfer", "COAST_MODES", "SPIN_MODES"]
 
@@ -103,6 +103,8 @@ class _Flight:
 
     def command(self, t: float, y: Any) -> tuple:
         """(r_hat, r_E/r, n_c, n_c', r) of the schedule in the sail's actual local frame."""
+        if isinstance(self.arc, VectorArc):
+            return self._command_3d(t, y)
         px, py, pz, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
         r = math.sqrt(px * px + py * py + pz * pz)
         rx, ry, rz = px / r, py / r, pz / r
@@ -116,6 +118,30 @@ class _Flight:
         nd = (ad * (-sa * rx + ca * tx) + ca * dx - sa * dy, ad * (-sa * ry + ca * ty) + ca * dy + sa * dx,
               ad * (-sa * rz) + ca * dz)
         return (rx, ry, rz), AU / r, n_c, nd, r
+
+    def _command_3d(self, t: float, y: Any) -> tuple:
+        """The command of a :class:`VectorArc`: the spline normal in the actual (r_hat, t_hat, h_hat)
+        (plain floats: this is inside the right-hand side)."""
+        px, py, pz, vx, vy, vz = y[0], y[1], y[2], y[3], y[4], y[5]
+        r = math.sqrt(px * px + py * py + pz * pz)
+        rh = (px / r, py / r, pz / r)
+        vr = vx * rh[0] + vy * rh[1] + vz * rh[2]
+        rd = ((vx - vr * rh[0]) / r, (vy - vr * rh[1]) / r, (vz - vr * rh[2]) / r)    # d r_hat / dt
+        rho = math.hypot(rh[0], rh[1])
+        th = (-rh[1] / rho, rh[0] / rho, 0.0)                                      # z x r_hat, normalised
+        ex, ey = -rd[1], rd[0]
+        te = th[0] * ex + th[1] * ey
+        thd = ((ex - te * th[0]) / rho, (ey - te * th[1]) / rho, 0.0)
+        hh, hhd = _cross(rh, th), _add(_cross(rd, th), _cross(rh, thd))
+        sv, sd = self.arc.normal(t)
+        m = math.sqrt(sv[0] ** 2 + sv[1] ** 2 + sv[2] ** 2)
+        c = (sv[0] / m, sv[1] / m, sv[2] / m)
+        cs = c[0] * sd[0] + c[1] * sd[1] + c[2] * sd[2]
+        cd = ((sd[0] - cs * c[0]) / m, (sd[1] - cs * c[1]) / m, (sd[2] - cs * c[2]) / m)
+        n_c = tuple(c[0] * rh[i] + c[1] * th[i] + c[2] * hh[i] for i in range(3))
+        nd = tuple(cd[0] * rh[i] + cd[1] * th[i] + cd[2] * hh[i] + c[0] * rd[i] + c[1] * thd[i] + c[2] * hhd[i]
+                   for i in range(3))
+        return rh, AU / r, n_c, nd, r
 
     def rhs(self, t: float, y: Any) -> list:
         """d/dt of (position, velocity, angular momentum)."""
@@ -166,6 +192,14 @@ class _Flight:
         return err, m, m_req, m_need, alpha, level
 
 
+def _cross(a: tuple, b: tuple) -> tuple:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _add(a: tuple, b: tuple) -> tuple:
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
 def _check(transfer: Any, sail: Any, law: Any) -> tuple[AttitudeSchedule, AveragedSail, SteeringLaw]:
     sched = attitude_schedule(transfer)
     law = SteeringLaw() if law is None else law
@@ -173,7 +207,8 @@ def _check(transfer: Any, sail: Any, law: Any) -> tuple[AttitudeSchedule, Averag
         raise InputError(f"law = {law!r}: must be a SteeringLaw")
     if not isinstance(sail, SpinningSail):
         raise InputError(f"sail = {sail!r}: must be a SpinningSail")
-    r_min = float(np.min(transfer.history.r))
+    h = transfer.history
+    r_min = float(np.min(h.r if hasattr(h, "r") else h.radius))
     return sched, averaged_sail(sail, m_max=law.m_max, r_min=r_min), law
 
 
@@ -213,12 +248,17 @@ def _propagate(fl: _Flight, y0: np.ndarray, grid: np.ndarray, t_end: float, rtol
 
 def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = None,
                  options: FlightOptions | None = None) -> FlightResult:
-    """Fly a converged 2-D minimum-time transfer with a real spinning sail (see the module docstring).
+    """Fly a converged minimum-time transfer (planar, or 3-D to an orbit) with a real spinning sail.
+
+    See the module docstring; a 3-D transfer's command is its normal history in the local frame
+    (:func:`~esail.fly.schedule.spatial_schedule`) and its arrival is measured against the orbit
+    it ends on.
 
     Parameters
     ----------
-    transfer : TransferResult
-        A converged free-angle transfer of the refined model (:func:`esail.transfer.min_time_transfer`).
+    transfer : TransferResult or SpatialTransferResult
+        A converged free-angle transfer of the refined model (:func:`esail.transfer.min_time_transfer`),
+        or a converged 3-D one to an orbit (:func:`esail.transfer.spatial.min_time_transfer_3d`).
     sail : SpinningSail
         The sail; its spin must pass the averaging check of
         :func:`~esail.attitude.averaged.averaged_sail` at the transfer's smallest radius (a Table 1
@@ -245,9 +285,7 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
         raise InputError(f"options = {options!r}: must be a FlightOptions")
     sched, avg, law = _check(transfer, sail, law)
     fl = _Flight(sched, avg, law, opts)
-    a0, _ = sched.arcs[0].pitch(0.0)
-    v0 = math.sqrt(GM_SUN / sched.r0)
-    y0 = np.array([sched.r0, 0.0, 0.0, 0.0, v0, 0.0, avg.H0 * math.cos(a0), avg.H0 * math.sin(a0), 0.0])
+    y0 = initial_state(fl)
     tof = sched.tof
     grid = np.linspace(0.0, tof, int(opts.num))
     run = _propagate(fl, y0, grid, tof * (1.0 + opts.window), opts.rtol)
@@ -262,6 +300,30 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
                          modulation_needed=diag[:, 3], alpha_n=diag[:, 4], V_low=v_lo, V_high=v_hi)
     switches = [(t0, _diag(fl, t0, y)[0]) for (t0, y), arc in zip(run["starts"], sched.arcs) if arc.on and t0 > 0.0]
     return flight_outcome(sched, law, (opts.coast, opts.spin), hist, run, (opts.window, switches))
+
+
+def initial_state(fl: _Flight) -> np.ndarray:
+    """Position, velocity and angular momentum at t = 0, the spin axis on the command.
+
+    Parameters
+    ----------
+    fl : _Flight
+        The flight (its schedule and sail).
+
+    Returns
+    -------
+    numpy.ndarray
+        (9,) [m, m/s, N m s].
+    """
+    sched = fl.sched
+    if sched.start:
+        y = np.concatenate([np.asarray(sched.start[0], float), np.asarray(sched.start[1], float), np.zeros(3)])
+    else:
+        y = np.array([sched.r0, 0.0, 0.0, 0.0, math.sqrt(GM_SUN / sched.r0), 0.0, 0.0, 0.0, 0.0])
+    fl.arc = sched.arcs[0]
+    n_c = np.array(fl.command(0.0, y)[2])
+    y[6:9] = fl.avg.H0 * n_c
+    return y
 
 
 def _diag(fl: _Flight, t: float, y: np.ndarray) -> tuple:

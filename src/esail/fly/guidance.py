@@ -221,6 +221,9 @@ def guided_flight(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = N
     opts = FlightOptions() if options is None else options
     gopts = GuidanceOptions() if guidance is None else guidance
     sched, avg, law = _check(transfer, sail, law)
+    if sched.target is not None:
+        raise InputError("transfer: a 3-D transfer; the guidance re-plans planar transfers only (fly it open "
+                         "loop with fly_transfer)")
     fl = _Flight(sched, avg, law, opts)
     T0 = sched.tof
     times = sorted({f * T0 for f in gopts.replans} | {a.t0 for a in sched.arcs if a.on and a.t0 > 0.0})

@@ -29,7 +29,7 @@ from ..constants import DAY, GM_SUN
 from ..errors import InputError, check_range
 from .coupled import FlightOptions, _check, _Flight
 from .guidance import _fly, _residual
-from .schedule import Arc, _arc
+from .schedule import _arc
 
 __all__ = ["ResolveOptions", "ResolveStatus", "ResolvedFlight", "resolved_flight", "carried_guess", "planar_arcs"]
 
@@ -212,6 +212,9 @@ def resolved_flight(transfer: Any, sail: SpinningSail, law: SteeringLaw | None =
     opts = FlightOptions() if options is None else options
     ropts = ResolveOptions() if resolve is None else resolve
     sched, avg, law = _check(transfer, sail, law)
+    if sched.target is not None:
+        raise InputError("transfer: a 3-D transfer; the guidance re-plans planar transfers only (fly it open "
+                         "loop with fly_transfer)")
     fl = _Flight(sched, avg, law, opts)
     prev = _start(fl, transfer, ropts.max_work)
     if not prev.success:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import AU, DAY, DEG, GM_SUN
+from ..constants import AU, DAY, DEG
 
 __all__ = ["FlightStatus", "FlightHistory", "FlightResult", "flight_outcome", "RECOVERED"]
 
@@ -181,12 +181,8 @@ def _spin_ratio(hist: FlightHistory, tof: float) -> float:
 
 
 def _miss(sched: Any, y: np.ndarray) -> tuple[float, float]:
-    """Distance [m] and velocity difference [m/s] of state ``y`` to the circular target orbit (plane z = 0)."""
-    p, v = y[:3], y[3:6]
-    rho = math.hypot(p[0], p[1])
-    q = sched.r1 * np.array([p[0] / rho, p[1] / rho, 0.0])
-    vc = math.sqrt(GM_SUN / sched.r1) * np.array([-p[1] / rho, p[0] / rho, 0.0])
-    return float(np.linalg.norm(p - q)), float(np.linalg.norm(v - vc))
+    """Distance [m] and velocity difference [m/s] of state ``y`` to the target orbit."""
+    return sched.miss(y)
 
 
 def _closest(sched: Any, dense: Any, lo: float, hi: float) -> float:
