@@ -259,8 +259,8 @@ class HeyokaBackend(Backend):
         ``propagate_grid``), until the last edge or a stop at an event. Anything else (a zero in
         the start window, a failure, a non-finite state, an exception) gives False before
         ``run`` is touched: the general loop then redoes the run (heyoka is deterministic: the
-        same steps). Per leg ~3 us of Python, against ~15 us for the general loop (measured: a
-        10-year Monte Carlo run has ~15 legs)."""
+        same steps). ~10 us a leg less than the general loop (measured on a 10-year Monte Carlo
+        run, ~15 legs)."""
         ta = self.ta
         n, out, done_ts = 0, None, []
         n_pts = sum(len(sp.grid) for sp in spans if sp.grid is not None) if rec is None else 0
