@@ -21,6 +21,13 @@ close to periodic in nu1 with period 2 pi (the branches one turn apart are alike
 turns (quadratic in the turn number) one or more turns ahead, and corrects it by Newton. It leaps
 while the predicted rungs stay below the target; near it, one turn at a time, and the crossings
 lie between consecutive rungs.
+
+At a low a_c and a steep inclination nu1 is not monotone after all: measured at 0.5 mm/s^2, the
+node family folds in nu1 at 20.275 rad, 38.3 deg (di/dnu1 = 115 and growing), and the 45 deg
+crossing lies just behind the fold (nu1 = 20.26). Where the steps in nu1 collapse and the hops
+fail, the walk goes on by pseudo-arclength (:mod:`.family_arclength`). The hops past a kink
+start from the tangent (the cubic Hermite curve extrapolated from the last, collapsed step, ten
+of its lengths ahead, was far off) and try Newton before Levenberg-Marquardt.
 """
 
 from __future__ import annotations
@@ -385,11 +392,14 @@ def _jump(walk: _Walk, c: _Cursor) -> _Point | None:
 
     for hop in walk.settings.jumps:
         nu = c.cur.nu + hop
-        pred = _hermite(c.prev, c.cur, nu) if c.prev is not None else c.cur.w + hop * c.cur.t
+        pred = c.cur.w + hop * c.cur.t
         prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
-        res = lm_solve(prob, pred, tol=TOL, max_iter=walk.settings.jump_iter, max_step=prob.max_step,
-                       work_limit=walk.meter.max_work)
-        p = _point(walk, nu, res.z) if res.success else None
+        ok, w, _n, _it = newton_solve(prob, pred, TOL, walk.settings.jump_iter // 2)
+        if not ok:
+            res = lm_solve(prob, pred, tol=TOL, max_iter=walk.settings.jump_iter, max_step=prob.max_step,
+                           work_limit=walk.meter.max_work)
+            ok, w = res.success, res.z
+        p = _point(walk, nu, w) if ok else None
         if p is not None:
             return p
     return None
@@ -409,24 +419,32 @@ def _check_crossing(walk: _Walk, a: _Point, b: _Point, attempts: list[Attempt], 
         else:
             hi = mid
     nu = 0.5 * (lo + hi)
-    w = _hermite(a, b, nu)
-    half = sym.half_problem(walk.law, walk.a_nd, walk.arr, target, walk.kind, walk.meter, full_norm=True)
+    closer = refine and b.nu - a.nu > 4.0 * walk.settings.min_step
+    if solve_crossing(walk, nu, _hermite(a, b, nu), attempts, record=not closer):
+        return
+    if closer:      # bracket it closer
+        c = _Cursor(a, None, 0.25 * (b.nu - a.nu))
+        while c.cur.nu < b.nu - 1e-12 and not walk.spent():
+            prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, min(c.cur.nu + c.h, b.nu), walk.meter)
+            good, w2, _n, _it = newton_solve(prob, c.cur.w, TOL, walk.settings.newton_iter)
+            p = _point(walk, prob.nu1, w2) if good else None
+            if p is None:
+                return
+            _check_crossing(walk, c.cur, p, attempts, refine=False)
+            c.cur = p
+
+
+def solve_crossing(walk: _Walk, nu: float, w: np.ndarray, attempts: list[Attempt], record: bool = True) -> bool:
+    """Newton on the half problem at the target inclination (nu1 free) from (w, nu), the root
+    unfolded and verified on the full problem, the result recorded (a failure only with
+    ``record``); whether it converged."""
+    half = sym.half_problem(walk.law, walk.a_nd, walk.arr, walk.arr.i, walk.kind, walk.meter, full_norm=True)
     ok, z, norm, it = newton_solve(half, np.concatenate([w[:10], [nu]]), TOL, 12)
     label = f"walk along the {walk.kind} family, crossing at nu1 = {nu:.4g}"
     if not ok:
-        if refine and b.nu - a.nu > 4.0 * walk.settings.min_step:     # bracket it closer
-            c = _Cursor(a, None, 0.25 * (b.nu - a.nu))
-            while c.cur.nu < b.nu - 1e-12 and not walk.spent():
-                prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, min(c.cur.nu + c.h, b.nu), walk.meter)
-                good, w2, _n, _it = newton_solve(prob, c.cur.w, TOL, walk.settings.newton_iter)
-                p = _point(walk, prob.nu1, w2) if good else None
-                if p is None:
-                    return
-                _check_crossing(walk, c.cur, p, attempts, refine=False)
-                c.cur = p
-            return
-        attempts.append(Attempt(label, False, False, norm, math.nan, it, f"not converged (|F| = {norm:.3g})"))
-        return
+        if record:
+            attempts.append(Attempt(label, False, False, norm, math.nan, it, f"not converged (|F| = {norm:.3g})"))
+        return False
     zf, _c = sym.unfold(half, z)
     good, zf, note = _verify(walk.full, zf)
     t1 = math.exp(zf[7])
@@ -434,6 +452,7 @@ def _check_crossing(walk: _Walk, a: _Point, b: _Point, attempts: list[Attempt], 
     if good:
         walk.found.append((t1, label, zf))
         walk.best = min(walk.best, t1)
+    return True
 
 
 def _verify(full: SpatialProblem, zf: np.ndarray) -> tuple[bool, np.ndarray, str]:
@@ -472,6 +491,10 @@ def _walk_family(walk: _Walk, attempts: list[Attempt]) -> None:
     elif p0 is not None:
         c = _Cursor(p0, None, s.step)
         why = _advance(walk, c, nu0 + 2.0 * math.pi * s.max_turns, attempts)
+        if why == "stalled":        # a fold in nu1 or a kink: on by pseudo-arclength
+            from .family_arclength import arclength_walk
+
+            why = f"stalled in nu1 at {c.cur.nu:.4g}, then by arclength: {arclength_walk(walk, c.cur, attempts)}"
         why = f"{s.max_turns} turns walked" if why == "reached" else why
     found = walk.found[n_found:]
     attempts.append(Attempt(label, bool(found), bool(found), 0.0 if found else math.inf,
