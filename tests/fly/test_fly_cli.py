@@ -91,3 +91,6 @@ def test_guidance_from_the_command_line(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["guidance"]["method"] == "resolve" and s["guidance"]["status"] == 0
     assert s["guidance"]["miss_position_km"] < 1e-2 * s["flight"]["miss_position_km"]
+    rows = (out / "guidance.csv").read_text().splitlines()
+    assert rows[[r.startswith("#") for r in rows].index(False)].split(",")[:2] == ["t_days", "converged"]
+    assert len([r for r in rows if not r.startswith("#")]) == 1 + s["guidance"]["replans"]

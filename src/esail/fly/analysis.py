@@ -162,7 +162,8 @@ def write_outputs(run_: FlyRun, directory: Path) -> list[Path]:
     Returns
     -------
     list of pathlib.Path
-        flight.csv, pointing.png, modulation.png, voltages.png, spin.png and summary.json.
+        flight.csv, pointing.png, modulation.png, voltages.png, spin.png, with guidance guidance.csv,
+        and summary.json.
     """
     import json
 
@@ -175,9 +176,27 @@ def write_outputs(run_: FlyRun, directory: Path) -> list[Path]:
             f"m_max = {fl.m_max:g}, coast {fl.coast}, spin {fl.spin}", fl.message]
     write_csv(directory / "flight.csv", fl.history.columns(), head)
     _figures(directory, fl)
+    names = ["flight.csv", "pointing.png", "modulation.png", "voltages.png", "spin.png", "summary.json"]
+    if run_.guided is not None:
+        write_csv(directory / "guidance.csv", _replans(run_), head[:2] + [run_.guided.message])
+        names.insert(5, "guidance.csv")
     (directory / "summary.json").write_text(json.dumps(summary(run_), indent=2, default=float))
-    return [directory / n for n in ("flight.csv", "pointing.png", "modulation.png", "voltages.png", "spin.png",
-                                    "summary.json")]
+    return [directory / n for n in names]
+
+
+def _replans(run_: FlyRun) -> dict[str, Any]:
+    """The columns of guidance.csv: one row per re-plan or re-solve."""
+    import numpy as np
+
+    from ..constants import DAY, DEG
+
+    rows = np.array(run_.guided.replans, dtype=float).reshape(-1, len(run_.guided.replans[0]) if run_.guided.replans else 1)
+    if run_.spec.guidance.method == "resolve":
+        names, scale = ("t_days", "converged", "arrival_days", "work"), (DAY, 1.0, DAY, 1.0)
+    else:
+        names, scale = ("t_days", "b0_deg", "b1_deg", "arrival_days", "residual", "iterations"), (DAY, DEG, DEG, DAY,
+                                                                                               1.0, 1.0)
+    return {n: (rows[:, i] / f if len(run_.guided.replans) else np.zeros(0)) for i, (n, f) in enumerate(zip(names, scale))}
 
 
 def _figures(tmp: Path, fl: Any) -> None:

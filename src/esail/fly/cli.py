@@ -83,7 +83,8 @@ def command(scenario: Path | None, case: str | None, out: Path, **options: Any) 
     modulation (ATT): the orbit under the thrust of the actual attitude, the spin axis under the
     spin-averaged dynamics and the tracking law, voltage off on the coasts.
 
-    Writes flight.csv, pointing.png, modulation.png, voltages.png, spin.png and summary.json.
+    Writes flight.csv, pointing.png, modulation.png, voltages.png, spin.png, summary.json and, with
+    --guidance replan or resolve, guidance.csv (one row per re-plan).
     """
     from ..io import atomic_output_dir
     from .analysis import run, write_outputs
