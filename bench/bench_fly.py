@@ -1,6 +1,6 @@
 """Benchmark of flying a transfer (issue 19): the coupled orbit + averaged attitude against the raw orbit.
 
-Run:  python bench/bench_fly.py [--repeat 3]
+Run:  python bench/bench_fly.py [--repeat 3] [--guidance]
 
 MT's Earth-Mars transfer at a_c = 1 mm/s^2 (refined model, 519 days, thrust-coast-thrust) flown by
 ATT's sail 3 with its tethers' inertia, 5% modulation, the axis held on the coast. The baseline is
@@ -66,6 +66,8 @@ def raw_orbit(sched, rtol, window):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--guidance", action="store_true",
+                    help="also time the two guidances (re-plan, re-solve; spin held, once each) against the open-loop flight")
     args = ap.parse_args()
     tr = min_time_transfer(AU, 1.524 * AU, 1.0 * MM_S2)
     sail = with_tether_inertia(from_case("att-sail-3"))
@@ -79,6 +81,20 @@ def main() -> None:
     print(f"raw orbit (baseline) : {t_raw:8.3f} s  {nfev_raw:7d} evaluations")
     print(f"coupled flight       : {t_fly:8.3f} s  {fl.evaluations:7d} evaluations  "
           f"ratio {t_fly / t_raw:5.2f} x the raw orbit  (target < 5 s: {'met' if t_fly < 5 else 'NOT met'})")
+    if args.guidance:
+        guidance(tr, sail, law)
+
+
+def guidance(tr, sail, law):
+    """The shooting re-plan and the re-solve (5 re-plans each), against the open-loop flight (spin held)."""
+    from esail.fly import guided_flight, resolved_flight
+
+    held = FlightOptions(spin="held")
+    t_open, fl = best_of(lambda: fly_transfer(tr, sail, law, held), 1)
+    print(f"open loop (spin held): {t_open:8.3f} s  {fl.message}")
+    for name, fn in (("re-plan", guided_flight), ("re-solve", resolved_flight)):
+        t, g = best_of(lambda fn=fn: fn(tr, sail, law, held), 1)
+        print(f"{name:21s}: {t:8.3f} s  ratio {t / t_open:5.1f} x the open loop  {g.message}")
 
 
 if __name__ == "__main__":
