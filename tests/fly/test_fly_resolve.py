@@ -56,3 +56,15 @@ def test_resolve_options_are_checked():
         ResolveOptions(replans=(0.0,))
     with pytest.raises(InputError, match="max_work"):
         ResolveOptions(max_work=1.0)
+
+
+@pytest.mark.slow
+def test_the_continuation_converges_the_re_solves_just_after_the_switch(earth_mars):
+    """Re-solves every 2% of the flight after the coast (sail 3, 5%): from the carried guess alone
+    three of them (at days 332, 342 and 508) stall at |F| ~ 1e-4; continued in the departure state
+    from the extremal's own state they all converge."""
+    sail = with_tether_inertia(from_case("att-sail-3"))
+    dense = tuple(np.round(np.arange(0.64, 0.99, 0.02), 3))
+    r = resolved_flight(earth_mars, sail, SteeringLaw(m_max=0.05), FlightOptions(spin="held"),
+                        ResolveOptions(replans=(0.25, 0.5, *dense)))
+    assert r.status == ResolveStatus.OK and len(r.replans) == 21 and all(c for _, c, _, _ in r.replans)

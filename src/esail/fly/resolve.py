@@ -6,7 +6,8 @@ a new minimum-time problem to the target orbit, solved by the 3-D indirect metho
 the planar problem is its zero-inclination case). Each solve starts from the previous extremal's
 unknowns carried to t_k: its state and costates propagated from its own departure to t_k, the
 costates scaled to |lam_v| = 1, the remaining time and the arrival's true anomaly
-(:func:`carried_guess`). The new extremal's optimal pitch (signed in the orbital plane, MT Eq. 8)
+(:func:`carried_guess`); where that does not converge, the departure state is continued from the
+extremal's own state at t_k to the flown one. The new extremal's optimal pitch (signed in the orbital plane, MT Eq. 8)
 becomes the command from t_k on, and the flight goes on with the same coupled model (bound, coast
 and spin modes). A solve that does not converge leaves the previous plan in force; the result
 says how many did. Compared with :mod:`esail.fly.guidance` (a shooting re-plan of the schedule's
@@ -88,7 +89,7 @@ class ResolvedFlight:
     miss_velocity : float
         |(u, v - v1)| at arrival [m/s].
     replans : tuple of tuple
-        (time [s], converged, planned arrival [s], work) of each re-solve.
+        (time [s], converged, planned arrival [s], work of its solves) of each re-solve.
     """
 
     success: bool
@@ -121,6 +122,11 @@ def carried_guess(extremal: Any, t: float) -> np.ndarray:
     numpy.ndarray
         z = (lam (6) with |lam_v| = 1, ln of the remaining time, arrival true anomaly), canonical.
     """
+    return _carried(extremal, t)[0]
+
+
+def _carried(extremal: Any, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """(:func:`carried_guess`, the extremal's own position and velocity at ``t`` [m, m/s])."""
     from ..scales import HELIO
     from ..transfer.hamiltonian import thrust_scale_nd
     from ..transfer.spatial.kernels import SpatialPropagator
@@ -132,7 +138,8 @@ def carried_guess(extremal: Any, t: float) -> np.ndarray:
     y0 = np.concatenate([h.position[0] / HELIO.length, h.velocity[0] / HELIO.velocity, np.asarray(extremal.lam0)])
     y = prop.propagate(y0, t / HELIO.time).y1 if t > 0.0 else y0
     lam = y[6:] / np.linalg.norm(y[9:12])
-    return np.concatenate([lam, [math.log((extremal.tof - t) / HELIO.time), extremal.nu1]])
+    z = np.concatenate([lam, [math.log((extremal.tof - t) / HELIO.time), extremal.nu1]])
+    return z, np.concatenate([y[:3] * HELIO.length, y[3:6] * HELIO.velocity])
 
 
 def planar_arcs(extremal: Any, t0: float) -> list:
@@ -171,6 +178,28 @@ def _solve(fl: _Flight, y: np.ndarray, guess: Any, a_c: float, max_work: float) 
     return min_time_transfer_3d(StateDeparture(tuple(y[:3]), tuple(y[3:6])),
                                 OrbitArrival(circular_orbit(fl.sched.r1)), a_c, "refined", guess=guess,
                                 max_work=max_work)
+
+
+def _continued(fl: _Flight, y: np.ndarray, prev: Any, dt: float, max_work: float) -> tuple[Any, float]:
+    """The re-solve from the flown state ``y``: from the carried guess, else by continuation of the
+    departure state from the extremal's own state at ``dt`` (exactly solved by the carried guess)
+    to ``y`` (steps grown by 1.5 on success, halved on failure, down to 1/16). Returns the last
+    solve and the work of all of them."""
+    z, x_ext = _carried(prev, dt)
+    res = _solve(fl, y, z, fl.sched.a_c, max_work)
+    work = float(res.work)
+    if res.success:
+        return res, work
+    s, step, best = 0.0, 0.5, None
+    while s < 1.0 and step >= 1.0 / 16.0:
+        s_try = min(1.0, s + step)
+        trial = _solve(fl, x_ext + s_try * (y[:6] - x_ext), z, fl.sched.a_c, max_work)
+        work += float(trial.work)
+        if trial.success:
+            s, z, best, step = s_try, np.asarray(trial.z), trial, 1.5 * step
+        else:
+            step *= 0.5
+    return (best if s >= 1.0 else res), work
 
 
 def _start(fl: _Flight, transfer: Any, max_work: float) -> Any:
@@ -230,8 +259,8 @@ def resolved_flight(transfer: Any, sail: SpinningSail, law: SteeringLaw | None =
             break
         y = _fly(fl, arcs, t, y, t_k, ropts.rtol)
         t = t_k
-        res = _solve(fl, y, carried_guess(prev, t_k - t_prev), sched.a_c, ropts.max_work)
-        log.append((t_k, bool(res.success), t_k + res.tof if res.success else math.nan, float(res.work)))
+        res, work = _continued(fl, y, prev, t_k - t_prev, ropts.max_work)
+        log.append((t_k, bool(res.success), t_k + res.tof if res.success else math.nan, work))
         if res.success:
             prev, t_prev, T = res, t_k, t_k + res.tof
             arcs = planar_arcs(res, t_k)
