@@ -25,6 +25,7 @@ def test_fly_writes_the_flight_and_its_figures(tmp_path, capsys):
     assert "flight (OK)" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_an_unflyable_bound_is_a_result(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["fly", "--m-max", "0.01", *QUICK, "--out", str(out)]) == 0
@@ -85,6 +86,7 @@ def test_sweep_target_flies_a_design():
     assert not tight.success and tight.outputs["flyable"] == 0.0
 
 
+@pytest.mark.slow
 def test_guidance_from_the_command_line(tmp_path):
     out = tmp_path / "out"
     assert main(["fly", "--guidance", "resolve", *QUICK, "--out", str(out)]) == 0
