@@ -64,7 +64,7 @@ def test_every_scenario_key_is_in_the_reference(tmp_path):
     fly = text[text.index('## `analysis = "fly"`'):]
     fly = fly[:fly.find("\n## ", 1)] if "\n## " in fly[1:] else fly
     for model in (sc.FlyScenario, sc.FlyTransferSpec, sc.FlyLawSpec, sc.FlyFlightSpec, sc.FlyGuidanceSpec,
-                  sc.FlySailSpec):
+                  sc.FlySailSpec, sc.FlyArrivalSpec):
         for name in model.model_fields:
             rows = [line for line in fly.splitlines() if line.startswith(f"| `{name}` |")]
             assert rows, f"{model.__name__}.{name} is not in the scenario reference"
@@ -96,3 +96,28 @@ def test_guidance_from_the_command_line(tmp_path):
     rows = (out / "guidance.csv").read_text().splitlines()
     assert rows[[r.startswith("#") for r in rows].index(False)].split(",")[:2] == ["t_days", "converged"]
     assert len([r for r in rows if not r.startswith("#")]) == 1 + s["guidance"]["replans"]
+
+
+def test_an_arrival_orbit_excludes_r1_and_guidance():
+    from esail.errors import InputError
+    from esail.scenario import parse_scenario
+
+    base = {"analysis": "fly", "arrival": {"a_au": 1.0, "i_deg": 5.0}}
+    assert parse_scenario(base, "test").arrival.orbit().i == pytest.approx(5 * DEG)
+    with pytest.raises(InputError, match="r1_au"):
+        parse_scenario({**base, "transfer": {"r1_au": 1.5}}, "test")
+    with pytest.raises(InputError, match="planar"):
+        parse_scenario({**base, "guidance": {"method": "replan"}}, "test")
+
+
+@pytest.mark.slow
+def test_fly_a_3d_plane_change(tmp_path):
+    """``[arrival]``: a 5 deg plane change at 1 au, flown open loop (docs/fly.md: needs 2.85%,
+    32.9 deg off the command after the coast)."""
+    path = tmp_path / "pc.toml"
+    path.write_text('analysis = "fly"\n[transfer]\na_c_mm_s2 = 1.0\n[arrival]\na_au = 1.0\ni_deg = 5.0\n')
+    out = tmp_path / "out"
+    assert main(["fly", str(path), *QUICK, "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["flight"]["status"] == 0 and 0.027 < s["flight"]["modulation_needed"] < 0.03
+    assert 30.0 < s["flight"]["switch_errors_deg"][0] < 36.0

@@ -37,7 +37,7 @@ class FlyRun(OutcomeOf):
         The validated scenario.
     source : str
         Where the scenario came from, for the file headers.
-    transfer : TransferResult
+    transfer : TransferResult or SpatialTransferResult
         The ideal minimum-time transfer.
     sail : SpinningSail
         The sail flown.
@@ -70,6 +70,17 @@ def _transfer(t: Any) -> Any:
 
     return min_time_transfer(t.r0_au * AU, t.r1_au * AU, t.a_c_mm_s2 * MM_S2, "refined", effort=t.effort,
                              settings=SearchSettings(max_work=t.max_work, time_limit=t.time_limit_s))
+
+
+@lru_cache(maxsize=4)
+def _transfer_3d(t: Any, arrival: Any) -> Any:
+    """The 3-D minimum-time transfer from the circular r0 orbit to ``[arrival]`` (kept per process)."""
+    from ..constants import AU, MM_S2
+    from ..transfer.spatial import min_time_transfer_3d
+    from ..transfer.spatial.orbits import circular_orbit
+
+    return min_time_transfer_3d(circular_orbit(t.r0_au * AU), arrival.orbit(), t.a_c_mm_s2 * MM_S2, "refined",
+                                max_work=t.max_work, time_limit=t.time_limit_s)
 
 
 def _guided(spec: Any, tr: Any, sail: Any, law: Any, opts: Any) -> Any:
@@ -109,7 +120,7 @@ def run(spec: Any, *, source: str = "command line") -> FlyRun:
     from ..attitude.steering import SteeringLaw
     from .coupled import FlightOptions, fly_transfer
 
-    tr = _transfer(spec.transfer)
+    tr = _transfer(spec.transfer) if spec.arrival is None else _transfer_3d(spec.transfer, spec.arrival)
     sail = spec.sail.build()
     law = SteeringLaw(m_max=spec.law.m_max, time_constant=spec.law.time_constant_days * DAY)
     f = spec.flight

@@ -41,7 +41,7 @@ def _print(run_: Any, out: Path, files: list[str]) -> None:
     from ..constants import DAY, DEG
 
     fl, tr = run_.flight, run_.transfer
-    click.echo(f"transfer: {tr.message}")
+    click.echo(f"transfer ({tr.tof / DAY:.4f} days): {tr.message}")
     click.echo(f"flight ({fl.status.name}): {fl.message}")
     click.echo(f"  largest pointing error on thrust {fl.max_pointing_error / DEG:.4g} deg; modulation needed "
                f"{fl.modulation_needed:.4g}, applied at most {fl.max_modulation:.4g}; spin {fl.spin} "

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from ..constants import DAY
 from ..params import Quantity
-from ..transfer.quantities import QUANTITIES as TRANSFER_QUANTITIES
+from ..transfer.quantities import ORBIT_KEYS, QUANTITIES as TRANSFER_QUANTITIES, SPATIAL_QUANTITIES
 
-__all__ = ["LAW_QUANTITIES", "FLIGHT_QUANTITIES", "GUIDANCE_QUANTITIES", "TRANSFER_KEYS", "COAST_MODES",
+__all__ = ["ARRIVAL", "LAW_QUANTITIES", "FLIGHT_QUANTITIES", "GUIDANCE_QUANTITIES", "TRANSFER_KEYS", "COAST_MODES",
            "SPIN_MODES", "GUIDANCE_METHODS"]
 
 COAST_MODES = ("hold", "actuator", "low-voltage")
@@ -55,3 +55,6 @@ GUIDANCE_QUANTITIES = {
 
 #: The transfer's quantities used by a flight (their keys, units and ranges).
 TRANSFER = {k: TRANSFER_QUANTITIES[k] for k in TRANSFER_KEYS}
+
+#: ``[arrival]``: the orbit of a 3-D transfer's arrival (the 3-D transfer's orbit keys).
+ARRIVAL = {k: SPATIAL_QUANTITIES[k] for k in ORBIT_KEYS}

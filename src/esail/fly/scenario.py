@@ -17,6 +17,9 @@ Keys carry their units. Example (examples/fly.toml)::
     [guidance]                 # optional: close the loop on the trajectory
     method = "resolve"
     replans = [0.25, 0.5, 0.75]
+
+A 3-D transfer replaces ``r1_au`` by an ``[arrival]`` orbit (``a_au``, ``e``, ``i_deg``,
+``raan_deg``, ``argp_deg``), flown open loop.
 """
 
 from __future__ import annotations
@@ -28,9 +31,9 @@ from pydantic import Field, model_validator
 
 from ..attitude.scenario import AttitudeSailSpec
 from ..scenario import ScenarioModel, register_scenario
-from .quantities import FLIGHT_QUANTITIES as _F, GUIDANCE_METHODS, GUIDANCE_QUANTITIES as _G, LAW_QUANTITIES as _L, TRANSFER as _T
+from .quantities import ARRIVAL as _A, FLIGHT_QUANTITIES as _F, GUIDANCE_METHODS, GUIDANCE_QUANTITIES as _G, LAW_QUANTITIES as _L, TRANSFER as _T
 
-__all__ = ["FlyTransferSpec", "FlySailSpec", "FlyLawSpec", "FlyFlightSpec", "FlyGuidanceSpec", "FlyScenario"]
+__all__ = ["FlyArrivalSpec", "FlyTransferSpec", "FlySailSpec", "FlyLawSpec", "FlyFlightSpec", "FlyGuidanceSpec", "FlyScenario"]
 
 
 class FlyTransferSpec(ScenarioModel):
@@ -63,6 +66,43 @@ class FlyTransferSpec(ScenarioModel):
         if abs(self.r1_au - self.r0_au) <= 1e-9 * self.r0_au:
             raise ValueError(f"r1_au = {self.r1_au!r} equals r0_au: a transfer needs r1 != r0")
         return self
+
+
+class FlyArrivalSpec(ScenarioModel):
+    """``[arrival]``: the target orbit of a 3-D transfer (from the circular ``r0_au`` orbit in the ecliptic).
+
+    Parameters
+    ----------
+    a_au : float
+        Semi-major axis [au], [0.05, 1000].
+    e : float
+        Eccentricity [-], [0, 0.95]; default 0.
+    i_deg : float
+        Inclination to the ecliptic [deg], [0, 180]; default 0.
+    raan_deg : float
+        Longitude of the ascending node [deg], [-360, 360]; default 0.
+    argp_deg : float
+        Argument of perihelion [deg], [-360, 360]; default 0.
+    """
+
+    a_au: _A["a_au"].field()
+    e: _A["e"].field() = 0.0
+    i_deg: _A["i_deg"].field() = 0.0
+    raan_deg: _A["raan_deg"].field() = 0.0
+    argp_deg: _A["argp_deg"].field() = 0.0
+
+    def orbit(self):
+        """The target orbit (SI).
+
+        Returns
+        -------
+        Orbit
+            :class:`esail.transfer.spatial.Orbit` of these elements.
+        """
+        from ..transfer.spatial.orbits import Orbit
+
+        return Orbit(_A["a_au"].to_si(self.a_au), self.e, _A["i_deg"].to_si(self.i_deg),
+                     _A["raan_deg"].to_si(self.raan_deg), _A["argp_deg"].to_si(self.argp_deg))
 
 
 class FlySailSpec(AttitudeSailSpec):
@@ -201,7 +241,10 @@ class FlyScenario(ScenarioModel):
     flight : FlyFlightSpec
         Coast and spin modes, tolerance and samples.
     guidance : FlyGuidanceSpec or None
-        Closing the loop on the trajectory, if asked for.
+        Closing the loop on the trajectory, if asked for (planar transfers).
+    arrival : FlyArrivalSpec or None
+        A 3-D transfer's target orbit (solved by :func:`esail.transfer.spatial.min_time_transfer_3d`
+        from the circular ``[transfer] r0_au`` orbit); ``[transfer] r1_au`` is then not given.
     """
 
     analysis: Literal["fly"]
@@ -210,3 +253,14 @@ class FlyScenario(ScenarioModel):
     law: FlyLawSpec = FlyLawSpec()
     flight: FlyFlightSpec = FlyFlightSpec()
     guidance: FlyGuidanceSpec | None = None
+    arrival: FlyArrivalSpec | None = None
+
+    @model_validator(mode="after")
+    def _one_target(self) -> "FlyScenario":
+        if self.arrival is not None:
+            if "r1_au" in self.transfer.model_fields_set:
+                raise ValueError("transfer.r1_au: with [arrival] the target is that orbit; remove r1_au")
+            if self.guidance is not None and self.guidance.method != "none":
+                raise ValueError("guidance: re-plans and re-solves fly planar transfers only; remove [guidance] "
+                                 "or [arrival]")
+        return self
