@@ -60,4 +60,19 @@ plot_modulation(tight)
 
 # %% [markdown]
 # `esail sweep` sweeps the target `fly` over the sail design (N, L_km, omega_rph, V_kv) and the
-# bound m_max; `esail fly --guidance replan` closes the loop on the trajectory.
+# bound m_max. For example, sail 1 over three bounds:
+#
+# ```toml
+# analysis = "sweep"
+# target = "fly"
+# [fixed]
+# N = 500
+# L_km = 2.0
+# omega_rph = 43.46
+# [grid]
+# m_max = [0.005, 0.01, 0.05]
+# ```
+#
+# `esail fly --guidance resolve` closes the loop on the trajectory: it re-solves the remaining
+# minimum-time transfer from the flown state at intervals (`--guidance replan` reshapes the
+# schedule instead). An `[arrival]` orbit in the scenario flies a 3-D transfer.
