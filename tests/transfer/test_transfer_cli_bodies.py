@@ -12,7 +12,8 @@ from esail.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
-BODY_EXAMPLES = ("transfer_earth_mars_dates", "transfer_earth_venus_dates", "transfer_asteroid", "window_earth_mars")
+BODY_EXAMPLES = ("transfer_earth_mars_dates", "transfer_earth_venus_dates", "transfer_asteroid", "window_earth_mars",
+                 "window_arrive_on_date")
 
 _BASE = 'analysis = "transfer"\n[transfer]\na_c_mm_s2 = 1.0\n'
 _DEP = '[departure]\nbody = "earth"\ndate = "2032-03-01"\n'
@@ -67,6 +68,18 @@ def test_venus_and_asteroid_examples_meet_their_targets(tmp_path, name, target):
     assert _check_arrival(out, body)["success"]
 
 
+@pytest.mark.slow  # 4 dates and a few regula falsi steps: minutes
+def test_arrival_date_example_arrives_on_the_date(tmp_path, capsys):
+    from esail.bodies import parse_date
+
+    out = tmp_path / "a"
+    assert main(["transfer", str(EXAMPLES / "window_arrive_on_date.toml"), "--out", str(out)]) == 0
+    s = _check_arrival(out, "mars")
+    search = s["arrival_date_search"]
+    assert search["status"] == "OK" and search["arrival_date"].startswith("2034-07-20")
+    assert abs(s["departure_epoch_tdb_s"] + s["tof_days"] * 86400.0 - parse_date("2034-07-20")) <= 60.0
+
+
 @pytest.mark.slow  # 8 dates and a refinement: minutes
 def test_window_example_writes_table_plot_and_best(tmp_path, capsys):
     out = tmp_path / "w"
@@ -102,6 +115,11 @@ def test_window_example_writes_table_plot_and_best(tmp_path, capsys):
     (_DEP.replace('"2032-03-01"\n', '"2032-03-01"\nv_inf_km_s = 12.0\n') + '[arrival]\nbody = "mars"\n',
      "departure.v_inf_km_s = 12.0: outside the valid range [0, 10] km/s"),
     ('[departure]\nplanet = "earth"\n[arrival]\nbody = "mars"\n', "arrival.body: goes with [departure].body"),
+    (_DEP + '[arrival]\nbody = "mars"\ndate = "2034-07-20"\n', "arrival.date = '2034-07-20': goes with a [window]"),
+    ('[departure]\nbody = "earth"\n[arrival]\nbody = "mars"\ndate = "2031-01-20"\n[window]\nstart = "2031-01-01"\n'
+     'end = "2031-02-15"\ndates = 4\n', "arrival.date: '2031-01-20': must come after the window's end"),
+    ('[departure]\nbody = "earth"\n[arrival]\nbody = "mars"\ndate = "2034-07-20"\n[window]\nstart = "2031-01-01"\n'
+     'end = "2031-02-15"\ndates = 4\nphoton = true\n', "window.photon: not with arrival.date"),
     ('[departure]\nplanet = "earth"\ndate = "2032-03-01"\n[arrival]\nplanet = "mars"\n', "date: goes with body"),
 ])
 def test_bad_body_requests_one_line_exit_2_nothing_written(tmp_path, capsys, tables, expected):

@@ -38,8 +38,9 @@ class TransferRun(OutcomeOf):
         The direct-collocation cross-check (a ``DirectResult``), when asked for.
     study : TransferStudy or None
         The study over ``[study].param``, when the scenario has one.
-    window : WindowResult or None
-        The launch window scan, when the scenario has ``[window]`` (:mod:`.analysis_bodies`).
+    window : WindowResult or ArrivalDateResult or None
+        The launch window scan, when the scenario has ``[window]`` (:mod:`.analysis_bodies`), or
+        the search for the latest departure arriving on ``[arrival].date``.
     """
 
     spec: Any
@@ -209,8 +210,10 @@ def write_outputs(run_: TransferRun, directory: Path) -> list[Path]:
     if run_.study is not None:
         return _write_study(run_, directory)
     if run_.spec.bodies:
-        from .analysis_bodies import write_body_transfer, write_window
+        from .analysis_bodies import write_arrival_date, write_body_transfer, write_window
 
+        if run_.window is not None and hasattr(run_.window, "arrival_epoch"):     # an arrival date searched
+            return write_arrival_date(run_.window, directory)
         if run_.window is not None:
             return write_window(run_.window, directory)
         return write_body_transfer(run_.result, directory)

@@ -12,7 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_bodies", "write_body_transfer", "write_window", "oem_states", "attitude_columns"]
+__all__ = ["run_bodies", "write_body_transfer", "write_window", "write_arrival_date", "oem_states",
+           "attitude_columns"]
 
 
 def _options(spec: Any) -> dict[str, Any]:
@@ -39,8 +40,9 @@ def run_bodies(spec: Any, progress: bool = True) -> tuple[Any, Any]:
     -------
     result : BodyTransferResult or None
         The transfer (None for a window).
-    window : WindowResult or None
-        The scan (with its best departure), when the scenario has ``[window]``.
+    window : WindowResult or ArrivalDateResult or None
+        The scan (with its best departure), when the scenario has ``[window]``; with
+        ``[arrival].date`` the latest departure arriving on that date.
 
     Raises
     ------
@@ -58,6 +60,12 @@ def run_bodies(spec: Any, progress: bool = True) -> tuple[Any, Any]:
     if win is None:
         return body_transfer(body, tgt, dep.date, a_c, t.model, v_inf=v_inf, flyby=flyby, **_options(spec)), None
     opts = {k: v for k, v in _options(spec).items() if k != "time_limit"}     # each date's budget is in work
+    if arr.date is not None:
+        from .spatial.arrival_date import arrival_on
+
+        found = arrival_on(body, tgt, arr.date, win.start, win.end, a_c, t.model, dates=min(win.dates, 1000),
+                           v_inf=v_inf, flyby=flyby, **opts)
+        return None, found
     w = launch_window(body, tgt, win.start, win.end, win.dates, a_c, t.model, v_inf=v_inf, flyby=flyby,
                       photon=win.photon, refine=win.refine, sweep={"progress": progress}, **opts)
     return None, w
@@ -197,3 +205,28 @@ def write_window(window: Any, directory: Path) -> list[Path]:
         files.append(directory / "summary.json")
         files[-1].write_text(json.dumps(extra, indent=2, default=float))
     return files
+
+
+def write_arrival_date(found: Any, directory: Path) -> list[Path]:
+    """Write the files of an arrival-date search: the transfer's files, summary.json with the search.
+
+    Parameters
+    ----------
+    found : ArrivalDateResult
+        A successful search.
+    directory : pathlib.Path
+        An existing directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    from ..bodies import format_date
+
+    extra = {"arrival_date_search": {
+        "arrival_date": format_date(found.arrival_epoch, precision=0), "status": found.status.name,
+        "message": found.message, "solves": found.solves,
+        "scanned_departures": [format_date(e, precision=0) for e in found.epochs],
+        "scanned_arrivals": [format_date(e, precision=0) if e == e else None for e in found.arrivals]}}
+    return write_body_transfer(found.transfer, directory, extra)

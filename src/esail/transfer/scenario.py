@@ -303,6 +303,9 @@ class ArrivalSpec(OrbitSpec):
         A small body from the elements ``a_au`` .. ``argp_deg``: its mean anomaly [deg] at ``epoch``.
     epoch, name, source : str or None
         The small body's elements' epoch (ISO 8601; bare: UTC), its name and the elements' source.
+    date : str or None
+        With ``[departure].body`` and a ``[window]``: the arrival date (ISO 8601; bare: UTC); the
+        command finds the latest departure in the window whose minimum-time transfer arrives on it.
     """
 
     escape_radius_au: _optional(_S["escape_radius_au"]) = None
@@ -313,6 +316,7 @@ class ArrivalSpec(OrbitSpec):
     epoch: date_key("epoch") = None
     name: text_key("name") = None
     source: text_key("source") = None
+    date: date_key("date") = None
 
     @model_validator(mode="after")
     def _small_body(self) -> "ArrivalSpec":

@@ -36,7 +36,7 @@ __all__ = ["WindowSpec", "text_key", "date_key", "check_bodies", "target", "BODY
 
 _B = BODY_QUANTITIES
 #: The ``[arrival]`` keys that go with ``[departure].body`` only.
-BODY_ONLY_ARRIVAL = ("body", "flyby", "mean_anomaly_deg", "epoch", "name", "source")
+BODY_ONLY_ARRIVAL = ("body", "flyby", "mean_anomaly_deg", "epoch", "name", "source", "date")
 
 
 def _iso(value: Any) -> Any:
@@ -195,6 +195,11 @@ def check_bodies(spec: Any) -> None:
                          "transfer.max_work, in work); remove it")
     if win is None and dep.date is None:
         raise ValueError("departure.date: missing (required with departure.body); or give a [window]")
+    if arr.date is not None and win is None:
+        raise ValueError(f"arrival.date = {arr.date!r}: goes with a [window] of departure dates (a departure and "
+                         "an arrival both fixed is not a minimum-time transfer)")
+    if arr.date is not None and win.photon:
+        raise ValueError("window.photon: not with arrival.date (the arrival-date search is for the model given)")
     if not SPATIAL_QUANTITIES["a_c_mm_s2"].contains(spec.transfer.a_c_mm_s2):
         raise ValueError(f"transfer.a_c_mm_s2 = {spec.transfer.a_c_mm_s2!r}: outside the valid range "
                          f"{SPATIAL_QUANTITIES['a_c_mm_s2'].range_text()} of a 3-D transfer")
@@ -205,11 +210,13 @@ def check_bodies(spec: Any) -> None:
         tgt = get_body(target(arr))
         dates = (("departure.date", dep.date),) if win is None else (("window.start", win.start),
                                                                      ("window.end", win.end))
-        for key, date in dates:
+        for key, date in dates + ((("arrival.date", arr.date),) if arr.date is not None else ()):
             where = key
             epoch = departure_epoch(date)
             BodyTrajectory(body, epoch).state_si(0.0)
             BodyTrajectory(tgt, epoch).state_si(0.0)
+        if arr.date is not None and not departure_epoch(arr.date) > departure_epoch(win.end):
+            raise InputError(f"{arr.date!r}: must come after the window's end ({win.end!r})")
     except InputError as exc:
         raise ValueError(f"{where}: {_one_line(exc)}") from None
     if str(getattr(tgt, "name", tgt)).lower() == str(getattr(body, "name", body)).lower():

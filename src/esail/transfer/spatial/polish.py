@@ -130,7 +130,7 @@ def seed_from_costates(prob: SpatialProblem, direct: Any) -> np.ndarray | None:
     lam0 = lam0 / norm
     if lam0[3:] @ np.asarray(direct.direction[0], dtype=float) < 0.0:
         lam0 = -lam0
-    return np.concatenate([[direct.nu0], lam0, [math.log(direct.tof / HELIO.time)], [direct.nu1]])
+    return np.concatenate([[direct.nu0][:prob.nd], lam0, [math.log(direct.tof / HELIO.time)], [direct.nu1][:prob.na]])
 
 
 def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max: float | None,
