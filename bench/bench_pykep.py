@@ -314,17 +314,18 @@ def print_table(rows: list[dict], base: dict) -> None:
     def per_success(r):
         return sum(r["seconds"]) / r["successes"] if r["successes"] else math.nan
     b_cost, b_tof = per_success(base), statistics.median(base["tof_days"])
-    print(f"\n{'method':58s} {'starts':>6s} {'ok':>4s} {'ms/start':>9s} {'ms/success':>10s} {'tof [d]':>8s} "
-          f"{'cost/esail':>10s} {'tof/esail':>9s}")
+    print("\n| method | starts | successes | per start [ms] | per success [ms] | flight time [days] | "
+          "per success / esail's | flight time / esail's |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         per_start = statistics.fmean(r["seconds"]) * 1e3 if r["seconds"] else math.nan
         tof = statistics.median(r["tof_days"]) if r["tof_days"] else math.nan
-        print(f"{r['method']:58s} {r['starts']:6d} {r['successes']:4d} {per_start:9.1f} "
-              f"{per_success(r) * 1e3:10.1f} {tof:8.2f} {per_success(r) / b_cost:10.3f} {tof / b_tof:9.3f}")
-    print(f"(cost/esail: time per success over that of '{base['method']}'; tof/esail: flight time over its)")
+        print(f"| {r['method']} | {r['starts']} | {r['successes']} | {per_start:.1f} | {per_success(r) * 1e3:.1f} | "
+              f"{tof:.2f} | {per_success(r) / b_cost:.3f} | {tof / b_tof:.3f} |")
+    print(f"\nesail's: '{base['method']}'")
     for r in rows:
-        if r.get("note") and r["note"] != "converged and verified":
-            print(f"  {r['method']}: {r['note']}")
+        if r.get("note") and (not r["successes"] or r["method"].startswith("pykep")):
+            print(f"- {r['method']}: {r['note']}")
 
 
 def esail_rows(repeat: int, skip_3d: bool) -> list[dict]:
