@@ -53,6 +53,7 @@ nav:
       - Attitude dynamics and torque removal: attitude.md
       - Real bodies, dates and OEM files: bodies.md
       - Flying the steering law: fly.md
+      - Benchmarks: benchmarks.md
   - Reference:
       - Scenario files: generated/scenarios.md
       - Python API: generated/api.md
