@@ -320,3 +320,10 @@ def _drift_against_tethers(ctx: PartContext, s5) -> None:
               [(f"{c.N}", f"{c.drift_rate / DEG * HOUR:+.2f}", f"{c.predicted_drift_rate / DEG * HOUR:+.2f}",
                 f"{z.drift_rate / DEG * HOUR:+.3f}", f"{z.predicted_drift_rate / DEG * HOUR:+.3f}")
                for c, z in zip(*groups)])
+
+
+@ATT.part("Flying MT's Earth-Mars transfers with the Table 1 sails (issue 19, beyond the papers)")
+def flying(ctx: PartContext) -> None:
+    from .att_fly import fly_part
+
+    fly_part(ctx)
