@@ -160,6 +160,20 @@ def test_window_passes_each_date_s_budget_on(monkeypatch):
     assert "time_limit" not in seen
 
 
+def test_unreached_arrival_date_is_one_line_exit_1_nothing_written(tmp_path, capsys, monkeypatch):
+    from esail.transfer.spatial import arrival_date as ad
+
+    def too_early(*args, **kwargs):
+        return ad._failure(ad.ArrivalDateStatus.TOO_EARLY, 0.0, np.zeros(4), np.ones(4), 4)
+
+    monkeypatch.setattr(ad, "arrival_on", too_early)
+    out = tmp_path / "never"
+    assert main(["transfer", str(EXAMPLES / "window_arrive_on_date.toml"), "--out", str(out)]) == 1
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert len(err) == 1 and "arrival on 2034-07-20" in err[0] and "TOO_EARLY" in err[0], err
+    assert not out.exists()
+
+
 def test_unreached_transfer_is_one_line_exit_1_nothing_written(tmp_path, capsys, monkeypatch):
     import esail.transfer.spatial.solve as solve
 

@@ -35,6 +35,10 @@ def finish_bodies(run_: Any, out: Path) -> None:
     from .analysis import write_outputs
 
     t, win, res = run_.spec.transfer, run_.window, run_.result
+    on_date = win is not None and hasattr(win, "arrival_epoch")      # an arrival-date search
+    if on_date and not win.success:
+        raise EsailError(f"arrival on {run_.spec.arrival.date}, a_c = {t.a_c_mm_s2:g} mm/s^2: status "
+                         f"{int(win.status)} ({win.status.name}), {win.message}")
     if win is not None and not win.success:
         raise EsailError(f"window {win.departure_body} -> {win.target}, a_c = {t.a_c_mm_s2:g} mm/s^2: "
                          f"status {win.status}, {win.message}")
@@ -47,6 +51,9 @@ def finish_bodies(run_: Any, out: Path) -> None:
                          + (f". Tried: {tried}" if tried else ""))
     with atomic_output_dir(out) as tmp:
         files = write_outputs(run_, tmp)
+    if on_date:
+        click.echo(f"arrival on {run_.spec.arrival.date}: {win.message} ({win.solves} transfers solved)")
+        res, win = win.transfer, None
     if win is not None:
         click.echo(f"window {win.departure_body} -> {win.target}, a_c = {t.a_c_mm_s2:g} mm/s^2 ({win.model}): "
                    f"{win.message} in {win.seconds:.1f} s")
