@@ -138,12 +138,13 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
                   attempts: list[Attempt]) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
     """The indirect extremal from the collocation's optimum, started from ``res`` and from the
     crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
-    converges to a verified extremal; None otherwise (``res`` stands).
+    converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
+    found nothing (``res`` not a success), the crude guess's collocation is the rescue.
 
     Parameters
     ----------
     res : SpatialTransferResult
-        The verified extremal of the cold start.
+        The result of the cold start (verified, or not: then only the crude guess is tried).
     law : SpatialLaw
         The law.
     a_nd : float
@@ -169,8 +170,11 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
 
     if not dm.available():
         return None
-    prob, best, t_best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None, res.tof
+    prob, best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None
+    t_best = res.tof if res.success else math.inf
     for where, nodes, iterations in COLLOCATIONS:
+        if where == "from the extremal" and not res.success:
+            continue
         d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max,
                                   guess=res if where == "from the extremal" else None,
                                   options=dm.DirectOptions3D(nodes=nodes, max_iter=iterations))
@@ -188,22 +192,3 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
                 best, t_best = z, prob.split(z)[2] * HELIO.time
                 break
     return None if best is None else (prob, best, np.eye(3))
-    d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=res)
-    if not d.success:
-        attempts.append(Attempt("collocation from the extremal", False, False, math.inf, math.nan, 0, d.message))
-        return None
-    shorter = d.tof < res.tof * (1.0 - SHORTER)
-    attempts.append(Attempt("collocation from the extremal", True, False, 0.0, d.tof, 0,
-                            f"{d.message}; {d.tof_days:.6g} days, " + ("shorter: re-solved from it" if shorter else
-                                                                       "not shorter: the extremal stands")))
-    if not shorter:
-        return None
-    prob = SpatialProblem(law, a_nd, departure, arrival, meter=meter)
-    seeds = (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d)))
-    for label, z0 in seeds:
-        if z0 is None:
-            continue
-        z = _try(prob, z0, f"the collocation's optimum (costates from {label})", attempts)
-        if z is not None and prob.split(z)[2] * HELIO.time < res.tof:
-            return prob, z, np.eye(3)
-    return None
