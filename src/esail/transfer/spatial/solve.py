@@ -144,7 +144,8 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
         found = None
         attempts.append(Attempt("wall-clock guard", False, False, math.inf, math.nan, 0, str(exc)))
     res = build_result(found, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0, samples)
-    if guess is None and polishable(law, departure, arrival):   # the direct second opinion (or the rescue)
+    spent = meter.spent > meter.max_work or res.status == TransferStatus.TIME_LIMIT      # a budget is a result
+    if guess is None and polishable(law, departure, arrival) and (res.success or not spent):   # second opinion, rescue
         shorter = direct_polish(res, law, a_nd, model, alpha_max, departure, arrival, meter, attempts)
         res = (build_result(shorter, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0,
                             samples) if shorter else replace(res, attempts=tuple(attempts), work=meter.spent,
