@@ -171,8 +171,12 @@ class ParamCountFix:
         return self.fn(inputs, pars=self.udp.ta_var.pars[:self.fn.nparams])
 
 
-def jacobian_check(udp, jac, x0) -> list[float]:
-    """max |J_analytic - J_fd| / max |J_fd| at ``x0``: over the costate columns, and the tof's."""
+#: The residual rows of the notebook's solve: its dummy zero, then the UDP's constraints.
+ROWS = ("dummy", "x", "y", "z", "vx", "vy", "vz", "lambda_m", "norm")
+
+
+def jacobian_check(udp, jac, x0) -> list:
+    """max |J_analytic - J_fd| / max |J_fd| at ``x0``: over the costate columns, the tof's, its worst row."""
     import numpy as np
 
     def f(x):
@@ -180,7 +184,7 @@ def jacobian_check(udp, jac, x0) -> list[float]:
     h, n = 1e-6, len(x0)
     fd = np.column_stack([(f(x0 + h * e) - f(x0 - h * e)) / (2 * h) for e in np.eye(n)])
     d = np.abs(jac(x0) - fd) / np.max(np.abs(fd))
-    return [float(np.max(d[:, :-1])), float(np.max(d[:, -1]))]
+    return [float(np.max(d[:, :-1])), float(np.max(d[:, -1])), ROWS[int(np.argmax(d[:, -1]))]]
 
 
 def solve_start(udp, x0, jac):
@@ -301,9 +305,9 @@ def pykep_rows(out: dict) -> list[dict]:
         note = (f"successes' flight times {min(tofs):.4f}-{max(tofs):.4f} days; lambda0 >= 0 in "
                 f"{sum(1 for lam in run['lambda0'] if lam >= 0.0)} of them (lambda0 enters the norm constraint only)")
         if "jacobian_vs_fd" in run:
-            costate, tof = run["jacobian_vs_fd"]
+            costate, tof, row = run["jacobian_vs_fd"]
             note += (f"; fixed Jacobian against central differences: costate columns {costate:.0e}, "
-                     f"tof column {tof:.0e} (relative to its largest entry)")
+                     f"tof column {tof:.0e} (relative to its largest entry; worst in row {row})")
         rows.append({"method": f"pykep hybr, {name}", **{k: run[k] for k in ("starts", "successes", "seconds",
                                                                              "tof_days")}, "note": note})
     return rows
