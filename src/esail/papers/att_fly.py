@@ -7,22 +7,35 @@ value of 1000 kg m^2 is too small for the spin-averaged model, which refuses it)
 transfer with an unconstraining bound and an ideal coast actuator, so that it follows the ideal
 path; the largest modulation the law needs on the thrust arcs is read from the flight
 (:mod:`esail.fly`, docs/fly.md). The flights at each bound, with the axis held on the coast, and
-the switch back to thrust after it (the hardest part) are in docs/fly.md.
+the switch back to thrust after it (the hardest part) are in docs/fly.md; the table has each
+sail's flight at 5 % (the axis held on the coast, voltage off): its largest pointing error on the
+thrust arcs, flight-time penalty and arrival miss.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..constants import AU, DAY, MM_S2
+from ..constants import AU, DAY, DEG, MM_S2
 from .base import PartContext
 
-__all__ = ["fly_part", "TRANSFERS", "BOUNDS"]
+__all__ = ["fly_part", "TRANSFERS", "BOUNDS", "FLOWN"]
 
 #: MT's Earth-Mars transfers flown: a_c [mm/s^2] (refined model, free final angle).
 TRANSFERS = (1.0, 0.1)
 #: The modulation bounds of the table [-].
 BOUNDS = (0.01, 0.02, 0.05)
+#: The bound each sail also flies with, the axis held on the coast (the default of SteeringLaw) [-].
+FLOWN = 0.05
+
+
+def _flown(f) -> list[str]:
+    """The cells of a flight at the bound: largest pointing error on thrust, penalty, miss."""
+    if not f.success:
+        return [f"{f.max_pointing_error / DEG:.3g}", f"({f.status.name})", ""]
+    penalty = f.tof_penalty / DAY
+    return [f"{f.max_pointing_error / DEG:.3g}", "0.00" if abs(penalty) < 0.005 else f"{penalty:+.2f}",
+            f"{f.miss_position / 1e3:.3g}"]
 
 
 def fly_part(ctx: PartContext) -> None:
@@ -53,14 +66,16 @@ def fly_part(ctx: PartContext) -> None:
             i = int(np.argmax(np.where(on, h.modulation_needed, -1.0)))
             need = float(h.modulation_needed[i])
             worst[a_mm] = max(worst.get(a_mm, 0.0), need)
+            bound = fly_transfer(tr, sail, SteeringLaw(m_max=FLOWN, time_constant=DAY), FlightOptions(spin="held"))
             rows.append([f"{a_mm:g}", f"{tr.tof_days:.2f}", str(k), f"{100.0 * need:.2f}", f"{h.t[i] / DAY:.0f}",
                          f"{np.linalg.norm(h.position[i]) / AU:.3f}",
-                         *("yes" if need <= b else "no" for b in BOUNDS)])
+                         *("yes" if need <= b else "no" for b in BOUNDS), *_flown(bound)])
     ctx.table("The largest voltage modulation the steering law needs to follow the optimal attitude of MT's "
               "Earth-Mars transfers (1 -> 1.524 au, refined model), ATT's Table 1 sails with their tethers' "
               "inertia, spin held, on the ideal path (m_max = 0.5, ideal coast actuator)",
               ["a_c [mm/s^2]", "flight time [days]", "sail", "needed [%]", "where [day]", "where [au]",
-               *(f"within {100 * b:g}%" for b in BOUNDS)], rows)
+               *(f"within {100 * b:g}%" for b in BOUNDS), f"at {100 * FLOWN:g}%: largest pointing error [deg]",
+               f"at {100 * FLOWN:g}%: flight-time penalty [days]", f"at {100 * FLOWN:g}%: arrival miss [km]"], rows)
     ctx.note("Flyable means the need fits within the bound. The need grows linearly from sail 1 to sail 5 (the "
              "bending torque to hold scales with the tether length at the Table 1 designs). The hardest part is "
              "the switch back to thrust after the coast at 1 mm/s^2: with the voltage off the axis keeps its "
