@@ -76,7 +76,11 @@ def fly_part(ctx: PartContext) -> None:
               ["a_c [mm/s^2]", "flight time [days]", "sail", "needed [%]", "where [day]", "where [au]",
                *(f"within {100 * b:g}%" for b in BOUNDS), f"at {100 * FLOWN:g}%: largest pointing error [deg]",
                f"at {100 * FLOWN:g}%: flight-time penalty [days]", f"at {100 * FLOWN:g}%: arrival miss [km]"], rows)
-    ctx.note("Flyable means the need fits within the bound. The need grows linearly from sail 1 to sail 5 (the "
+    ctx.note("Spin held means an ideal spin-rate actuator: with the spin free, the modulation's torque along the "
+             "spin axis, tied to the transverse torque, spins the sail up as the axis turns with the orbit (53 times "
+             "over the 1 mm/s^2 transfer, 978 times over the 0.1 mm/s^2 one; docs/fly.md), so a real sail needs "
+             "spin control too. Flyable means the need fits within the bound. The need grows linearly from sail 1 "
+             "to sail 5 (the "
              "bending torque to hold scales with the tether length at the Table 1 designs). The hardest part is "
              "the switch back to thrust after the coast at 1 mm/s^2: with the voltage off the axis keeps its "
              "direction, far from the attitude the law then asks for (docs/fly.md: 76 deg, 7.3 days to recover "
