@@ -139,11 +139,32 @@ def test_figures_draw_result_objects():
         assert ax.lines
 
 
-def test_att_report_numbers_match_or_are_explained():
+def test_att_report_numbers_match_or_are_explained(monkeypatch):
     from esail.papers import run_report
+    from esail.papers.base import PAPERS
 
+    # the flying part (issue 19) has no published numbers and takes minutes: the slow test below
+    att = PAPERS["ATT"]
+    monkeypatch.setattr(att, "parts", [p for p in att.parts if not p[0].startswith("Flying")])
     report = run_report(["ATT"])
     assert not report.failed_parts, report.failed_parts
     bad = [n for n in report.numbers if n.verdict == "MISMATCH"]
     assert not bad, bad
     assert len(report.numbers) >= 15
+
+
+@pytest.mark.slow  # ten coupled flights of MT's transfers at two bounds: minutes on two cores
+def test_att_flying_part_tables_the_modulation_each_sail_needs():
+    from esail.papers.att_fly import BOUNDS, fly_part
+    from esail.papers.base import PAPERS, PartContext, PartResult
+
+    result = PartResult("flying")
+    fly_part(PartContext(PAPERS["ATT"], result))
+    (table,) = result.tables
+    rows = table.rows
+    assert len(rows) == 10 and [r[2] for r in rows] == [str(k) for k in range(1, 6)] * 2
+    for a_c in ("1", "0.1"):
+        need = [float(r[3]) for r in rows if r[0] == a_c]
+        assert all(b > a for a, b in zip(need, need[1:]))              # grows from sail 1 to sail 5
+        for r, n in zip([r for r in rows if r[0] == a_c], need):
+            assert list(r[6:9]) == ["yes" if n <= 100 * b else "no" for b in BOUNDS]
