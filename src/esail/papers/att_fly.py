@@ -51,7 +51,7 @@ def fly_part(ctx: PartContext) -> None:
     from ..fly.study import UNCONSTRAINED
     from ..transfer import min_time_transfer
 
-    rows, worst = [], {}
+    rows, worst, pointing = [], {}, {}
     for a_mm in TRANSFERS:
         tr = min_time_transfer(AU, 1.524 * AU, a_mm * MM_S2, "refined")
         if not tr.success:
@@ -67,6 +67,7 @@ def fly_part(ctx: PartContext) -> None:
             need = float(h.modulation_needed[i])
             worst[a_mm] = max(worst.get(a_mm, 0.0), need)
             bound = fly_transfer(tr, sail, SteeringLaw(m_max=FLOWN, time_constant=DAY), FlightOptions(spin="held"))
+            pointing[a_mm] = max(pointing.get(a_mm, 0.0), bound.max_pointing_error / DEG)
             rows.append([f"{a_mm:g}", f"{tr.tof_days:.2f}", str(k), f"{100.0 * need:.2f}", f"{h.t[i] / DAY:.0f}",
                          f"{np.linalg.norm(h.position[i]) / AU:.3f}",
                          *("yes" if need <= b else "no" for b in BOUNDS), *_flown(bound)])
@@ -77,11 +78,10 @@ def fly_part(ctx: PartContext) -> None:
                *(f"within {100 * b:g}%" for b in BOUNDS), f"at {100 * FLOWN:g}%: largest pointing error [deg]",
                f"at {100 * FLOWN:g}%: flight-time penalty [days]", f"at {100 * FLOWN:g}%: arrival miss [km]"], rows)
     ctx.note("Spin held means an ideal spin-rate actuator: with the spin free, the modulation's torque along the "
-             "spin axis, tied to the transverse torque, spins the sail up as the axis turns with the orbit (53 times "
-             "over the 1 mm/s^2 transfer, 978 times over the 0.1 mm/s^2 one; docs/fly.md), so a real sail needs "
-             "spin control too. Flyable means the need fits within the bound. The need grows linearly from sail 1 "
-             "to sail 5 (the "
-             "bending torque to hold scales with the tether length at the Table 1 designs). The hardest part is "
-             "the switch back to thrust after the coast at 1 mm/s^2: with the voltage off the axis keeps its "
-             "direction, far from the attitude the law then asks for (docs/fly.md: 76 deg, 7.3 days to recover "
-             "at 5%). " + "; ".join(f"largest need at {a:g} mm/s^2: {100 * w:.2f}%" for a, w in worst.items()) + ".")
+             "spin axis, tied to the transverse torque, spins the sail up as the axis turns with the orbit "
+             "(docs/fly.md measures it), so a real sail needs spin control too. Flyable means the need fits within "
+             "the bound. The hardest part is the switch back to thrust after the coast at 1 mm/s^2: with the "
+             "voltage off the axis keeps its direction, far from the attitude the law then asks for (the largest "
+             "pointing error of the 5% flights: " + "; ".join(f"{p:.3g} deg at {a:g} mm/s^2" for a, p in
+                                                           pointing.items()) + "). "
+             + "; ".join(f"largest need at {a:g} mm/s^2: {100 * w:.2f}%" for a, w in worst.items()) + ".")

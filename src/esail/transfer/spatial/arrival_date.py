@@ -162,28 +162,23 @@ def arrival_on(departure_body: Any, target: Any, arrival_date: Any, start: Any, 
 
 
 class _Solver:
-    """Body transfers by departure epoch, each from the nearest converged one (kept)."""
+    """The arrival epochs of body transfers by departure epoch, each from the nearest converged one."""
 
     def __init__(self, departure_body: Any, target: Any, a_c: float, model: str, opts: dict, t_a: float) -> None:
-        self.args, self.opts, self.t_a = (departure_body, target), dict(opts), t_a
-        self.a_c, self.model = a_c, model
-        self.solved: dict[float, Any] = {}
-        self.solves = 0
+        from .missions import NearestStart
+
+        self.starts, self.t_a = NearestStart(departure_body, target, a_c, model, **opts), t_a
+
+    @property
+    def solves(self) -> int:
+        return self.starts.solves
 
     def near(self, e: float) -> Any:
-        return min(self.solved.values(), key=lambda r: abs(r.departure_epoch - e), default=None)
+        return self.starts.near(e)
 
     def arrival(self, e: float) -> float:
-        from .missions import body_transfer
-
-        near = self.near(e)
-        res = body_transfer(*self.args, float(e), self.a_c, self.model,
-                            guess=near.carry() if near is not None else None, **self.opts)
-        self.solves += 1
-        if res.success:
-            self.solved[float(e)] = res
-            return res.arrival_epoch
-        return math.nan
+        res = self.starts.solve(e)
+        return res.arrival_epoch if res.success else math.nan
 
 
 def _latest_bracket(epochs: np.ndarray, f: np.ndarray) -> tuple | ArrivalDateStatus:

@@ -26,7 +26,7 @@ from .boundary import TargetArrival
 from .rendezvous import FlybyArrival, HyperbolicDeparture, plane_frame, rotate_costates
 from .results import SpatialTransferResult
 
-__all__ = ["BodyTransferResult", "body_transfer", "departure_epoch"]
+__all__ = ["BodyTransferResult", "body_transfer", "departure_epoch", "NearestStart"]
 
 
 @dataclass(frozen=True)
@@ -249,3 +249,61 @@ def body_transfer(departure_body: Any, target: Any, date: Any, a_c: float, model
     res = min_time_transfer_3d(departure, arrival, a_c, model, guess=guess, **options)
     x1 = traj.state(res.tof / HELIO.time) if res.success else np.full(6, math.nan)
     return BodyTransferResult(res, dep_name, tgt_name, epoch, bool(flyby), float(v_inf), x1 * scale, frame)
+
+
+class NearestStart:
+    """Body transfers by departure epoch, each started from the converged one nearest in date
+    (kept as they converge): the 1-D searches over the departure date use it.
+
+    Parameters
+    ----------
+    departure_body, target : str or body
+        The bodies.
+    a_c : float
+        Characteristic acceleration [m/s^2].
+    model : str
+        The thrust model.
+    **options
+        Options of :func:`body_transfer` (``v_inf``, ``flyby``, ``max_work``, ``alpha_max``).
+    """
+
+    def __init__(self, departure_body: Any, target: Any, a_c: float, model: Any, **options: Any) -> None:
+        self.bodies, self.a_c, self.model, self.options = (departure_body, target), a_c, model, options
+        self.solved: dict[float, BodyTransferResult] = {}
+        self.solves = 0
+
+    def near(self, epoch: float) -> BodyTransferResult | None:
+        """The converged transfer whose departure is nearest ``epoch``.
+
+        Parameters
+        ----------
+        epoch : float
+            A departure [s TDB past J2000].
+
+        Returns
+        -------
+        BodyTransferResult or None
+            None before any converged.
+        """
+        return min(self.solved.values(), key=lambda r: abs(r.departure_epoch - epoch), default=None)
+
+    def solve(self, epoch: float) -> BodyTransferResult:
+        """The transfer leaving at ``epoch``, from the nearest converged one (or a cold start).
+
+        Parameters
+        ----------
+        epoch : float
+            The departure [s TDB past J2000].
+
+        Returns
+        -------
+        BodyTransferResult
+            The transfer (kept when it converged).
+        """
+        near = self.near(epoch)
+        res = body_transfer(*self.bodies, float(epoch), self.a_c, self.model,
+                            guess=near.carry() if near is not None else None, **self.options)
+        self.solves += 1
+        if res.success:
+            self.solved[float(epoch)] = res
+        return res

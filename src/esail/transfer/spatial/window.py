@@ -288,7 +288,7 @@ def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c
     """Golden-section search on the flight time between the best date's neighbours (a fixed number
     of iterations: the same input gives the same answer), each solve from the nearest result;
     with no iterations the best scanned date solved again (its trajectory for the files)."""
-    from .missions import body_transfer
+    from .missions import NearestStart
 
     tbl = scan.table.sort_index()
     tof = tbl["tof"].to_numpy(float)
@@ -296,14 +296,11 @@ def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c
         return None
     i = int(np.nanargmin(tof))
     lo, hi = epochs[max(i - 1, 0)], epochs[min(i + 1, len(epochs) - 1)]
-    solved: dict[float, Any] = {}
+    starts = NearestStart(departure_body, target, a_c, model, **opts)
+    solved = starts.solved
 
     def solve(e: float) -> float:
-        near = min(solved.values(), key=lambda r: abs(r.departure_epoch - e), default=None)
-        res = body_transfer(departure_body, target, e, a_c, model, guess=near.carry() if near is not None else None,
-                            **opts)
-        if res.success:
-            solved[e] = res
+        res = starts.solve(e)
         return res.tof if res.success else math.inf
 
     g = 0.5 * (math.sqrt(5.0) - 1.0)
