@@ -1,7 +1,8 @@
 """The ``esail`` command group: the analyses' commands, ``reproduce``, ``sweep``, ``cases``, ``info``.
 
-Each analysis's command lives in its package (``esail.<name>.cli``) and is added here from the
-registry (:mod:`esail.registry`); nothing is computed in this module. Every user mistake ends in
+Each analysis's command lives in its package (``esail.<name>.cli``) and is found here through
+the registry (:mod:`esail.registry`), imported only when it is looked up, so that ``esail
+transfer`` loads no other command's module; nothing is computed in this module. Every user mistake ends in
 one line on stderr and a non-zero exit status; output directories are written whole or not at
 all (:func:`esail.io.atomic_output_dir`).
 """
@@ -9,8 +10,10 @@ all (:func:`esail.io.atomic_output_dir`).
 from __future__ import annotations
 
 import sys
+from collections.abc import MutableMapping
+from functools import cached_property
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 import click
 
@@ -24,7 +27,102 @@ EXIT_USAGE = 2
 EXIT_FAILED = 1
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _Commands(MutableMapping):
+    """The group's commands, each analysis's (and ``sweep``) imported when it is first looked up.
+
+    ``esail transfer`` imports ``esail.transfer.cli`` and no other command's module; listing the
+    commands (``esail --help``, iterating over ``cli.commands``) reads the registry and imports
+    them all. An analysis's older names (its registry aliases, e.g. ``aep``) are hidden commands.
+    """
+
+    def __init__(self) -> None:
+        self._loaded: dict[str, click.Command] = {}
+
+    def __getitem__(self, name: str) -> click.Command:
+        if name not in self._loaded:
+            command = _load_command(name)
+            if command is None:
+                raise KeyError(name)
+            self._loaded[name] = command
+        return self._loaded[name]
+
+    def __setitem__(self, name: str, command: click.Command) -> None:
+        self._loaded[name] = command
+
+    def __delitem__(self, name: str) -> None:
+        del self._loaded[name]
+
+    def __iter__(self) -> Iterator[str]:
+        from .registry import analyses
+
+        names = {"sweep", *self._loaded}
+        for a in analyses().values():
+            if _analysis_command(a.name) is not None:
+                names.update((a.name, *a.aliases))
+        return iter(sorted(names))
+
+    def __len__(self) -> int:
+        return sum(1 for _ in self)
+
+
+def _analysis_command(name: str) -> click.Command | None:
+    """``esail.<package>.cli.command`` of a registered analysis name, or None (no such analysis or module)."""
+    import importlib
+
+    from .registry import BUILTIN, analysis_module
+
+    if name in BUILTIN:  # esail's own: no need to read the registry (its entry points) first
+        return importlib.import_module(f"esail.{name}.cli").command
+    from .registry import analyses
+
+    mod = analysis_module(name, "cli") if name in analyses() else None
+    return None if mod is None else mod.command
+
+
+def _load_command(name: str) -> click.Command | None:
+    """The command ``esail <name>``: ``sweep``, an analysis's, or a hidden copy under an alias."""
+    import copy
+
+    if name == "sweep":
+        from .sweep.cli import command
+
+        return command
+    command = _analysis_command(name)
+    if command is not None:
+        return command
+    from .registry import analyses
+
+    of = next((a.name for a in analyses().values() if name in a.aliases), None)
+    command = None if of is None else _analysis_command(of)
+    if command is None:
+        return None
+    old = copy.copy(command)
+    old.hidden = True
+    return old
+
+
+class _Group(click.Group):
+    """The ``esail`` group, its analysis commands loaded on demand (:class:`_Commands`)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.commands = _Commands()
+
+
+class _RegistryChoice(click.Choice):
+    """A :class:`click.Choice` whose values are read (from the registry) when first needed, not at import."""
+
+    def __init__(self, read: Callable[[], Sequence[str]], case_sensitive: bool = True) -> None:
+        self._read = read
+        self.case_sensitive = case_sensitive
+
+    @cached_property
+    def choices(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The values, read once."""
+        return tuple(self._read())
+
+
+@click.group(cls=_Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="esail")
 def cli() -> None:
     """esail: mission analysis of Electric Solar Wind Sail spacecraft.
@@ -42,7 +140,7 @@ def _paper_keys() -> list[str]:
 
 
 @cli.command()
-@click.option("--paper", type=click.Choice([*_paper_keys(), "all"], case_sensitive=False),
+@click.option("--paper", type=_RegistryChoice(lambda: [*_paper_keys(), "all"], case_sensitive=False),
               default="all", show_default=True, help="Which paper to reproduce.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-report"), show_default=True,
               help="Output directory for index.html, numbers.csv and figures/ (replaced whole on success).")
@@ -96,12 +194,6 @@ def _print_summary(report: Any) -> None:
     console.print(f"{c['match']} match, {c['explained']} explained, {c['MISMATCH']} unexplained")
 
 
-# --- esail sweep: the sweep layer's command (esail.sweep.cli) -----------------------------
-from .sweep.cli import command as _sweep_command  # noqa: E402
-
-cli.add_command(_sweep_command, "sweep")
-
-
 # --- esail cases / info ------------------------------------------------------------------
 def _case_kinds() -> list[str]:
     from .registry import analyses
@@ -110,7 +202,7 @@ def _case_kinds() -> list[str]:
 
 
 @cli.command()
-@click.option("--kind", type=click.Choice(_case_kinds()), help="Only this analysis (its name or an older alias).")
+@click.option("--kind", type=_RegistryChoice(_case_kinds), help="Only this analysis (its name or an older alias).")
 def cases(kind: str | None) -> None:
     """List the named presets taken from the papers (for --case)."""
     from .cases import CASES, case_names
@@ -143,30 +235,6 @@ def info() -> None:
     from .core.propagate import cache_dir
 
     click.echo(f"compiled-integrator cache: {cache_dir()}")
-
-
-# --- the analyses' own commands ----------------------------------------------------------
-def _add_analysis_commands() -> None:
-    """Add ``esail <name>`` for every registered analysis (its module ``cli``, command ``command``).
-
-    An analysis's older names (its registry aliases, e.g. ``aep``) stay as hidden commands.
-    """
-    import copy
-
-    from .registry import analyses, analysis_module
-
-    for a in analyses().values():
-        mod = analysis_module(a.name, "cli")
-        if mod is None:
-            continue
-        cli.add_command(mod.command, a.name)
-        for alias in a.aliases:
-            old = copy.copy(mod.command)
-            old.hidden = True
-            cli.add_command(old, alias)
-
-
-_add_analysis_commands()
 
 
 # --- entry point -------------------------------------------------------------------------

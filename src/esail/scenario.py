@@ -142,10 +142,15 @@ def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
     """
     from .registry import analyses, analysis_module, resolve_name
 
-    import esail.sweep.scenario  # noqa: F401  (registers analysis = "sweep")
+    named = data.get("analysis") if isinstance(data, dict) else None
+    named = resolve_name(named) if isinstance(named, str) else None
+    # the one model needed (each package registers its model in its module ``scenario``); for a
+    # sweep, or a name to refuse with the list of valid ones, every model
+    if named not in analyses() or analysis_module(named, "scenario") is None or named not in SCENARIO_TYPES:
+        import esail.sweep.scenario  # noqa: F401  (registers analysis = "sweep")
 
-    for name in analyses():  # each analysis package registers its scenario model in its module ``scenario``
-        analysis_module(name, "scenario")
+        for name in analyses():
+            analysis_module(name, "scenario")
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: expected a TOML table at the top level")
     kinds = ", ".join(repr(k) for k in SCENARIO_TYPES)

@@ -13,7 +13,7 @@ import numpy as np
 from matplotlib.axes import Axes
 
 from ..constants import DEG, HOUR
-from .thrust import _ax
+from .figure import _ax
 
 __all__ = ["plot_pitch", "plot_axis", "plot_thrust", "plot_removal", "plot_closed_loop_pitch",
            "plot_closed_loop_azimuth", "plot_drift_vs_tethers"]

@@ -10,7 +10,7 @@ from matplotlib.colors import ListedColormap
 
 from ..constants import AU, DEG, MM_S2, YEAR
 from ..displaced import EclipticCurves, GrowthComparison, HeliostationaryCurve, StabilityMap, Type2Curves
-from .thrust import _ax
+from .figure import _ax
 
 __all__ = ["plot_type2", "plot_ecliptic", "plot_heliostationary", "plot_stability_map", "plot_admissible",
            "plot_growth_comparison"]

@@ -15,7 +15,7 @@ from ..equilibria.montecarlo import MonteCarloResult
 from ..equilibria.sensitivity import PressureTail, SensitivityStudy
 from ..equilibria.closed_loop import AnomalyScan
 from ..equilibria.results import ClosedLoopResult, RandomWindResult
-from .thrust import _ax
+from .figure import _ax
 
 __all__ = ["plot_eigenvalues", "plot_trajectory", "plot_distance", "plot_beta_variation", "plot_radial_history",
            "plot_monte_carlo", "plot_sensitivity", "plot_pressure_tail", "plot_voltage", "plot_scan"]

@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 
 from ..constants import DAY, DEG, HOUR
-from .thrust import _ax
+from .figure import _ax
 
 __all__ = ["plot_pointing_error", "plot_modulation", "plot_voltages", "plot_spin", "plot_averaging_error"]
 

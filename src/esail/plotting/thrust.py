@@ -5,44 +5,20 @@ Quarta & Mengali (2016), Figs. 3, 5, 10, 11; Niccolai, Quarta & Mengali (2018), 
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.figure import Figure
 
 from ..constants import DEG
-from ..thrust.tables import OptimalPitchTable, ThrustTable
+from .figure import _ax, new_axes
 
-__all__ = ["new_axes", "plot_cone_angle", "plot_gamma", "plot_locus", "plot_cone_and_gamma", "plot_optimal_pitch"]
+if TYPE_CHECKING:  # the tables module needs scipy.optimize; a figure only reads a table's arrays
+    from ..thrust.tables import OptimalPitchTable, ThrustTable
+
+__all__ = ["plot_cone_angle", "plot_gamma", "plot_locus", "plot_cone_and_gamma", "plot_optimal_pitch"]
 
 _STYLES = ("-", "--", "-.", ":")
-
-
-def new_axes(ncols: int = 1, size: tuple[float, float] = (5.0, 3.8)) -> tuple[Figure, list[Axes]]:
-    """A figure with ``ncols`` axes side by side (no pyplot, no GUI backend).
-
-    Parameters
-    ----------
-    ncols : int, optional
-        The number of axes, side by side.
-    size : tuple of float, optional
-        (width, height) of each axes' share of the figure [inch].
-
-    Returns
-    -------
-    fig : matplotlib.figure.Figure
-        The figure (save it with ``fig.savefig``).
-    axes : list of matplotlib.axes.Axes
-        Its ``ncols`` axes, left to right.
-    """
-    fig = Figure(figsize=(size[0] * ncols, size[1]), layout="constrained")
-    axes = [fig.add_subplot(1, ncols, i + 1) for i in range(ncols)]
-    return fig, axes
-
-
-def _ax(ax: Axes | None) -> Axes:
-    return new_axes()[1][0] if ax is None else ax
 
 
 def _plot_against_pitch(tables: Sequence[ThrustTable], values, ylabel: str, ax: Axes | None,

@@ -16,7 +16,7 @@ import numpy as np
 from matplotlib.axes import Axes
 
 from ..constants import AU, DAY, DEG, GM_SUN, MM_S2
-from .thrust import new_axes
+from .figure import new_axes
 
 __all__ = ["plot_trajectory", "plot_diagnostics", "plot_throttle", "plot_histories", "plot_study", "plot_eq49",
            "plot_control_law", "plot_thrust_off"]

@@ -17,7 +17,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..constants import AU, DAY, DEG
-from .thrust import new_axes
+from .figure import new_axes
 
 __all__ = ["new_axes_3d", "plot_trajectory_3d", "plot_projection", "plot_transfer_3d", "plot_controls_3d"]
 

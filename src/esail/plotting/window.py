@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 
 from ..constants import DAY
-from .thrust import new_axes
+from .figure import new_axes
 
 __all__ = ["plot_window"]
 

@@ -17,7 +17,7 @@ from typing import Any
 from ..registry import Analysis
 from ..results import OutcomeOf
 
-__all__ = ["ANALYSIS", "TransferRun", "run", "write_outputs"]
+__all__ = ["ANALYSIS", "TransferRun", "run", "write_outputs", "write_tables", "write_figures"]
 
 ANALYSIS = Analysis(name="transfer", package="esail.transfer",
                     title="Minimum-time transfers by the indirect method (circle to circle; 3-D orbits and escapes)",
@@ -219,24 +219,72 @@ def write_outputs(run_: TransferRun, directory: Path) -> list[Path]:
         return write_body_transfer(run_.result, directory)
     if run_.spec.spatial:
         return _write_spatial(run_, directory)
+    return write_tables(run_, directory) + write_figures(run_, directory)
+
+
+def write_tables(run_: TransferRun, directory: Path) -> list[Path]:
+    """Write the data files of a one-transfer run: summary.json and history.csv.
+
+    The first half of :func:`write_outputs` for a planar transfer; it imports no plotting.
+
+    Parameters
+    ----------
+    run_ : TransferRun
+        What :func:`run` returned for a planar transfer (converged).
+    directory : pathlib.Path
+        An existing directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The two files written.
+    """
     import json
 
     from ..io import write_csv
+
+    res = run_.result
+    files = [directory / "summary.json", directory / "history.csv"]
+    files[0].write_text(json.dumps(summary(run_), indent=2, default=float))
+    write_csv(files[1], res.history.columns(),
+              [f"esail transfer: {res.message}", f"law: {res.law}", f"method: {res.method}"])
+    return files
+
+
+def write_figures(run_: TransferRun, directory: Path) -> list[Path]:
+    """Draw the figures of a one-transfer run: trajectory.png and diagnostics.png.
+
+    The second half of :func:`write_outputs` for a planar transfer. The axes are plain (labels,
+    ticks, a legend inside), so they are laid out by fixed margins, with no layout pass at
+    each save (:func:`esail.plotting.new_axes`).
+
+    Parameters
+    ----------
+    run_ : TransferRun
+        What :func:`run` returned for a planar transfer (converged).
+    directory : pathlib.Path
+        An existing directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The two files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
     from ..plotting import new_axes
     from ..plotting.transfer import plot_diagnostics, plot_throttle, plot_trajectory
 
     res = run_.result
-    files = [directory / n for n in ("summary.json", "history.csv", "trajectory.png", "diagnostics.png")]
-    files[0].write_text(json.dumps(summary(run_), indent=2, default=float))
-    write_csv(files[1], res.history.columns(),
-              [f"esail transfer: {res.message}", f"law: {res.law}", f"method: {res.method}"])
-    fig, (a,) = new_axes(1, size=(5.5, 5.5))
+    files = [directory / "trajectory.png", directory / "diagnostics.png"]
+    fig, (a,) = new_axes(1, size=(5.5, 5.5), layout="fixed")
     plot_trajectory([res], ax=a)
-    fig.savefig(files[2], dpi=110)
-    fig, axes = new_axes(3)
+    fig.savefig(files[0], dpi=110)
+    fig, axes = new_axes(3, layout="fixed")
     plot_diagnostics(res, axes=axes[:2])
     plot_throttle(res, ax=axes[2])
-    fig.savefig(files[3], dpi=110)
+    fig.savefig(files[1], dpi=110)
     return files
 
 
