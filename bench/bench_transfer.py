@@ -76,6 +76,32 @@ def best(fn, n: int) -> float:
     return min(out)
 
 
+def _cold_start_row(model: str, best) -> None:
+    """One model's cold start against its floor (see the caller's print)."""
+    from esail.constants import AU, MM_S2
+    from esail.scales import HELIO
+    from esail.transfer import min_time_transfer
+    from esail.transfer.hamiltonian import law_for, thrust_scale_nd
+    from esail.transfer.shooting import ShootingProblem
+
+    out = {}
+
+    def run(effort="normal"):
+        out[effort] = min_time_transfer(AU, 1.524 * AU, 1.0 * MM_S2, model, effort=effort)
+    t = best(run, 5)
+    t_th = best(lambda: run("thorough"), 3)
+    r = out["normal"]
+    law, a_c = law_for(model, None, 1.0 * MM_S2)
+    sp = ShootingProblem(law, thrust_scale_nd(a_c, law.exponent, HELIO), 1.0, 1.524)
+    z = np.array(r.seed.z)
+    t_ev = best(lambda: sp.evaluate(z), 50)
+    n_ev = sum(a.iterations + 1 for a in r.attempts)
+    print(f"   {model:9s}: {t:6.3f} s  -> {r.tof_days:.2f} days, {r.method[:60]}")
+    print(f"              {n_ev} evaluations x {t_ev * 1e3:.3f} ms = floor {n_ev * t_ev * 1e3:.1f} ms; "
+          f"call / floor x{t / (n_ev * t_ev):.2f}; {r.work:.0f} work units; "
+          f"effort='thorough' {t_th:.3f} s (x{t_th / t:.2f}, {out['thorough'].tof_days:.2f} days)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--skip-studies", action="store_true")
@@ -130,14 +156,11 @@ def main() -> None:
 
     # 2. cold starts
     print("\n2. cold start, no guess (effort='normal'), Earth-Mars a_c = 1 mm/s^2, best of 5")
+    print("   (floor: the call's Levenberg-Marquardt evaluations, each timed as one residual + exact\n"
+          "   Jacobian of the converged extremal, the integrations no search can avoid; effort='thorough',\n"
+          "   every start, beside it)")
     for model in ("refined", "classical"):
-        r = None
-
-        def run(model=model):
-            nonlocal r
-            r = min_time_transfer(AU, 1.524 * AU, 1.0 * MM_S2, model)
-        t = best(run, 5)
-        print(f"   {model:9s}: {t:6.3f} s  -> {r.tof_days:.2f} days, {r.method[:60]}")
+        _cold_start_row(model, best)
 
     # 3. studies
     if args.skip_studies:

@@ -109,7 +109,8 @@ class Attempt:
     iterations : int
         Solver iterations (or continuation steps).
     note : str
-        Why it failed, or "verified".
+        Why it failed, or "verified" ("verified (the extremal of START)" when it converged to
+        an extremal verified already, whose checks it shares).
     """
 
     start: str

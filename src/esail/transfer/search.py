@@ -233,12 +233,44 @@ def consider(s: Search, sp: ShootingProblem, res: ShootResult, start: str) -> bo
     if not res.success:
         s.attempts.append(Attempt(start, False, False, res.residual, math.nan, res.iterations, res.message))
         return False
+    twin = _twin(s, sp, res.z)
+    if twin is not None:        # the same extremal as one verified already: its checks hold
+        s.attempts.append(Attempt(start, True, True, twin.check.residual, twin.tof, res.iterations,
+                                  f"verified (the extremal of {twin.start})"))
+        s.found.append(Candidate(twin.tof, twin.z.copy(), start, twin.check, sp))
+        return True
     chk = check_extremal(sp, res.z, s.settings)
     tof = math.exp(res.z[2]) * s.scales.time
     s.attempts.append(Attempt(start, True, chk.ok, chk.residual, tof, res.iterations, chk.note))
     if chk.ok:
         s.found.append(Candidate(tof, res.z.copy(), start, chk, sp))
     return chk.ok
+
+
+def _twin(s: Search, sp: ShootingProblem, z: np.ndarray) -> Candidate | None:
+    """The verified extremal of the same problem whose unknowns equal z to 1e-8, or None."""
+    for f in s.found:
+        if f.problem is sp and float(np.max(np.abs(f.z - z))) <= 1e-8 * max(1.0, float(np.max(np.abs(z)))):
+            return f
+    return None
+
+
+def known_roots(s: Search, sp: ShootingProblem) -> tuple[np.ndarray, ...]:
+    """The unknowns of the verified extremals of ``sp`` (for :func:`lm_solve`'s ``known``).
+
+    Parameters
+    ----------
+    s : Search
+        The search.
+    sp : ShootingProblem
+        The problem.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Their unknowns, in the order found.
+    """
+    return tuple(f.z for f in s.found if f.problem is sp)
 
 
 def lm_both(s: Search, sp: ShootingProblem, z0: np.ndarray, max_iter: int, limit: float | None = None) -> ShootResult:
@@ -264,10 +296,11 @@ def lm_both(s: Search, sp: ShootingProblem, z0: np.ndarray, max_iter: int, limit
     """
     limit = s.budget if limit is None else min(limit, s.budget)
     tol = s.settings.residual_tol
-    res = lm_solve(sp, z0, tol=tol, max_iter=max_iter, work_limit=limit)
+    known = known_roots(s, sp)
+    res = lm_solve(sp, z0, tol=tol, max_iter=max_iter, work_limit=limit, known=known)
     if res.success:
         return res
-    res2 = lm_solve(sp, z0, tol=tol, max_iter=max_iter, damping="strong", work_limit=limit)
+    res2 = lm_solve(sp, z0, tol=tol, max_iter=max_iter, damping="strong", work_limit=limit, known=known)
     return res2 if res2.success or res2.residual < res.residual else res
 
 

@@ -71,7 +71,10 @@ class Effort:
 
 EFFORT_PRESETS: Mapping[str, Effort] = MappingProxyType({
     "quick": Effort("quick", 10, stop_at_first=True),
-    "normal": Effort("normal", 4, beside_guess=True),
+    # "normal" stops at the first verified extremal of its 4 starts (issue 18): over 94 cold
+    # starts of the Fig. 13 and Fig. 15 grids, both models, the first verified was the fastest
+    # in every one, and the other starts only converged to it again (docs/design.md)
+    "normal": Effort("normal", 4, stop_at_first=True, beside_guess=True),
     "thorough": Effort("thorough", 10, exhaustive=True),
     # internal: the cold starts beside a neighbour in the chain of final orbits, and the
     # starts of the outward problem of a time-reversed start

@@ -34,6 +34,10 @@ from .hamiltonian import N_STATE, ControlLaw
 __all__ = ["ShootingProblem", "ShootResult", "lm_solve"]
 
 MU0 = 1.0   # initial Levenberg-Marquardt damping, relative to diag(J^T J)
+# an accepted iterate is compared with the known roots once |F|_inf is below LANDING_RESIDUAL
+# and its Gauss-Newton step below LANDING_STEP (the quadratic regime of a regular root)
+LANDING_RESIDUAL = 1e-3
+LANDING_STEP = 1e-2
 
 
 @dataclass
@@ -186,6 +190,9 @@ class ShootResult:
         What happened.
     history : list of float
         |F|_inf after each accepted step.
+    landed : bool
+        Whether the run stopped on a known root (``z`` is that root; ``residual`` is the last
+        iterate's).
     """
 
     success: bool
@@ -196,22 +203,37 @@ class ShootResult:
     nfev: int
     message: str
     history: list[float] = field(default_factory=list)
+    landed: bool = False
+
+
+def _lands_on(z: np.ndarray, F: np.ndarray, J: np.ndarray, known: tuple[np.ndarray, ...]) -> np.ndarray | None:
+    """The known root that the Gauss-Newton step from z lands on, or None.
+
+    Near a regular root z*, F(z) = J (z - z*) + O(|z - z*|^2), so the Gauss-Newton step dz
+    lands within O(|dz|^2) of z*: a root with |z + dz - z*| below a hundredth of |dz| (and
+    |dz| small) is the one the iteration converges to.
+    """
+    dz = np.linalg.lstsq(J, -F, rcond=None)[0]
+    step = float(np.max(np.abs(dz)))
+    if step > LANDING_STEP:
+        return None
+    for root in known:
+        if float(np.max(np.abs(z + dz - root))) <= 5e-2 * step + 1e-10:
+            return root
+    return None
 
 
 def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 60,
              max_step: tuple[float, ...] = (0.4, 2.0, 0.25, 2.0), stall: int = 15,
-             damping: str = "relative", work_limit: float = math.inf) -> ShootResult:
+             damping: str = "relative", work_limit: float = math.inf,
+             known: tuple[np.ndarray, ...] = ()) -> ShootResult:
     """Levenberg-Marquardt on F(z) = 0 with the exact Jacobian, bounded steps and a damping
-    parameter adapted by the gain ratio (Nielsen's rule, Madsen, Nielsen & Tingleff 2004).
-
-    Gives up early when ``stall`` accepted iterations have not reduced |F| threefold (a local
-    minimum of |F| that is not a root: the caller tries another start).
-
-    ``damping``: the initial damping, "relative" (MU0 times diag(J^T J): Marquardt's scaling),
-    "strong" (1e-3 times the largest diagonal entry, on every direction: cautious steps along the
-    weakly determined directions) or "weak" (1e-8 times diag(J^T J): Gauss-Newton steps, for a
-    start close to the root such as a continuation step). The two reach different roots from the same start, so the
-    search uses both (:func:`esail.transfer.search.lm_both`).
+    parameter adapted by the gain ratio (Nielsen's rule, Madsen, Nielsen & Tingleff 2004). Gives
+    up when ``stall`` accepted iterations have not reduced |F| threefold (a local minimum of |F|
+    that is not a root: the caller tries another start). The initial dampings: "relative" (MU0 diag(J^T J), Marquardt's scaling), "strong" (1e-3 times
+    the largest diagonal entry on every direction: cautious along weakly determined directions),
+    "weak" (1e-8 diag(J^T J): Gauss-Newton, for a start near the root). The first two reach
+    different roots from one start, so the search uses both (:func:`~esail.transfer.search.lm_both`).
 
     Parameters
     ----------
@@ -228,11 +250,14 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     stall : int
         Accepted iterations without a threefold reduction of |F| before giving up.
     damping : str
-        "relative", "strong" or "weak" (see above).
+        "relative", "strong" or "weak".
     work_limit : float
         Stop (not converged) once the problem's work meter (``problem.meter``) has spent this
         much work (integration steps); a budget in work, not seconds, so the same start gives
         the same outcome on any machine.
+    known : tuple of numpy.ndarray
+        Roots of the same problem found already: the run stops on one once the Gauss-Newton step
+        of an accepted iterate lands on it (:func:`_lands_on`; the iterations left would repeat it).
 
     Returns
     -------
@@ -265,6 +290,9 @@ def lm_solve(problem: ShootingProblem, z0: np.ndarray, tol: float = 1e-10, max_i
             hist.append(float(np.max(np.abs(F))))
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
             nu = 2.0
+            if (root := _lands_on(z, F, J, known) if known and hist[-1] < LANDING_RESIDUAL else None) is not None:
+                return ShootResult(True, root.copy(), None, hist[-1], it, problem.nfev - nfev0,
+                                   "converging to a root found already", hist, landed=True)
             if len(hist) > stall and hist[-1] > tol * 1e3 and hist[-1] > hist[-1 - stall] / 3.0:
                 break
         else:

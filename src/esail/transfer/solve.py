@@ -143,9 +143,10 @@ def min_time_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", 
     guess : TransferResult, Seed, list of them, or None
         Neighbouring solutions, each continued to this problem beside the cold starts.
     effort : str
-        "quick" (stop at the first verified extremal), "normal" (4 starts, or the guesses and 2
-        starts; more stages only if none converges) or "thorough" (every start and stage; keep
-        the fastest): the presets of :class:`~esail.transfer.settings.Effort`.
+        "quick" (up to 10 starts, stop at the first verified extremal), "normal" (4 starts,
+        stop at the first verified extremal, or the guesses and 2 starts beside them; more
+        stages only if none converges) or "thorough" (every start and stage; keep the fastest):
+        the presets of :class:`~esail.transfer.settings.Effort`.
     settings : SearchSettings or None
         Integration tolerance, history samples, the work budget (``max_work``: what the search
         does and returns depends on the inputs only, on any machine), the wall-clock guard

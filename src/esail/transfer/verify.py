@@ -75,7 +75,8 @@ def h_values(sp: ShootingProblem, Y: np.ndarray, modes: np.ndarray) -> np.ndarra
     from ..core.propagate import NUMPY_OPS
     from .hamiltonian import hamiltonian
 
-    pars = np.array([sp.law.modes[m].pars(sp.a_c_nd)[:4] for m in modes]).T
+    table = np.array([m.pars(sp.a_c_nd)[:4] for m in sp.law.modes])     # one row per mode
+    pars = table[np.asarray(modes, dtype=int)].T
     return np.asarray(hamiltonian(list(Y.T), list(pars), NUMPY_OPS, sp.law.exponent), dtype=float)
 
 

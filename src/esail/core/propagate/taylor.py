@@ -216,10 +216,15 @@ def _evaluate_numpy(times: np.ndarray, tcs: np.ndarray, ts: np.ndarray, out: np.
         idx = len(times) - 1 - np.searchsorted(times[::-1], ts, side="left")
     idx = np.clip(idx, 0, n_steps - 1)
     h = (ts - times[idx])[:, None]
-    c = tcs[idx]
-    val = c[:, :, -1]
-    for k in range(c.shape[2] - 2, -1, -1):
-        val = val * h + c[:, :, k]
+    # one (n_steps, n_state) table per order, gathered by row at each Horner step: the same
+    # operations as gathering tcs[idx] whole, without its (m, n_state, order + 1) copy
+    by_order = np.ascontiguousarray(np.moveaxis(tcs, 2, 0))
+    val = by_order[-1].take(idx, axis=0)
+    ck = np.empty_like(val)
+    for k in range(tcs.shape[2] - 2, -1, -1):     # in place: no temporaries per order
+        np.multiply(val, h, out=val)
+        by_order[k].take(idx, axis=0, out=ck)
+        np.add(val, ck, out=val)
     out[:] = val
 
 
