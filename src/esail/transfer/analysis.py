@@ -204,6 +204,8 @@ def write_outputs(run_: TransferRun, directory: Path) -> list[Path]:
     list of pathlib.Path
         The files written.
     """
+    if run_.study is None and not run_.spec.bodies and not run_.spec.spatial:
+        return write_tables(run_, directory) + write_figures(run_, directory)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -217,9 +219,7 @@ def write_outputs(run_: TransferRun, directory: Path) -> list[Path]:
         if run_.window is not None:
             return write_window(run_.window, directory)
         return write_body_transfer(run_.result, directory)
-    if run_.spec.spatial:
-        return _write_spatial(run_, directory)
-    return write_tables(run_, directory) + write_figures(run_, directory)
+    return _write_spatial(run_, directory)
 
 
 def write_tables(run_: TransferRun, directory: Path) -> list[Path]:
