@@ -11,13 +11,14 @@ all of them alike:
 * the same command run by a small driver that times its phases (interpreter start; imports and
   parsing up to the solve; the solve, ``esail.transfer.analysis.run``; the data files,
   ``write_tables``; the figures, ``write_figures``, matplotlib's import included; the rest:
-  renaming the output directory into place, printing);
+  making and renaming the output directory, printing; the interpreter's exit);
 * the bare solve in this process, ``min_time_transfer(1 au, 1.524 au, 1 mm/s^2, "refined")``:
   the first call (what the command does: its compiled integrators read from the disk cache) and
   the median of the calls after it (in memory).
 
-Printed: the medians, the command as a multiple of the floor, and what the command adds to the
-floor. Target (issue 18): the command under 2.5 s on a quiet 2-core machine.
+Printed: the medians, the command as a multiple of the floor, what the command adds to the
+floor, and the CPU time (user + system) of the command and of the floor (on a shared machine the
+wall clock mostly measures the other processes; the CPU time much less so). Target (issue 18): the command under 2.5 s on a quiet 2-core machine.
 
 ``--bytecode``: ``cached`` runs the subprocesses as an installed esail runs, with Python's
 compiled bytecode kept between runs (in a cache folder of its own under the temporary directory,
@@ -34,6 +35,7 @@ import datetime
 import json
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -50,7 +52,7 @@ TARGET_S = 2.5
 # functions the command calls (they are looked up on their module when called).
 DRIVER = r"""
 import time
-T0 = time.perf_counter()
+T0, STARTED = time.perf_counter(), time.time()
 import json, sys
 import esail.transfer.analysis as A
 marks = {}
@@ -66,10 +68,11 @@ def timed(name, f):
 A.run = timed("solve", A.run)
 A.write_tables = timed("tables", A.write_tables)
 A.write_figures = timed("figures", A.write_figures)
-from esail.cli import main
-rc = main(sys.argv[1:])
+from esail.cli import console_main
+rc = console_main()
 marks["script"] = time.perf_counter() - T0
-print("MARKS " + json.dumps(marks))
+marks["started"], marks["ended"] = STARTED, time.time()
+print("MARKS " + json.dumps(marks), flush=True)
 sys.exit(rc)
 """
 
@@ -90,21 +93,30 @@ def _env(bytecode: str) -> dict[str, str]:
     return env
 
 
-def _run(argv: list[str], env: dict[str, str]) -> tuple[float, str]:
-    t = time.perf_counter()
+def _cpu_children() -> float:
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
+def _run(argv: list[str], env: dict[str, str]) -> tuple[float, str, float, float, float]:
+    """Wall time, stdout, CPU time (user + system, all its threads), start and end (time.time())
+    of one subprocess."""
+    cpu, t, started = _cpu_children(), time.perf_counter(), time.time()
     out = subprocess.run(argv, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t
+    wall, ended = time.perf_counter() - t, time.time()
     if out.returncode != 0:
         raise SystemExit(f"{' '.join(argv)} failed ({out.returncode}):\n{out.stderr}")
-    return wall, out.stdout
+    return wall, out.stdout, _cpu_children() - cpu, started, ended
 
 
-def _phases(wall: float, stdout: str) -> dict[str, float]:
+def _phases(run: tuple) -> dict[str, float]:
+    _, stdout, _, started, ended = run
     marks = json.loads(next(line for line in stdout.splitlines() if line.startswith("MARKS "))[6:])
     done = marks["solve"] + marks["tables"] + marks["figures"]
-    return {"interpreter start": wall - marks["script"], "imports and parsing": marks["solve_at"],
+    return {"interpreter start": marks["started"] - started, "imports and parsing": marks["solve_at"],
             "solve": marks["solve"], "data files": marks["tables"], "figures (matplotlib import included)":
-            marks["figures"], "rest (rename, print)": marks["script"] - marks["solve_at"] - done}
+            marks["figures"], "rest (output directory, print)": marks["script"] - marks["solve_at"] - done,
+            "interpreter exit": ended - marks["ended"]}
 
 
 def measure(bytecode: str, repeat: int, work: Path) -> dict[str, object]:
@@ -113,15 +125,17 @@ def measure(bytecode: str, repeat: int, work: Path) -> dict[str, object]:
     command = _esail_script() + COMMAND
     for argv in (FLOOR, command + ["--out", str(work / "warm")]):  # fill the caches; not timed
         _run(argv, env)
-    totals, floors, phases = [], [], []
+    totals, floors, cpus, phases = [], [], [], []
     for i in range(repeat):
-        floors.append(_run(FLOOR, env)[0])
-        totals.append(_run(command + ["--out", str(work / f"cmd{i}")], env)[0])
-        wall, out = _run([sys.executable, "-c", DRIVER, *COMMAND, "--out", str(work / f"drv{i}")], env)
-        phases.append(_phases(wall, out))
+        wall, _, cpu_floor, _, _ = _run(FLOOR, env)
+        floors.append(wall)
+        wall, _, cpu, _, _ = _run(command + ["--out", str(work / f"cmd{i}")], env)
+        totals.append(wall)
+        cpus.append((cpu, cpu_floor))
+        phases.append(_phases(_run([sys.executable, "-c", DRIVER, *COMMAND, "--out", str(work / f"drv{i}")], env)))
     for name in ("summary.json", "history.csv", "trajectory.png", "diagnostics.png"):
         assert (work / "cmd0" / name).stat().st_size > 0, name
-    return {"command": totals, "floor": floors,
+    return {"command": totals, "floor": floors, "cpu": [c for c, _ in cpus], "cpu floor": [f for _, f in cpus],
             "phases": {k: [p[k] for p in phases] for k in phases[0]}}
 
 
@@ -148,6 +162,9 @@ def report(bytecode: str, m: dict[str, object], solve: tuple[float, float]) -> N
           f"   target < {TARGET_S} s: {'met' if total < TARGET_S else 'NOT met'}")
     print(f"  floor: python -c 'import numpy, heyoka'   {floor:6.3f}")
     print(f"  command / floor   {total / floor:6.2f}x;  command - floor   {total - floor:6.3f} s")
+    cpu, cpu_floor = med(m["cpu"]), med(m["cpu floor"])
+    print(f"  CPU time (user + system, all threads; less sensitive to load than the wall clock): "
+          f"command {cpu:.3f}, floor {cpu_floor:.3f}, ratio {cpu / cpu_floor:.2f}x")
     print(f"  bare solve in process: first call {solve[0]:.3f}, later calls {solve[1]:.3f}"
           f"   (command / first solve {total / solve[0]:.1f}x)")
     print("  breakdown (the driver's runs):")
