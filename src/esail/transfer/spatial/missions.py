@@ -13,7 +13,7 @@ not an error; a departure date outside it, an unknown body or bad elements are o
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -66,9 +66,15 @@ class BodyTransferResult:
         Returns
         -------
         tuple or None
-            (z, frame) when converged.
+            (z, frame) when converged; (z, identity, the later departure epoch) for a slipped
+            departure (:mod:`.slip`), whose extremal is posed in the ecliptic.
         """
-        return (np.array(self.transfer.z, float), self.frame) if self.success and self.transfer.z is not None else None
+        if not self.success or self.transfer.z is None:
+            return None
+        z = np.array(self.transfer.z, float)
+        if self.transfer.wait > 0.0:        # a slipped departure: the extremal leaves on a later date
+            return z, np.eye(3), self.departure_epoch + self.transfer.wait
+        return z, self.frame
 
     @property
     def success(self) -> bool:
@@ -237,18 +243,77 @@ def body_transfer(departure_body: Any, target: Any, date: Any, a_c: float, model
     dep_name, tgt_name = str(getattr(dep_body, "name", dep_body)), str(getattr(tgt_body, "name", tgt_body))
     if dep_body is tgt_body or dep_name == tgt_name:
         raise InputError(f"target = {tgt_name!r}: the same body as the departure")
-    departure = HyperbolicDeparture(tuple(x0[:3]), tuple(x0[3:]), v_inf, dep_name)
+    dep_traj = BodyTrajectory(dep_body, epoch)
+    departure = HyperbolicDeparture(tuple(x0[:3]), tuple(x0[3:]), v_inf, dep_name, trajectory=_Spanned(dep_traj))
     traj = _Spanned(BodyTrajectory(tgt_body, epoch))
     arrival = FlybyArrival(traj, tgt_name) if flyby else TargetArrival(traj, tgt_name)
     scale = np.array([HELIO.length] * 3 + [HELIO.velocity] * 3)
     frame = plane_frame(x0 / scale)
     if isinstance(guess, BodyTransferResult):
         guess = guess.carry()
+    if isinstance(guess, tuple) and len(guess) == 3:      # a slipped neighbour: its later departure too
+        res = _slipped_from(guess, (dep_traj, departure, arrival, epoch), a_c, model, options)
+        if res is not None:
+            return _body_result(res, (dep_traj, traj), (dep_name, tgt_name), epoch, (flyby, v_inf), frame)
+        guess = None
     if isinstance(guess, tuple) and len(guess) == 2:      # (z, its departure frame): rotated to this one
         guess = rotate_costates(guess[0], frame @ np.asarray(guess[1]).T)
     res = min_time_transfer_3d(departure, arrival, a_c, model, guess=guess, **options)
+    return _body_result(res, (dep_traj, traj), (dep_name, tgt_name), epoch, (flyby, v_inf), frame)
+
+
+def _slipped_from(guess: tuple, problem: tuple, a_c: float, model: Any, options: dict) -> Any:
+    """The neighbour's slipped extremal as this date's, when its later departure is not before
+    this date (the same later date: the target's lead closes at the same one); else None."""
+    from .slip import Shifted
+    from .solve import min_time_transfer_3d
+
+    z, _frame, launch = guess
+    dep_traj, departure, arrival, epoch = problem
+    wait = float(launch) - epoch
+    if wait < 0.0:
+        return None
+    x = dep_traj.state_si(wait / HELIO.time)
+    dep = replace(departure, position=tuple(x[:3]), velocity=tuple(x[3:]), trajectory=None, wait=wait)
+    arr = replace(arrival, trajectory=Shifted(arrival.trajectory, wait / HELIO.time))
+    res = min_time_transfer_3d(dep, arr, a_c, model, guess=z, **options)
+    first = res.attempts[0] if res.attempts else None
+    return res if res.success and first is not None and first.verified and first.start == "the guess given" else None
+
+
+def _body_result(res: SpatialTransferResult, trajs: tuple, names: tuple, epoch: float, kind: tuple,
+                 frame: np.ndarray) -> BodyTransferResult:
+    """The body transfer from the 3-D result (a slipped one counted from the requested date)."""
+    dep_traj, traj = trajs
+    dep_name, tgt_name = names
+    flyby, v_inf = kind
+    scale = np.array([HELIO.length] * 3 + [HELIO.velocity] * 3)
+    if res.success and res.wait > 0.0:
+        res = _with_wait(res, dep_traj, dep_name)
     x1 = traj.state(res.tof / HELIO.time) if res.success else np.full(6, math.nan)
     return BodyTransferResult(res, dep_name, tgt_name, epoch, bool(flyby), float(v_inf), x1 * scale, frame)
+
+
+def _with_wait(res: SpatialTransferResult, dep_traj: Any, dep_name: str) -> SpatialTransferResult:
+    """The slipped transfer counted from the requested date: the sail with the departure body
+    (its ephemeris, thrust off) for ``res.wait``, then the extremal (:mod:`.slip`)."""
+    from .results import SpatialHistory
+
+    wait, h = res.wait, res.history
+    t = np.linspace(0.0, wait, max(2, min(200, int(wait / DAY) + 1)), endpoint=False)
+    x = np.array([dep_traj.state_si(ti / HELIO.time) for ti in t])
+    nan3, n = np.full((t.size, 3), math.nan), t.size
+    head = SpatialHistory(t, x[:, :3], x[:, 3:], nan3, np.full(n, math.nan), np.zeros(n), np.zeros(n),
+                          np.full(n, math.nan), np.zeros((n, 3)), nan3, np.full(n, math.nan))
+    hist = SpatialHistory(*(np.concatenate([getattr(head, f), getattr(h, f) + (wait if f == "t" else 0.0)])
+                            for f in SpatialHistory.__dataclass_fields__))
+    modes, switches = res.arc_modes, tuple(s + wait for s in res.switch_times)
+    if modes and modes[0] != "off":
+        modes, switches = ("off", *modes), (wait, *switches)
+    return replace(res, tof=res.tof + wait, history=hist, arc_modes=modes, switch_times=switches,
+                   min_radius=min(res.min_radius, float(np.min(hist.radius))),
+                   message=f"{res.message}; the departure slips {wait / DAY:.2f} days (the sail waits with "
+                           f"{dep_name}: the target was ahead of the free-phase arrival point)")
 
 
 class NearestStart:

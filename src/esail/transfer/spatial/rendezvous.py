@@ -31,7 +31,7 @@ that can be longer than the minimum (docs/transfer.md gives the measured cases).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -48,6 +48,13 @@ from .shooting import SpatialProblem, newton_solve
 __all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame"]
 
 _L, _V = HELIO.length, HELIO.velocity
+#: How far the free-phase stage deforms the arrival circle towards the target's osculating orbit
+#: (0: not at all, 1: all the way); the stand-in of the later stages starts on that orbit, and the
+#: last stage deforms it into the body. Measured on Earth-Mars (2031-2033, 1 mm/s^2): the free-phase
+#: family folds at about 0.81 of the way, and the march there cost some 330 of a cold start's 620
+#: residual evaluations; from half way the last stage still converges where from the circle itself
+#: it folded on 2001-02-04 and 2033-01-01 (docs/bodies.md).
+FREE_SHAPE = 0.5
 
 
 @dataclass(frozen=True)
@@ -64,12 +71,19 @@ class HyperbolicDeparture:
         The hyperbolic excess speed [m/s], in [0, 10 km/s]; 0 leaves with the body's velocity.
     label : str
         The body's name in messages.
+    trajectory : Trajectory or None
+        The departure body's canonical state against canonical time from this state's date: the
+        cold start may then let the departure slip to a later date (:mod:`.slip`).
+    wait : float
+        How long after the requested date this departure is [s] (a slipped departure's).
     """
 
     position: tuple[float, float, float]
     velocity: tuple[float, float, float]
     v_inf: float = 0.0
     label: str = "body"
+    trajectory: Any = field(default=None, repr=False, compare=False)
+    wait: float = 0.0
     n_par = 0
 
     def __post_init__(self) -> None:
@@ -238,8 +252,58 @@ def _elements(x: np.ndarray) -> tuple[Orbit, float, float] | None:
     return Orbit(a * _L, e, i, raan, argp), nu, ecc - e * math.sin(ecc)
 
 
-def _departure_at(departure: Any, x: np.ndarray, v_inf: float) -> HyperbolicDeparture:
-    return HyperbolicDeparture(tuple(x[:3] * _L), tuple(x[3:] * _V), v_inf, getattr(departure, "label", "body"))
+def mean_anomaly(e: float, nu: float) -> float:
+    """The mean anomaly [rad] of true anomaly ``nu`` [rad] on an ellipse of eccentricity ``e``.
+
+    Parameters
+    ----------
+    e : float
+        Eccentricity, in [0, 1).
+    nu : float
+        True anomaly [rad].
+
+    Returns
+    -------
+    float
+        Mean anomaly [rad], in (-pi, pi].
+    """
+    ecc = 2.0 * math.atan2(math.sqrt(1.0 - e) * math.sin(0.5 * nu), math.sqrt(1.0 + e) * math.cos(0.5 * nu))
+    return ecc - e * math.sin(ecc)
+
+
+def target_lead(orbit: Orbit, z: np.ndarray, body: Any) -> float:
+    """The target's lead over the free-phase arrival point, as the mean anomaly on ``orbit`` [rad]
+    that the free-phase arrival point moves in the time by which the body passes its longitude
+    before T* (in (-pi, pi]; positive: the target is ahead). Measured in time, not in angle, so
+    that a stand-in on an orbit of another shape passes the arrival point when the body does.
+
+    Parameters
+    ----------
+    orbit : Orbit
+        The free-phase arrival orbit in the search's frame (the departure's plane).
+    z : numpy.ndarray
+        The free-phase unknowns (lam0, ln T*, nu*).
+    body : Trajectory
+        The target in that frame.
+
+    Returns
+    -------
+    float
+        The lead [rad].
+    """
+    t_star = math.exp(z[6])
+    x = orbit_state_nd(orbit, float(z[7]))
+    lam_star, t = math.atan2(x[1], x[0]), t_star
+    for _ in range(4):       # Newton on the body's longitude (its rate from the state)
+        x = body.state(t)
+        rate = (x[0] * x[4] - x[1] * x[3]) / (x[0] ** 2 + x[1] ** 2)
+        t -= math.remainder(math.atan2(x[1], x[0]) - lam_star, 2.0 * math.pi) / rate
+    return math.remainder(orbit.mean_motion * HELIO.time * (t_star - t), 2.0 * math.pi)
+
+
+def _departure_at(departure: Any, x: np.ndarray, v_inf: float, wait: float = 0.0) -> HyperbolicDeparture:
+    return HyperbolicDeparture(tuple(x[:3] * _L), tuple(x[3:] * _V), v_inf, getattr(departure, "label", "body"),
+                               wait=wait)
 
 
 def _kepler_at(orbit: Orbit, t_ref: float, mean_ref: float) -> KeplerTrajectory:
@@ -282,28 +346,41 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     if free is None:
         return None
     orbit, z_free = free
-    mean_real = _elements(body.state(math.exp(z_free[6])))
-    if mean_real is None:
-        return None
     real_dep = _departure_at(departure, x_dep, v_inf)
     t_star = math.exp(z_free[6])
-    nu_star = float(z_free[7])
-    m_star = _elements(orbit_state_nd(orbit, nu_star))[2]
-    gap = math.remainder(mean_real[2] - m_star, 2.0 * math.pi)    # the body's lead at T* [rad of mean anomaly]
+    m_star = mean_anomaly(orbit.e, float(z_free[7]))
+    gap = target_lead(orbit, z_free, body)     # the body's lead at T* [rad of mean anomaly]
     # the target behind the free-phase arrival: its phase is continued back to the real one; ahead
     # of it, that extremal is a fold (measured: no neighbour on that side, for a moving target or a
     # fixed point moved on along the orbit), so the target is taken the other way round, a whole
     # revolution less one lead behind: a verified extremal, but not always the shortest (docs/transfer.md)
+    search = (law, a_nd, meter, attempts)
+    if gap > 0.0 and getattr(departure, "trajectory", None) is not None:    # ahead: the departure slips
+        from .slip import slip_search
+
+        slipped = slip_search(search, departure, arrival, Q, body, (orbit, z_free), gap)
+        if slipped is not None and slipped[2] is not None:
+            return _in_ecliptic(search, departure, arrival, Q, slipped)
     lead = gap if gap <= 0.0 else gap - 2.0 * math.pi
-    best = _phase_family((law, a_nd, meter, attempts), real_dep, arrival, body, (orbit, t_star, m_star), lead,
-                         z_free[:7])
-    if best is None:
-        return None
-    # the same extremal posed in the ecliptic (one Newton check): what the caller and a neighbour use
+    best = _phase_family(search, real_dep, arrival, body, (orbit, t_star, m_star), lead, z_free[:7])
+    return None if best is None else _in_ecliptic(search, departure, arrival, Q, (0.0, None, best))
+
+
+def _in_ecliptic(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, found: tuple) -> tuple | None:
+    """The extremal ``found`` = (wait, the slipped departure in the search's frame or None, z) posed in
+    the ecliptic (one Newton check): what the caller and a neighbour use."""
+    from .slip import Shifted
     from .solve import _try
 
+    law, a_nd, meter, attempts = search
+    wait, dep, z = found
+    if dep is not None:
+        x = dep.state(np.zeros(0))
+        departure = _departure_at(departure, np.concatenate([Q @ x[:3], Q @ x[3:]]), dep.v_inf,
+                                  wait * HELIO.time)
+        arrival = replace(arrival, trajectory=Shifted(arrival.trajectory, wait))
     prob = SpatialProblem(law, a_nd, departure, arrival, meter=meter)
-    z = _try(prob, rotate_costates(best, Q), "the extremal in the ecliptic frame", attempts, newton_first=True)
+    z = _try(prob, rotate_costates(z, Q), "the extremal in the ecliptic frame", attempts, newton_first=True)
     return None if z is None else (prob, z, np.eye(3))
 
 
@@ -365,10 +442,12 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
     if z is None:
         return None
     reached: list = [0.0, z]
-    z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s)), meter=meter), z,
-               "then the arrival circle into the target's orbit (arrival phase free)", attempts, meter, reached=reached)
+    if FREE_SHAPE > 0.0:
+        z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * FREE_SHAPE)), meter=meter),
+                   z, "then the arrival circle towards the target's orbit (arrival phase free)", attempts, meter,
+                   reached=reached)
     if z is not None:
-        return orbit, z
+        return shape(FREE_SHAPE), z
     if reached[0] < 0.5:
         return None
     # the free-phase extremal jumps to another arrival phase near there (a fold): the stand-in of
@@ -379,7 +458,7 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,
-                  z0: np.ndarray) -> np.ndarray | None:
+                  z0: np.ndarray, min_step: float = 1.0 / 1024.0) -> np.ndarray | None:
     """From the free-phase extremal (a Keplerian stand-in at the arrival point at T*) the stand-in's
     phase moved by ``lead`` to the real body's, then the stand-in deformed into the real body.
     ``search`` is (law, a_nd, meter, attempts), ``free`` (orbit, T*, M*)."""
@@ -402,7 +481,8 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
         z = _march(problem, z, f"target's phase moved to the real one ({abs(math.degrees(lead)):.0f} deg {side})",
                     attempts, meter)
     if z is not None:
-        z = _march(lambda s: problem(1.0, s), z, "Keplerian stand-in deformed into the real body", attempts, meter)
+        z = _march(lambda s: problem(1.0, s), z, "Keplerian stand-in deformed into the real body", attempts, meter,
+                   min_step=min_step)
     return z
 
 

@@ -142,6 +142,9 @@ class SpatialTransferResult:
         How it was found (the start that converged).
     solver : str
         "indirect".
+    wait : float
+        Time at the departure state before the extremal starts [s]: a departure slipped to a later
+        date (:mod:`.slip`; the extremal leaves ``wait`` after the requested date), 0 otherwise.
     """
 
     success: bool
@@ -169,6 +172,7 @@ class SpatialTransferResult:
     z: tuple[float, ...] = ()
     method: str = ""
     solver: str = "indirect"
+    wait: float = 0.0
 
     @property
     def tof_days(self) -> float:
@@ -204,6 +208,6 @@ class SpatialTransferResult:
                 "switch_times_days": [s / DAY for s in self.switch_times], "arc_modes": list(self.arc_modes),
                 "residual": self.residual, "h_drift": self.h_drift, "structure_ok": self.structure_ok,
                 "min_radius_au": self.min_radius / AU, "method": self.method, "solver": self.solver,
-                "work": self.work, "seconds": self.seconds,
+                "work": self.work, "seconds": self.seconds, "wait_days": self.wait / DAY,
                 "attempts": [{"start": a.start, "converged": a.converged, "verified": a.verified,
                               "residual": a.residual, "tof_days": a.tof / DAY, "note": a.note} for a in self.attempts]}

@@ -178,7 +178,7 @@ def build_result(found: tuple[SpatialProblem, np.ndarray, np.ndarray] | None, la
         arc_modes=tuple(law.modes[m].name for m in ex.modes), lam0=tuple(np.asarray(lam0) / scale),
         residual=float(np.max(np.abs(F))), h_drift=drift, structure_ok=ok, min_radius=float(np.min(hist.radius)),
         history=hist, z=tuple(float(x) for x in z), method=next((a.start for a in reversed(attempts) if a.verified), ""),
-        **common)
+        wait=float(getattr(prob.departure, "wait", 0.0)), **common)
 
 
 def _reachability(law: SpatialLaw, departure: Any, arrival: Any) -> str:
