@@ -13,7 +13,7 @@ from esail.scenario import load_scenario
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 BODY_EXAMPLES = ("transfer_earth_mars_dates", "transfer_earth_venus_dates", "transfer_asteroid", "window_earth_mars",
-                 "window_arrive_on_date")
+                 "window_arrive_on_date", "transfer_fixed_dates")
 
 _BASE = 'analysis = "transfer"\n[transfer]\na_c_mm_s2 = 1.0\n'
 _DEP = '[departure]\nbody = "earth"\ndate = "2032-03-01"\n'
@@ -115,7 +115,8 @@ def test_window_example_writes_table_plot_and_best(tmp_path, capsys):
     (_DEP.replace('"2032-03-01"\n', '"2032-03-01"\nv_inf_km_s = 12.0\n') + '[arrival]\nbody = "mars"\n',
      "departure.v_inf_km_s = 12.0: outside the valid range [0, 10] km/s"),
     ('[departure]\nplanet = "earth"\n[arrival]\nbody = "mars"\n', "arrival.body: goes with [departure].body"),
-    (_DEP + '[arrival]\nbody = "mars"\ndate = "2034-07-20"\n', "arrival.date = '2034-07-20': goes with a [window]"),
+    (_DEP + '[arrival]\nbody = "mars"\ndate = "2031-07-20"\n',
+     "arrival.date: '2031-07-20': must come after the departure's date"),
     ('[departure]\nbody = "earth"\n[arrival]\nbody = "mars"\ndate = "2031-01-20"\n[window]\nstart = "2031-01-01"\n'
      'end = "2031-02-15"\ndates = 4\n', "arrival.date: '2031-01-20': must come after the window's end"),
     ('[departure]\nbody = "earth"\n[arrival]\nbody = "mars"\ndate = "2034-07-20"\n[window]\nstart = "2031-01-01"\n'

@@ -12,8 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_bodies", "write_body_transfer", "write_window", "write_arrival_date", "oem_states",
-           "attitude_columns"]
+__all__ = ["run_bodies", "write_body_transfer", "write_window", "write_arrival_date", "write_fixed_dates",
+           "oem_states", "attitude_columns"]
 
 
 def _options(spec: Any) -> dict[str, Any]:
@@ -40,9 +40,10 @@ def run_bodies(spec: Any, progress: bool = True) -> tuple[Any, Any]:
     -------
     result : BodyTransferResult or None
         The transfer (None for a window).
-    window : WindowResult or ArrivalDateResult or None
+    window : WindowResult, ArrivalDateResult, FixedDatesResult or None
         The scan (with its best departure), when the scenario has ``[window]``; with
-        ``[arrival].date`` the latest departure arriving on that date.
+        ``[arrival].date`` the latest departure arriving on that date; with ``[departure].date``
+        and ``[arrival].date`` both, the smallest a_c that makes them.
 
     Raises
     ------
@@ -57,6 +58,12 @@ def run_bodies(spec: Any, progress: bool = True) -> tuple[Any, Any]:
     t, dep, arr, win = spec.transfer, spec.departure, spec.arrival, spec.window
     a_c, v_inf, flyby = t.a_c_mm_s2 * MM_S2, (dep.v_inf_km_s or 0.0) * 1e3, bool(arr.flyby)
     body, tgt = dep.body.strip().lower(), target(arr)
+    if win is None and arr.date is not None:      # both dates fixed: the a_c that makes them
+        from .spatial.fixed_dates import required_acceleration
+
+        opts = {k: v for k, v in _options(spec).items() if k != "time_limit"}
+        return None, required_acceleration(body, tgt, dep.date, arr.date, a_c, t.model, v_inf=v_inf, flyby=flyby,
+                                           **opts)
     if win is None:
         return body_transfer(body, tgt, dep.date, a_c, t.model, v_inf=v_inf, flyby=flyby, **_options(spec)), None
     opts = {k: v for k, v in _options(spec).items() if k != "time_limit"}     # each date's budget is in work
@@ -92,13 +99,16 @@ def oem_states(result: Any) -> tuple[Any, Any]:
     return result.departure_epoch + np.asarray(h.t, float), np.hstack([h.position, h.velocity])
 
 
-def attitude_columns(result: Any) -> dict[str, Any]:
+def attitude_columns(result: Any, throttle: float = 1.0) -> dict[str, Any]:
     """The sail attitude and throttle against time (attitude.csv, beside trajectory.oem).
 
     Parameters
     ----------
     result : BodyTransferResult
         A converged transfer.
+    throttle : float
+        The flying sail's throttle scale on it (a larger sail flying the transfer of a smaller
+        one: the ratio of their a_c), in (0, 1].
 
     Returns
     -------
@@ -114,14 +124,15 @@ def attitude_columns(result: Any) -> dict[str, Any]:
     h = result.transfer.history
     epochs, _ = oem_states(result)
     out = {"t_days": np.asarray(h.t) / DAY, "epoch_tdb_s": epochs,
-           "date_utc": list(np.atleast_1d(format_date(epochs, precision=3))), "tau": h.tau,
+           "date_utc": list(np.atleast_1d(format_date(epochs, precision=3))), "tau": np.asarray(h.tau) * throttle,
            "pitch_deg": np.degrees(h.pitch), "cone_deg": np.degrees(h.cone)}
     for i, c in enumerate("xyz"):
         out[f"n{c}"] = h.normal[:, i]
     return out
 
 
-def write_body_transfer(result: Any, directory: Path, extra: dict[str, Any] | None = None) -> list[Path]:
+def write_body_transfer(result: Any, directory: Path, extra: dict[str, Any] | None = None,
+                        throttle: float = 1.0) -> list[Path]:
     """Write a converged body transfer's files into ``directory``.
 
     summary.json, history.csv, trajectory.oem (CCSDS OEM: ICRF, Sun-centred, TDB), attitude.csv,
@@ -135,6 +146,8 @@ def write_body_transfer(result: Any, directory: Path, extra: dict[str, Any] | No
         An existing directory.
     extra : dict or None
         More entries for summary.json (a window's message).
+    throttle : float
+        The throttle scale of attitude.csv (:func:`attitude_columns`).
 
     Returns
     -------
@@ -159,8 +172,9 @@ def write_body_transfer(result: Any, directory: Path, extra: dict[str, Any] | No
     epochs, states = oem_states(result)
     write_oem(files[2], epochs, states, object_name=f"ESAIL {result.departure_body.upper()}-"
               f"{result.target.upper()}", comments=[f"{res.law}; {res.message}"])
-    write_csv(files[3], attitude_columns(result), [*head[:2], "tau: throttle (0 coast, 1 full thrust); "
-                                                   "n: sail normal, heliocentric ecliptic J2000"])
+    write_csv(files[3], attitude_columns(result, throttle), [*head[:2], "tau: throttle (0 coast, 1 full thrust"
+                                                             f"{'' if throttle == 1.0 else ' of the given sail'}); "
+                                                             "n: sail normal, heliocentric ecliptic J2000"])
     fig, axes = new_axes_3d()
     plot_transfer_3d(res, axes=axes)
     fig.savefig(files[4], dpi=110)
@@ -212,8 +226,8 @@ def write_arrival_date(found: Any, directory: Path) -> list[Path]:
 
     Parameters
     ----------
-    found : ArrivalDateResult
-        A successful search.
+    found : ArrivalDateResult or FixedDatesResult
+        A successful search (a fixed-dates one: :func:`write_fixed_dates`).
     directory : pathlib.Path
         An existing directory.
 
@@ -224,9 +238,39 @@ def write_arrival_date(found: Any, directory: Path) -> list[Path]:
     """
     from ..bodies import format_date
 
+    if hasattr(found, "a_req"):
+        return write_fixed_dates(found, directory)
     extra = {"arrival_date_search": {
         "arrival_date": format_date(found.arrival_epoch, precision=0), "status": found.status.name,
         "message": found.message, "solves": found.solves,
         "scanned_departures": [format_date(e, precision=0) for e in found.epochs],
         "scanned_arrivals": [format_date(e, precision=0) if e == e else None for e in found.arrivals]}}
     return write_body_transfer(found.transfer, directory, extra)
+
+
+def write_fixed_dates(found: Any, directory: Path) -> list[Path]:
+    """Write the files of a fixed-dates search: the transfer at a_req (attitude.csv throttled for the
+    given sail), summary.json with the search.
+
+    Parameters
+    ----------
+    found : FixedDatesResult
+        A successful search.
+    directory : pathlib.Path
+        An existing directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    from ..bodies import format_date
+    from ..constants import DAY, MM_S2
+
+    extra = {"fixed_dates_search": {
+        "arrival_date": format_date(found.arrival_epoch, precision=0), "status": found.status.name,
+        "message": found.message, "a_c_mm_s2": found.a_c / MM_S2, "required_a_c_mm_s2": found.a_req / MM_S2,
+        "throttle": found.throttle, "solves": found.solves,
+        "searched_a_c_mm_s2": list(found.accelerations / MM_S2),
+        "flight_times_days": [t / DAY if t == t else None for t in found.flight_times]}}
+    return write_body_transfer(found.transfer, directory, extra, throttle=found.throttle)

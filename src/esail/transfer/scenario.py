@@ -304,8 +304,10 @@ class ArrivalSpec(OrbitSpec):
     epoch, name, source : str or None
         The small body's elements' epoch (ISO 8601; bare: UTC), its name and the elements' source.
     date : str or None
-        With ``[departure].body`` and a ``[window]``: the arrival date (ISO 8601; bare: UTC); the
-        command finds the latest departure in the window whose minimum-time transfer arrives on it.
+        With ``[departure].body``, the arrival date (ISO 8601; bare: UTC). With a ``[window]`` the
+        command finds the latest departure in the window whose minimum-time transfer arrives on it;
+        with ``[departure].date`` the smallest a_c whose minimum-time transfer arrives on it, and
+        whether ``transfer.a_c_mm_s2`` reaches it (the sail then flies it throttled).
     """
 
     escape_radius_au: _optional(_S["escape_radius_au"]) = None

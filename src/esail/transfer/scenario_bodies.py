@@ -195,10 +195,7 @@ def check_bodies(spec: Any) -> None:
                          "transfer.max_work, in work); remove it")
     if win is None and dep.date is None:
         raise ValueError("departure.date: missing (required with departure.body); or give a [window]")
-    if arr.date is not None and win is None:
-        raise ValueError(f"arrival.date = {arr.date!r}: goes with a [window] of departure dates (a departure and "
-                         "an arrival both fixed is not a minimum-time transfer)")
-    if arr.date is not None and win.photon:
+    if arr.date is not None and win is not None and win.photon:
         raise ValueError("window.photon: not with arrival.date (the arrival-date search is for the model given)")
     if not SPATIAL_QUANTITIES["a_c_mm_s2"].contains(spec.transfer.a_c_mm_s2):
         raise ValueError(f"transfer.a_c_mm_s2 = {spec.transfer.a_c_mm_s2!r}: outside the valid range "
@@ -215,8 +212,10 @@ def check_bodies(spec: Any) -> None:
             epoch = departure_epoch(date)
             BodyTrajectory(body, epoch).state_si(0.0)
             BodyTrajectory(tgt, epoch).state_si(0.0)
-        if arr.date is not None and not departure_epoch(arr.date) > departure_epoch(win.end):
-            raise InputError(f"{arr.date!r}: must come after the window's end ({win.end!r})")
+        last = win.end if win is not None else dep.date
+        if arr.date is not None and not departure_epoch(arr.date) > departure_epoch(last):
+            raise InputError(f"{arr.date!r}: must come after the {'window' if win is not None else 'departure'}"
+                             f"'s {'end' if win is not None else 'date'} ({last!r})")
     except InputError as exc:
         raise ValueError(f"{where}: {_one_line(exc)}") from None
     if str(getattr(tgt, "name", tgt)).lower() == str(getattr(body, "name", body)).lower():

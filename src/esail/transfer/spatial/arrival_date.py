@@ -14,9 +14,8 @@ A change of sign can also be a jump of T(d) (the cold start reaching another fam
 docs/transfer.md, "Known limitation"); the root is then accepted only where |f| is within
 :data:`TOLERANCE`, otherwise the result says that the flight time jumps there.
 
-Not built: a departure *and* an arrival both fixed. That is a fixed-time transfer, whose control
-is not a minimum-time one (it needs another cost, such as the time with the voltage on); here it
-is a result saying whether the date can be reached at all (the minimum-time arrival is before it).
+A departure *and* an arrival both fixed are :mod:`.fixed_dates` (the smallest a_c that makes
+them).
 """
 
 from __future__ import annotations
@@ -24,14 +23,14 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
 from ...constants import DAY
 from ...errors import InputError, check_range
 
-__all__ = ["ArrivalDateStatus", "ArrivalDateResult", "arrival_on", "TOLERANCE"]
+__all__ = ["ArrivalDateStatus", "ArrivalDateResult", "arrival_on", "regula_falsi", "TOLERANCE"]
 
 #: The largest |departure + flight time - arrival date| of an accepted root [s] (one minute).
 TOLERANCE = 60.0
@@ -149,7 +148,7 @@ def arrival_on(departure_body: Any, target: Any, arrival_date: Any, start: Any, 
     found = _latest_bracket(epochs, arrivals - t_a)
     if isinstance(found, ArrivalDateStatus):
         return _failure(found, t_a, epochs, arrivals, solver.solves)
-    d = _illinois(solver, *found, steps)
+    d = regula_falsi(lambda e: solver.arrival(e) - t_a, *found, steps)
     best = solver.near(d)
     f = best.arrival_epoch - t_a if best is not None else math.inf
     if best is None or abs(f) > TOLERANCE:
@@ -197,18 +196,34 @@ def _latest_bracket(epochs: np.ndarray, f: np.ndarray) -> tuple | ArrivalDateSta
     return ArrivalDateStatus.NOT_CONVERGED
 
 
-def _illinois(solver: _Solver, a: float, fa: float, b: float, fb: float, steps: int) -> float:
-    """Regula falsi with the Illinois modification, a fixed number of steps at most."""
+def regula_falsi(f: Callable[[float], float], a: float, fa: float, b: float, fb: float, steps: int,
+                 tol: float = TOLERANCE) -> float:
+    """Regula falsi with the Illinois modification on a bracket, a fixed number of steps at most.
+
+    Parameters
+    ----------
+    f : callable
+        The function (nan where it cannot be evaluated: the search stops there).
+    a, fa, b, fb : float
+        The bracket's ends and f there (opposite signs).
+    steps : int
+        Evaluations of f at most.
+    tol : float
+        |f| at which a point is accepted.
+
+    Returns
+    -------
+    float
+        The last point: a root to ``tol`` unless the steps ran out or f could not be evaluated.
+    """
     side = 0
     c = a if abs(fa) < abs(fb) else b
     for _ in range(steps):
-        if abs(fa) <= TOLERANCE or abs(fb) <= TOLERANCE or fa == fb:
+        if abs(fa) <= tol or abs(fb) <= tol or fa == fb:
             return a if abs(fa) <= abs(fb) else b
         c = (a * fb - b * fa) / (fb - fa)
-        fc = solver.arrival(c) - solver.t_a
-        if not math.isfinite(fc):
-            break
-        if abs(fc) <= TOLERANCE:
+        fc = f(c)
+        if not math.isfinite(fc) or abs(fc) <= tol:
             return c
         if (fc > 0.0) == (fb > 0.0):
             b, fb = c, fc
