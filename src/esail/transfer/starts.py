@@ -6,11 +6,14 @@ transformation). The cold start (:func:`cold_start`) tries, in order, until its
 
 1. **spiral starts**: delta0 = +-90 deg (largest transverse thrust, Quarta & Mengali 2016
    Sec. 5), d(delta)/dt = 0 at t0 and t1 from Eq. (49), and a fixed list of variations of it;
-2. **continuation in a_c** from a_c x 2^k, where a spiral start converges, back to a_c;
-3. **continuation in r1** from a closer final orbit;
-4. for an inward transfer, the **time-reversed** extremal of the outward problem;
-5. the **chain of final orbits** (:mod:`esail.transfer.chain`);
-6. a **direct-collocation seed** as the last resort.
+2. on a long spiral (5 revolutions or more), the **smoothed spiral seed**
+   (:mod:`esail.transfer.spiral_seed`): the switch to the coast smoothed, followed from a
+   spiral start to the sharp law;
+3. **continuation in a_c** from a_c x 2^k, where a spiral start converges, back to a_c;
+4. **continuation in r1** from a closer final orbit;
+5. for an inward transfer, the **time-reversed** extremal of the outward problem;
+6. the **chain of final orbits** (:mod:`esail.transfer.chain`);
+7. a **direct-collocation seed** as the last resort.
 
 A guess (:func:`from_seed`) is continued to the problem: its flight time rescaled by Eq. (49),
 or in small steps of (a_c, r1); a neighbour with singular arcs by the structure continuation.
@@ -100,6 +103,11 @@ def cold_start(s: Search, effort: Effort, limit: float, spiral_direct: bool = Tr
         return
     if (s.found and not effort.exhaustive) or effort.starts_only:
         return
+    if s.chain:
+        from .spiral_seed import smoothed_start
+
+        if smoothed_start(s, limit) and not effort.exhaustive:
+            return
     if _continuation_in_ac(s, sp, effort, limit):
         return
     _continuation_in_r1(s, sp, limit)
