@@ -43,7 +43,7 @@ from ..results import Attempt
 from .boundary import KeplerTrajectory, OrbitArrival, StateDeparture, TargetArrival, orbit_state_nd
 from .kernels import SpatialPropagator
 from .orbits import Orbit, kepler_true_anomaly
-from .shooting import SpatialProblem, newton_solve
+from .shooting import SpatialProblem, chord_solve, newton_solve
 
 __all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame"]
 
@@ -55,6 +55,11 @@ _L, _V = HELIO.length, HELIO.velocity
 #: residual evaluations; from half way the last stage still converges where from the circle itself
 #: it folded on 2001-02-04 and 2033-01-01 (docs/bodies.md).
 FREE_SHAPE = 0.5
+#: The first step of the phase stage [rad of the target's phase]: the family bends sharply next
+#: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
+#: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
+PHASE_FIRST = math.radians(4.0)
+CHORD = True
 
 
 @dataclass(frozen=True)
@@ -345,7 +350,7 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     free = _free_phase(law, a_nd, departure, x_dep, v_inf, body, meter, attempts)
     if free is None:
         return None
-    orbit, z_free = free
+    orbit, z_free, circle = free
     real_dep = _departure_at(departure, x_dep, v_inf)
     t_star = math.exp(z_free[6])
     m_star = mean_anomaly(orbit.e, float(z_free[7]))
@@ -358,7 +363,7 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     if gap > 0.0 and getattr(departure, "trajectory", None) is not None:    # ahead: the departure slips
         from .slip import slip_search
 
-        slipped = slip_search(search, departure, arrival, Q, body, (orbit, z_free), gap)
+        slipped = slip_search(search, departure, arrival, Q, body, (orbit, z_free, *circle), gap)
         if slipped is not None and slipped[2] is not None:
             return _in_ecliptic(search, departure, arrival, Q, slipped)
     lead = gap if gap <= 0.0 else gap - 2.0 * math.pi
@@ -405,7 +410,7 @@ def rotate_costates(z: np.ndarray, M: np.ndarray) -> np.ndarray:
 
 
 def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf: float, body: Any, meter: Any,
-                attempts: list) -> tuple[Orbit, np.ndarray] | None:
+                attempts: list) -> tuple[Orbit, np.ndarray, tuple] | None:
     """The minimum time from the departure state to the target's osculating orbit (arrival phase free):
     the coplanar circle-to-circle seed with the departure and the orbit deformed into the real ones."""
     from .starts import coplanar_seed
@@ -442,19 +447,21 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
     if z is None:
         return None
     reached: list = [0.0, z]
+    z_circle = z
     if FREE_SHAPE > 0.0:
         z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * FREE_SHAPE)), meter=meter),
                    z, "then the arrival circle towards the target's orbit (arrival phase free)", attempts, meter,
                    reached=reached)
+    circle = (shape, z_circle)
     if z is not None:
-        return shape(FREE_SHAPE), z
+        return shape(FREE_SHAPE), z, circle
     if reached[0] < 0.5:
         return None
     # the free-phase extremal jumps to another arrival phase near there (a fold): the stand-in of
     # the next stages starts on the orbit reached, and the last stage deforms it into the body
     attempts.append(Attempt(f"the target's orbit reached {reached[0]:.2f} of the way: the stand-in starts there",
                             True, True, 0.0, math.exp(reached[1][6]) * HELIO.time, 0, ""))
-    return shape(reached[0]), reached[1]
+    return shape(reached[0]), reached[1], (shape, z_circle)
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,
@@ -479,7 +486,7 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
         z = _march(lambda w: problem(0.0, 0.0, w), z, "arrival velocity released", attempts, meter)
     if z is not None:
         z = _march(problem, z, f"target's phase moved to the real one ({abs(math.degrees(lead)):.0f} deg {side})",
-                    attempts, meter)
+                    attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)))
     if z is not None:
         z = _march(lambda s: problem(1.0, s), z, "Keplerian stand-in deformed into the real body", attempts, meter,
                    min_step=min_step)
@@ -494,9 +501,11 @@ def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, fi
     Newton alone, without the Levenberg-Marquardt fallback of :func:`.solve._follow`: a failed step
     here is cheap (measured: a failed step with the fallback costs about 55 residual evaluations,
     most of a cold start's work), and a smaller step is what a failure needs. ``reached``, when
-    given, is updated to [s, z] of the last solved step.
+    given, is updated to [s, z] of the last solved step. The end is checked lightly (residual and
+    the sign of H - lam . dX_T/dt, one plain propagation): the H drift and the structure are
+    checked once, on the extremal posed in the ecliptic (each full check is a dense propagation and
+    some 500 evaluations of H: measured, a tenth of a warm cold start).
     """
-    from .verify import accept
 
     s_cur, z_cur, prev, h, steps = 0.0, np.asarray(z0, float), None, first, 0
     while s_cur < 1.0:
@@ -506,9 +515,9 @@ def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, fi
         s_new = min(1.0, s_cur + h)
         pred = z_cur if prev is None else z_cur + (z_cur - prev[1]) * (s_new - s_cur) / (s_cur - prev[0])
         prob = make(s_new)
-        ok, z, norm, _it = newton_solve(prob, pred, 1e-10, 12)
+        ok, z, norm, _it = chord_solve(prob, pred, 1e-10) if CHORD else newton_solve(prob, pred, 1e-10, 12)
         steps += 1
-        verdict = accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
+        verdict = _light_accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
         if verdict[0]:
             prev, s_cur, z_cur, h = (s_cur, z_cur), s_new, z, min(0.5, 1.5 * h)
             if reached is not None:
@@ -522,6 +531,18 @@ def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, fi
             return None
     attempts.append(Attempt(label, True, True, 0.0, math.exp(z_cur[6]) * HELIO.time, steps, "verified"))
     return z_cur
+
+
+def _light_accept(prob: SpatialProblem, z: np.ndarray) -> tuple[bool, str]:
+    """The boundary residual and the sign of the costates' scale at a stage's end."""
+    from .verify import RESIDUAL_TOL
+
+    F, _, ex = prob.evaluate(z, jacobian=False)
+    if F is None or float(np.max(np.abs(F))) > RESIDUAL_TOL:
+        return False, "boundary residual"
+    if prob.costate_scale(z, ex.y1) <= 0.0:
+        return False, "H - lam . dX_T/dt <= 0: a maximum-time extremal"
+    return True, "residual and costate scale checked"
 
 
 def as_state_departure(departure: Any) -> bool:

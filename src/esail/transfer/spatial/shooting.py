@@ -268,3 +268,61 @@ def newton_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_i
         z, F, J, norm = zn, Fn, Jn, float(np.max(np.abs(Fn)))
         best = min(best, norm)
     return norm < tol, z, norm, max_iter
+
+
+def chord_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 16,
+                refresh: int = 2) -> tuple[bool, np.ndarray, float, int]:
+    """Newton's iteration with the Jacobian held and updated by Broyden's rank-one rule (a chord
+    iteration), refreshed by a full evaluation where a step does not halve |F|, ``refresh`` times
+    at most: each plain iteration costs one propagation without the tangents, about an eighth of
+    one with them (the tangents are 7 systems beside the state's). For continuation steps, whose
+    start is close to the root (Dennis & Schnabel 1996, Sec. 8.1).
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The problem.
+    z0 : numpy.ndarray
+        The start.
+    tol : float
+        Tolerance on |F|_inf.
+    max_iter : int
+        Iterations at most (plain and full together).
+    refresh : int
+        Full evaluations at most after the first.
+
+    Returns
+    -------
+    tuple
+        (converged, z, |F|_inf, iterations).
+    """
+    z = prob.clip(z0)
+    F, B, _ = prob.evaluate(z)
+    if F is None:
+        return False, z, math.inf, 0
+    lim = np.array(prob.max_step)
+    norm = float(np.max(np.abs(F)))
+    for it in range(1, max_iter + 1):
+        if norm < tol:
+            return True, z, norm, it - 1
+        if prob.meter is not None and prob.meter.spent > prob.meter.max_work:
+            return False, z, norm, it - 1
+        dz = np.linalg.lstsq(B, -F, rcond=None)[0]
+        big = float(np.max(np.abs(dz) / lim))
+        if big > 1.0:
+            dz /= big
+        zn = prob.clip(z + dz)
+        Fn = prob.evaluate(zn, jacobian=False)[0]
+        if Fn is None or float(np.max(np.abs(Fn))) > 30.0 * norm:
+            return False, z, norm, it
+        norm_n = float(np.max(np.abs(Fn)))
+        step = zn - z
+        if norm_n > 0.5 * norm and norm_n > tol and refresh > 0:       # poor progress: a fresh Jacobian
+            refresh -= 1
+            Fn, B, _ = prob.evaluate(zn)
+            if Fn is None:
+                return False, z, norm, it
+        else:
+            B = B + np.outer(Fn - F - B @ step, step) / float(step @ step)
+        z, F, norm = zn, Fn, norm_n
+    return norm < tol, z, norm, max_iter

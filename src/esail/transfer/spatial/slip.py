@@ -129,7 +129,7 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     from .rendezvous import _departure_at, _elements, _march, rotate_costates, target_lead
 
     law, a_nd, meter, attempts = search
-    orbit, z_free = free
+    orbit, z_free, shape, z_circle = free
     v_inf = float(getattr(departure, "v_inf", 0.0))
     dep_orbit = _elements(_in_frame(Q, departure.trajectory.state(0.0)))
     rate = (dep_orbit[0].mean_motion - orbit.mean_motion) * HELIO.time if dep_orbit else 0.0   # lead's closing rate
@@ -138,23 +138,29 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
                                 "the target's orbit is not slower than the departure's: waiting does not close the lead"))
         return None
 
-    def turned(w: float) -> tuple[SpatialProblem, np.ndarray, np.ndarray]:
+    def turned(w: float, arr: Any = orbit) -> tuple[SpatialProblem, np.ndarray, np.ndarray]:
         """The free-phase problem leaving ``w`` later, in the frame turned with the departure (so the
         unknowns change little with w): (problem, the turn (3, 3), the departure state in Q)."""
         x = _in_frame(Q, departure.trajectory.state(w))
         turn = math.atan2(x[1], x[0])
-        arr = Orbit(orbit.a, orbit.e, orbit.i, orbit.raan - turn, orbit.argp)
+        arr = Orbit(arr.a, arr.e, arr.i, arr.raan - turn, arr.argp)
         dep = _departure_at(departure, _in_frame(_rot_z(turn), x), v_inf)
         return SpatialProblem(law, a_nd, dep, OrbitArrival(arr), meter=meter), _rot_z(turn), x
 
+    z_free = _via_circle(search, turned, shape, z_circle, (lead + SLIP_BEHIND[0]) / rate)
+    if z_free is None:
+        return None
+    w_first, z_free = z_free
+
     margins = list(SLIP_BEHIND)
     behind = margins.pop(0)
-    w_cur, z, prev = 0.0, np.array(z_free, float), None
-    wait = (lead + behind) / rate
+    w_cur, z, prev = w_first, np.array(z_free, float), None
+    wait = w_first
     for steps in range(1, SLIP_STEPS + 1):
         lo = w_cur
-        z_new = _march(lambda s: turned(lo + s * (wait - lo))[0], z,
-                       f"departure slipped to {wait * HELIO.time / 86400.0:.2f} days", attempts, meter, first=1.0)
+        z_new = z if wait == lo else _march(lambda s: turned(lo + s * (wait - lo))[0], z,
+                                            f"departure slipped to {wait * HELIO.time / 86400.0:.2f} days",
+                                            attempts, meter, first=1.0)
         if z_new is None:
             return None
         _prob, R, x = turned(wait)
@@ -176,6 +182,24 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     attempts.append(Attempt("departure slip", False, False, math.inf, math.nan, SLIP_STEPS,
                             "no later departure date put the target behind the free-phase arrival point"))
     return None
+
+
+def _via_circle(search: tuple, turned: Any, shape: Any, z_circle: np.ndarray,
+                wait: float) -> tuple[float, np.ndarray] | None:
+    """The free-phase extremal leaving ``wait`` later: the departure moved on with the arrival
+    orbit a circle (in the turned frame that problem hardly changes with the date: measured, a
+    376-day slip on the half-deformed orbit cost 946 residual evaluations), then the circle
+    deformed as far as :data:`.rendezvous.FREE_SHAPE` at the later date: (wait, z turned)."""
+    from .rendezvous import FREE_SHAPE, _march
+
+    law, a_nd, meter, attempts = search
+    days = wait * HELIO.time / 86400.0
+    z = _march(lambda s: turned(s * wait, shape(0.0))[0], z_circle,
+               f"departure slipped {days:.2f} days (arrival circle)", attempts, meter, first=1.0)
+    if z is not None and FREE_SHAPE > 0.0:
+        z = _march(lambda s: turned(wait, shape(s * FREE_SHAPE))[0], z,
+                   f"then at that date the circle towards the target's orbit", attempts, meter)
+    return None if z is None else (wait, z)
 
 
 def _close(search: tuple, dep: Any, arrival: Any, body: Any, free: tuple, gap: float,
@@ -214,7 +238,7 @@ def _walk_back(search: tuple, departure: Any, arrival: Any, frame: tuple, wait: 
     R0 = turned(wait)[1]
     reached: list = [0.0, rotate_costates(z, R0.T)]
     _march(lambda s: turned(wait - s * span)[0], reached[1], "the rendezvous continued to earlier departures",
-           attempts, meter, first=0.5, min_step=1.0 / 64.0, reached=reached)
+           attempts, meter, first=0.5, min_step=1.0 / 16.0, reached=reached)
     w = wait - reached[0] * span
     _p, R, x = turned(w)
     return w, _departure_at(departure, x, v_inf), rotate_costates(reached[1], R)
