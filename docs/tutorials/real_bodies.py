@@ -66,3 +66,19 @@ for date, days, ok in zip(window.table()["departure_date"], window.table()["tof_
     print(date, round(float(days), 1) if ok else "not converged")
 ax = plot_window(window)
 ax.figure.savefig("window.png", dpi=80)
+
+# %% [markdown]
+# ## Dates fixed at both ends
+#
+# Two more questions are answered by 1-D searches over the minimum-time transfer (not run on
+# this page: each solves 5-15 transfers):
+#
+# * the arrival date fixed and the departure free in a window:
+#   `esail.transfer.spatial.arrival_date.arrival_on("earth", "mars", "2034-07-20", "2031-01-01",
+#   "2031-02-15", 1.0 * MM_S2)` gives the latest departure that arrives on that date
+#   (`examples/window_arrive_on_date.toml`);
+# * the departure and the arrival both fixed:
+#   `esail.transfer.spatial.fixed_dates.required_acceleration("earth", "mars", "2032-03-01",
+#   "2034-06-01", 1.2 * MM_S2)` gives the smallest a_c whose minimum-time transfer arrives on
+#   the date (about 1.13 mm/s^2 here). It also says whether the 1.2 mm/s^2 sail reaches it; a
+#   larger sail flies that transfer with its voltage lowered (`examples/transfer_fixed_dates.toml`).

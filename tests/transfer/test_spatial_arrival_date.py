@@ -9,8 +9,8 @@ import pytest
 
 from esail.constants import DAY, MM_S2
 from esail.errors import InputError
-from esail.transfer.spatial.arrival_date import (TOLERANCE, ArrivalDateStatus, _illinois, _latest_bracket,
-                                                 arrival_on)
+from esail.transfer.spatial.arrival_date import (TOLERANCE, ArrivalDateStatus, _latest_bracket, arrival_on,
+                                                 regula_falsi)
 
 
 class _Model:
@@ -29,7 +29,7 @@ def test_the_root_of_the_arrival_is_found_in_few_steps():
     epochs = np.linspace(0.0, 400.0 * DAY, 9)
     f = np.array([m.arrival(e) for e in epochs]) - m.t_a
     bracket = _latest_bracket(epochs, f)
-    d = _illinois(m, *bracket, 16)
+    d = regula_falsi(lambda e: m.arrival(e) - m.t_a, *bracket, 16)
     assert abs(m.arrival(d) - m.t_a) < TOLERANCE
     assert m.solves < 9 + 12
 
