@@ -31,7 +31,7 @@ import numpy as np
 from ...scales import HELIO
 from ..results import Attempt
 from .boundary import OrbitArrival
-from .shooting import SpatialProblem, newton_solve
+from .shooting import SpatialProblem
 
 __all__ = ["Shifted", "slip_search", "SLIP_BEHIND", "SLIP_STEPS"]
 
@@ -115,7 +115,9 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     body : Trajectory
         The target in that frame, time from the requested date.
     free : tuple
-        (orbit, z_free): the free-phase arrival orbit in that frame and the free-phase unknowns.
+        (orbit, z_free, shape, z_circle): the free-phase arrival orbit in that frame, the free-phase
+        unknowns, the arrival orbit's deformation shape(s) from the circle (s = 0) to the target's
+        osculating orbit (s = 1), and the free-phase unknowns on the circle.
     lead : float
         The target's lead over the free-phase arrival point [rad of mean anomaly], positive.
 
@@ -125,7 +127,6 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
         (wait (canonical), the slipped departure in the search's frame, the rendezvous
         unknowns in that frame), or None when the slip found no verified extremal.
     """
-    from .orbits import Orbit
     from .rendezvous import _departure_at, _elements, _march, rotate_costates, target_lead
 
     law, a_nd, meter, attempts = search
@@ -139,13 +140,7 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
         return None
 
     def turned(w: float, arr: Any = orbit) -> tuple[SpatialProblem, np.ndarray, np.ndarray]:
-        """The free-phase problem leaving ``w`` later, in the frame turned with the departure (so the
-        unknowns change little with w): (problem, the turn (3, 3), the departure state in Q)."""
-        x = _in_frame(Q, departure.trajectory.state(w))
-        turn = math.atan2(x[1], x[0])
-        arr = Orbit(arr.a, arr.e, arr.i, arr.raan - turn, arr.argp)
-        dep = _departure_at(departure, _in_frame(_rot_z(turn), x), v_inf)
-        return SpatialProblem(law, a_nd, dep, OrbitArrival(arr), meter=meter), _rot_z(turn), x
+        return _turned(search, departure, Q, w, arr)
 
     z_free = _via_circle(search, turned, shape, z_circle, (lead + SLIP_BEHIND[0]) / rate)
     if z_free is None:
@@ -184,6 +179,21 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     return None
 
 
+def _turned(search: tuple, departure: Any, Q: np.ndarray, w: float,
+            arr: Any) -> tuple[SpatialProblem, np.ndarray, np.ndarray]:
+    """The free-phase problem to ``arr`` leaving ``w`` later, in the frame turned with the departure
+    (so the unknowns change little with w): (problem, the turn (3, 3), the departure state in Q)."""
+    from .orbits import Orbit
+    from .rendezvous import _departure_at
+
+    law, a_nd, meter, _attempts = search
+    x = _in_frame(Q, departure.trajectory.state(w))
+    turn = math.atan2(x[1], x[0])
+    arr = Orbit(arr.a, arr.e, arr.i, arr.raan - turn, arr.argp)
+    dep = _departure_at(departure, _in_frame(_rot_z(turn), x), float(getattr(departure, "v_inf", 0.0)))
+    return SpatialProblem(law, a_nd, dep, OrbitArrival(arr), meter=meter), _rot_z(turn), x
+
+
 def _via_circle(search: tuple, turned: Any, shape: Any, z_circle: np.ndarray,
                 wait: float) -> tuple[float, np.ndarray] | None:
     """The free-phase extremal leaving ``wait`` later: the departure moved on with the arrival
@@ -198,7 +208,7 @@ def _via_circle(search: tuple, turned: Any, shape: Any, z_circle: np.ndarray,
                f"departure slipped {days:.2f} days (arrival circle)", attempts, meter, first=1.0)
     if z is not None and FREE_SHAPE > 0.0:
         z = _march(lambda s: turned(wait, shape(s * FREE_SHAPE))[0], z,
-                   f"then at that date the circle towards the target's orbit", attempts, meter)
+                   "then at that date the circle towards the target's orbit", attempts, meter)
     return None if z is None else (wait, z)
 
 
