@@ -18,11 +18,12 @@ import shutil
 import tempfile
 import uuid
 from pathlib import Path
-from typing import Callable, Iterator, Mapping, Sequence
-
-import numpy as np
+from typing import TYPE_CHECKING, Callable, Iterator, Mapping, Sequence
 
 from .errors import EsailError, InputError
+
+if TYPE_CHECKING:  # numpy is imported by write_csv: ``esail <command> --help`` needs none of it
+    import numpy as np
 
 __all__ = ["OutputError", "check_output_dir", "atomic_output_dir", "atomic_write", "write_csv"]
 
@@ -195,6 +196,8 @@ def write_csv(
     OSError
         If the file cannot be written.
     """
+    import numpy as np
+
     names = list(columns)
     data = [np.asarray(columns[n]) for n in names]
     lengths = {len(d) for d in data}
