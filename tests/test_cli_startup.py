@@ -41,6 +41,12 @@ def test_transfer_loads_no_other_command_nor_other_scenario_model() -> None:
     assert not {"scipy", "scipy.optimize", "esail.thrust.tables"} & loaded
 
 
+def test_a_command_help_needs_no_numerical_library() -> None:
+    loaded = _modules_after("from esail.cli import main\nmain(['transfer', '--help'])\n")
+    heavy = {"numpy", "heyoka", "pydantic", "matplotlib"}
+    assert not heavy & loaded, sorted(heavy & loaded)
+
+
 def test_every_command_is_still_listed_and_aliases_are_hidden() -> None:
     names = list(cli.commands)
     for a in analyses().values():
