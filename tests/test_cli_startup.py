@@ -37,6 +37,9 @@ def test_transfer_loads_no_other_command_nor_other_scenario_model() -> None:
     assert not OTHER_COMMANDS & loaded, sorted(OTHER_COMMANDS & loaded)
     others = {f"esail.{name}.scenario" for name in analyses() if name != "transfer"} | {"esail.sweep.scenario"}
     assert not others & loaded, sorted(others & loaded)
+    # esail's own names are looked up without the whole registry (every analysis module)
+    modules = {f"esail.{name}.analysis" for name in analyses() if name != "transfer"}
+    assert not modules & loaded, sorted(modules & loaded)
     assert "matplotlib" in loaded
     assert not {"scipy", "scipy.optimize", "esail.thrust.tables"} & loaded
 

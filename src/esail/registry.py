@@ -9,7 +9,9 @@ package installed beside esail adds an analysis, its command, its scenario model
 targets without editing esail. The command-line group, the scenario loader, the sweep layer,
 ``esail cases --kind``, the report and the API docs all take their lists from :func:`analyses`.
 
-Loading the registry imports only the light ``analysis.py`` modules.
+Loading the registry imports only the light ``analysis.py`` modules; looking up one of esail's
+own analyses by its name imports only that one (the entry points are read when the whole list,
+an alias or another package's analysis is asked for).
 """
 
 from __future__ import annotations
@@ -117,6 +119,8 @@ def canonical_name(name: str) -> str:
     InputError
         When no registered analysis has that name or alias.
     """
+    if name in BUILTIN:  # esail's own names are always its own analyses: no need to read the table
+        return name
     table = analyses()
     if name in table:
         return name
@@ -141,6 +145,8 @@ def resolve_name(name: str) -> str:
     str
         The analysis name for a name or alias, else ``name`` itself.
     """
+    if name in BUILTIN:  # as in canonical_name: esail's own names need no table
+        return name
     table = analyses()
     if name in table:
         return name
@@ -165,6 +171,8 @@ def get_analysis(name: str) -> Analysis:
     InputError
         When no registered analysis has that name or alias.
     """
+    if name in BUILTIN:  # its own module only, not every analysis and the entry points
+        return importlib.import_module(f"esail.{name}.analysis").ANALYSIS
     return analyses()[canonical_name(name)]
 
 

@@ -140,13 +140,14 @@ def parse_scenario(data: Any, source: str = "scenario") -> ScenarioModel:
     ScenarioError
         With one line naming the key, the value and the valid range (or the valid keys).
     """
-    from .registry import analyses, analysis_module, resolve_name
+    from .registry import BUILTIN, analyses, analysis_module, resolve_name
 
     named = data.get("analysis") if isinstance(data, dict) else None
     named = resolve_name(named) if isinstance(named, str) else None
     # the one model needed (each package registers its model in its module ``scenario``); for a
     # sweep, or a name to refuse with the list of valid ones, every model
-    if named not in analyses() or analysis_module(named, "scenario") is None or named not in SCENARIO_TYPES:
+    known = named in BUILTIN or named in analyses()
+    if not known or analysis_module(named, "scenario") is None or named not in SCENARIO_TYPES:
         import esail.sweep.scenario  # noqa: F401  (registers analysis = "sweep")
 
         for name in analyses():
