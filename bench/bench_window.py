@@ -3,10 +3,14 @@
 Run:  python bench/bench_window.py [--dates 10 30 100] [--workers 2] [--cold 5]
 
 1. Earth to Mars rendezvous at a_c = 1 mm/s^2 (refined) from a cold start on ``--cold`` departure
-   dates spread over 2031-2033: wall time, work (integration steps x systems) and residual
-   evaluations per solve; median and the spread. The floor beside it: one propagation of the
-   converged extremal with its tangents (the cost of one Newton iteration), built in the same
-   process, so the ratio says how many such propagations the cold start costs.
+   dates spread over 2031-2033: wall time, work (integration steps x systems), residual
+   evaluations (with or without the tangents) and the departure slip (days the sail waits with
+   Earth when Mars is ahead of the free-phase arrival point) per solve; median and the spread.
+   The process's first solve (imports, the integrators loaded from heyoka's cache) is timed apart,
+   on a date outside the list, so every listed date is a cold start in a warm process. The floor
+   beside it: one propagation of the converged extremal with its tangents (the cost of one
+   Newton iteration), built in the same process, so the ratio says how many such propagations the
+   cold start costs.
 2. The window scan 2031-01-01..2033-01-01 for each ``--dates`` count on a LocalCluster of
    ``--workers`` processes (cluster start timed apart): seconds, seconds per date, dates
    converged, and the growth exponent between consecutive counts (1 = linear).
@@ -37,6 +41,9 @@ def _cold_starts(n: int) -> None:
 
     shooting.SpatialProblem.evaluate = counted
     start, end = parse_date("2031-01-01"), parse_date("2033-01-01")
+    t = time.perf_counter()
+    body_transfer("earth", "mars", "2030-06-01", 1.0 * MM_S2)
+    print(f"the process's first solve (2030-06-01, not counted): {time.perf_counter() - t:.2f} s")
     rows = []
     for e in np.linspace(start, end, n):
         counter["n"] = 0
@@ -45,9 +52,11 @@ def _cold_starts(n: int) -> None:
         rows.append((time.perf_counter() - t, res.transfer.work, counter["n"], res.success, res.tof_days, res))
     shooting.SpatialProblem.evaluate = orig
     print("cold start, Earth -> Mars rendezvous, 1 mm/s^2, refined")
-    print(f"{'date':>22} {'ok':>3} {'days':>8} {'s':>7} {'work':>9} {'evals':>6}")
+    print(f"{'date':>22} {'ok':>3} {'days':>8} {'wait':>7} {'s':>7} {'work':>9} {'evals':>6}")
     for sec, work, evals, ok, days, res in rows:
-        print(f"{res.summary()['departure_date'][:19]:>22} {str(ok):>3} {days:8.2f} {sec:7.2f} {work:9.3g} {evals:6d}")
+        wait = res.transfer.wait / 86400.0
+        print(f"{res.summary()['departure_date'][:19]:>22} {str(ok):>3} {days:8.2f} {wait:7.2f} {sec:7.2f} "
+              f"{work:9.3g} {evals:6d}")
     secs = [r[0] for r in rows]
     print(f"median {statistics.median(secs):.2f} s, min {min(secs):.2f} s, max {max(secs):.2f} s; "
           f"{sum(r[3] for r in rows)} of {n} converged")
@@ -68,11 +77,12 @@ def _floor(res, median_s: float) -> None:
     from esail.bodies import BodyTrajectory
 
     law, a_c = spatial_law("refined", None, 1.0 * MM_S2)
-    x0 = BodyTrajectory("earth", res.departure_epoch).state_si(0.0)
+    launch = res.departure_epoch + res.transfer.wait      # the extremal leaves then (after a slip)
+    x0 = BodyTrajectory("earth", launch).state_si(0.0)
     prob = SpatialProblem(law, thrust_scale_nd(a_c, law.exponent, HELIO), HyperbolicDeparture(tuple(x0[:3]), tuple(x0[3:])),
-                          TargetArrival(BodyTrajectory("mars", res.departure_epoch)))
+                          TargetArrival(BodyTrajectory("mars", launch)))
     z = np.array(res.transfer.z)
-    prob.evaluate(z)
+    assert np.max(np.abs(prob.evaluate(z)[0])) < 1e-8      # the converged extremal's problem
     t = time.perf_counter()
     for _ in range(5):
         prob.evaluate(z)
