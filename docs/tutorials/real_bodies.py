@@ -74,8 +74,8 @@ ax.figure.savefig("window.png", dpi=80)
 # this page: each solves 5-15 transfers):
 #
 # * the arrival date fixed and the departure free in a window:
-#   `esail.transfer.spatial.arrival_date.arrival_on("earth", "mars", "2034-07-20", "2031-01-01",
-#   "2031-02-15", 1.0 * MM_S2)` gives the latest departure that arrives on that date
+#   `esail.transfer.spatial.arrival_date.arrival_on("earth", "mars", "2034-07-20", "2032-02-15",
+#   "2032-03-31", 1.0 * MM_S2)` gives the latest departure that arrives on that date
 #   (`examples/window_arrive_on_date.toml`);
 # * the departure and the arrival both fixed:
 #   `esail.transfer.spatial.fixed_dates.required_acceleration("earth", "mars", "2032-03-01",
