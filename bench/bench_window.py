@@ -47,19 +47,21 @@ def _cold_starts(n: int) -> None:
     rows = []
     for e in np.linspace(start, end, n):
         counter["n"] = 0
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         res = body_transfer("earth", "mars", float(e), 1.0 * MM_S2)
-        rows.append((time.perf_counter() - t, res.transfer.work, counter["n"], res.success, res.tof_days, res))
+        rows.append((time.perf_counter() - t, res.transfer.work, counter["n"], res.success, res.tof_days, res,
+                     time.process_time() - cpu))
     shooting.SpatialProblem.evaluate = orig
     print("cold start, Earth -> Mars rendezvous, 1 mm/s^2, refined")
-    print(f"{'date':>22} {'ok':>3} {'days':>8} {'wait':>7} {'s':>7} {'work':>9} {'evals':>6}")
-    for sec, work, evals, ok, days, res in rows:
+    print(f"{'date':>22} {'ok':>3} {'days':>8} {'wait':>7} {'s':>7} {'cpu s':>7} {'work':>9} {'evals':>6}")
+    for sec, work, evals, ok, days, res, cpu in rows:
         wait = res.transfer.wait / 86400.0
         print(f"{res.summary()['departure_date'][:19]:>22} {str(ok):>3} {days:8.2f} {wait:7.2f} {sec:7.2f} "
-              f"{work:9.3g} {evals:6d}")
-    secs = [r[0] for r in rows]
-    print(f"median {statistics.median(secs):.2f} s, min {min(secs):.2f} s, max {max(secs):.2f} s; "
-          f"{sum(r[3] for r in rows)} of {n} converged")
+              f"{cpu:7.2f} {work:9.3g} {evals:6d}")
+    secs, cpus = [r[0] for r in rows], [r[6] for r in rows]
+    print(f"median {statistics.median(secs):.2f} s, min {min(secs):.2f} s, max {max(secs):.2f} s "
+          f"(process CPU time: median {statistics.median(cpus):.2f} s, the wall time less the waits of a "
+          f"loaded machine); {sum(r[3] for r in rows)} of {n} converged")
     ok = [r[5] for r in rows if r[3]]
     if ok:
         _floor(ok[0], statistics.median(secs))
