@@ -16,16 +16,20 @@ orbit-plane frame, each homotopy by :func:`_march` (secant-predicted Newton step
 failure):
 
 1. *free phase*: the planar solver's circle-to-circle extremal (departure radius to the target's
-   semi-major axis) with the departure state and the arrival orbit deformed into the real
-   departure state and the target's osculating orbit, the arrival phase free: the minimum time
-   T* to the target's orbit, arriving at mean anomaly M*;
+   semi-major axis) with the departure state deformed into the real one and the arrival circle
+   deformed :data:`FREE_SHAPE` of the way to the target's osculating orbit, the arrival phase
+   free: the minimum time T* to that orbit, arriving at mean anomaly M*;
 2. *phase*: a Keplerian stand-in on that orbit, at M* at T* (so the free-phase extremal meets
    it), moved back in phase to the real body's (a flyby first releases the arrival velocity);
 3. the stand-in deformed into the real body (its ephemeris).
 
 A target *ahead* of M* at T* cannot be reached from the free-phase extremal by moving the phase
-forward (a fold, measured), so it is taken a revolution less its lead behind: a verified extremal
-that can be longer than the minimum (docs/transfer.md gives the measured cases).
+forward (a fold, measured: the optimum there has a singular arc), so the departure slips to the
+date at which it is not (:mod:`.slip`: the sail waits with the departure body); where the
+departure's trajectory is not known (a bare state) or the slip fails, the target is taken a
+revolution less its lead behind, a verified extremal that can be far longer than the minimum
+(docs/bodies.md gives the measured cases). The continuation steps are chord iterations
+(:func:`.shooting.chord_solve`).
 """
 
 from __future__ import annotations
@@ -357,8 +361,8 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     gap = target_lead(orbit, z_free, body)     # the body's lead at T* [rad of mean anomaly]
     # the target behind the free-phase arrival: its phase is continued back to the real one; ahead
     # of it, that extremal is a fold (measured: no neighbour on that side, for a moving target or a
-    # fixed point moved on along the orbit), so the target is taken the other way round, a whole
-    # revolution less one lead behind: a verified extremal, but not always the shortest (docs/transfer.md)
+    # fixed point moved on along the orbit), so the departure slips until the target is behind;
+    # failing that, the target is taken the other way round, a revolution less one lead behind
     search = (law, a_nd, meter, attempts)
     if gap > 0.0 and getattr(departure, "trajectory", None) is not None:    # ahead: the departure slips
         from .slip import slip_search
