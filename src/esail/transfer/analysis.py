@@ -304,7 +304,7 @@ def _write_study(run_: TransferRun, directory: Path) -> list[Path]:
     files = [directory / n for n in ("study.csv", "summary.json", "study.png")]
     tb.to_csv(files[0], index=False)
     files[1].write_text(json.dumps({"param": s.param, "seconds": st.seconds, "message": st.message}, indent=2))
-    fig, (a,) = new_axes(1)
+    fig, (a,) = new_axes(1, layout="fixed")  # plain axes: no layout pass at the save
     plot_study(st, ax=a)
     fig.savefig(files[2], dpi=110)
     return files
@@ -329,7 +329,7 @@ def _write_spatial(run_: TransferRun, directory: Path) -> list[Path]:
     fig, axes = new_axes_3d()
     plot_transfer_3d(res, orbits=orbits, radii=radii, axes=axes)
     fig.savefig(files[2], dpi=110)
-    fig, axes = new_axes(3)
+    fig, axes = new_axes(3, layout="fixed")
     plot_controls_3d(res, axes=axes)
     fig.savefig(files[3], dpi=110)
     return files
