@@ -18,7 +18,8 @@ all of them alike:
 
 Printed: the medians, the command as a multiple of the floor, what the command adds to the
 floor, and the CPU time (user + system) of the command and of the floor (on a shared machine the
-wall clock mostly measures the other processes; the CPU time much less so). Target (issue 18): the command under 2.5 s on a quiet 2-core machine.
+wall clock mostly measures the other processes; the CPU time much less so). Target (issue 18):
+the command under 2.5 s on a quiet 2-core machine.
 
 ``--bytecode``: ``cached`` runs the subprocesses as an installed esail runs, with Python's
 compiled bytecode kept between runs (in a cache folder of its own under the temporary directory,

@@ -2,9 +2,9 @@
 
 Each analysis's command lives in its package (``esail.<name>.cli``) and is found here through
 the registry (:mod:`esail.registry`), imported only when it is looked up, so that ``esail
-transfer`` loads no other command's module; nothing is computed in this module. Every user mistake ends in
-one line on stderr and a non-zero exit status; output directories are written whole or not at
-all (:func:`esail.io.atomic_output_dir`).
+transfer`` loads no other command's module; nothing is computed in this module. Every user
+mistake ends in one line on stderr and a non-zero exit status; output directories are written
+whole or not at all (:func:`esail.io.atomic_output_dir`).
 """
 
 from __future__ import annotations
