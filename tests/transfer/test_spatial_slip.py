@@ -71,3 +71,15 @@ def test_target_ahead_slips_instead_of_going_the_long_way(tmp_path, date: str, l
     week = body_transfer("earth", "mars", res.departure_epoch + 7.0 * DAY, 1.0 * MM_S2, guess=res)
     assert week.success and math.isclose(week.arrival_epoch, res.arrival_epoch, abs_tol=1.0)
     assert math.isclose(week.transfer.wait, wait - 7.0 * DAY, abs_tol=1.0)
+
+
+@pytest.mark.slow  # one cold start, a few seconds
+def test_flyby_of_a_target_ahead_slips_too() -> None:
+    """A flyby of Mars on 2031-01-01 (ahead of the free-phase point): the departure slips and the
+    position meets Mars's (the long way round took 1041.4 days there before the slip)."""
+    from esail.transfer.spatial.missions import body_transfer
+
+    res = body_transfer("earth", "mars", "2031-01-01", 1.0 * MM_S2, flyby=True)
+    assert res.success, res.message
+    assert res.transfer.wait > 30.0 * DAY and res.tof_days < 700.0
+    assert res.miss()[0] < 1e3

@@ -63,7 +63,6 @@ FREE_SHAPE = 0.5
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
 PHASE_FIRST = math.radians(4.0)
-CHORD = True
 
 
 @dataclass(frozen=True)
@@ -487,7 +486,8 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
     z = np.array(z0, float)
     side = "ahead" if lead > 0.0 else "behind"
     if isinstance(arrival, FlybyArrival):     # the rendezvous extremal first, its arrival velocity released
-        z = _march(lambda w: problem(0.0, 0.0, w), z, "arrival velocity released", attempts, meter)
+        z = _march(lambda w: problem(0.0, 0.0, w), z, "arrival velocity released", attempts, meter,
+                   chord=False)     # measured: the chord iteration stalls there (2031-01-01), Newton does not
     if z is not None:
         z = _march(problem, z, f"target's phase moved to the real one ({abs(math.degrees(lead)):.0f} deg {side})",
                     attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)))
@@ -498,8 +498,9 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
 
 
 def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, first: float = 0.25,
-           min_step: float = 1.0 / 1024.0, reached: list | None = None) -> np.ndarray | None:
-    """Continue the solution ``z0`` of make(0) to make(1) by Newton steps from secant predictions
+           min_step: float = 1.0 / 1024.0, reached: list | None = None, chord: bool = True) -> np.ndarray | None:
+    """Continue the solution ``z0`` of make(0) to make(1) by chord steps (:func:`.shooting.chord_solve`;
+    Newton's with ``chord`` False) from secant predictions
     (grown by 1.5 on success, at most 0.5; halved on failure), the end verified.
 
     Newton alone, without the Levenberg-Marquardt fallback of :func:`.solve._follow`: a failed step
@@ -519,7 +520,7 @@ def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, fi
         s_new = min(1.0, s_cur + h)
         pred = z_cur if prev is None else z_cur + (z_cur - prev[1]) * (s_new - s_cur) / (s_cur - prev[0])
         prob = make(s_new)
-        ok, z, norm, _it = chord_solve(prob, pred, 1e-10) if CHORD else newton_solve(prob, pred, 1e-10, 12)
+        ok, z, norm, _it = chord_solve(prob, pred, 1e-10) if chord else newton_solve(prob, pred, 1e-10, 12)
         steps += 1
         verdict = _light_accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
         if verdict[0]:
