@@ -72,8 +72,12 @@ A_STEP = math.log(1.5)
 REVS_MIN = 5.0
 #: the seed's work at most (work units, integration steps), within its share of the search
 SEED_MAX_WORK = 3.0e6
-#: the smoothed shooting's tolerance on |F|_inf
+#: the smoothed shooting's tolerance on |F|_inf (first solve)
 SMOOTH_TOL = 1e-9
+#: a continuation step: Gauss-Newton-like LM to |F|_inf <= WALK_TOL in WALK_ITER iterations at
+#: most, given up after WALK_STALL iterations without a threefold gain (then the step is halved;
+#: measured on the six long classical spirals of the grid: 18 % less work than 20 iterations to 1e-9)
+WALK_TOL, WALK_ITER, WALK_STALL = 1e-8, 10, 4
 
 
 def smoothed_hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any) -> Any:
@@ -294,7 +298,8 @@ def _walk(w: _Walk, x_end: float, step: float, problem_at: Any, t_scale: Any, me
             zp[2] += t_scale(x_new) - t_scale(w.x)
         else:
             zp = w.z + (x_new - w.x) / (w.x - w.prev[0]) * (w.z - w.prev[1])
-        res = lm_solve(problem_at(x_new), zp, tol=SMOOTH_TOL, max_iter=20, damping="weak", work_limit=work_limit)
+        res = lm_solve(problem_at(x_new), zp, tol=WALK_TOL, max_iter=WALK_ITER, stall=WALK_STALL, damping="weak",
+                       work_limit=work_limit)
         w.solves += 1
         if not res.success:
             return Step.REJECT
