@@ -54,8 +54,10 @@ def test_inputs_are_checked():
 
 @pytest.mark.slow  # some ten DE421 rendezvous solves: minutes on two cores
 def test_earth_mars_arriving_on_a_date():
-    # measured: leaving on 2031-01-01 ... 2031-02-15 (4 dates) arrives from 2034-06-08 to 2034-08-29
-    res = arrival_on("earth", "mars", "2034-07-20", "2031-01-01", "2031-02-15", 1.0 * MM_S2, dates=4)
+    # measured: leaving on 2032-02-15 ... 2032-03-31 (4 dates) arrives from 2034-06-13 to 2034-09-07
+    # (Mars behind the free-phase arrival point; in 2031-01 it is ahead, the departure slips and
+    # every date of that window arrives on one date, 2032-08-18)
+    res = arrival_on("earth", "mars", "2034-07-20", "2032-02-15", "2032-03-31", 1.0 * MM_S2, dates=4)
     assert res.success and res.status is ArrivalDateStatus.OK, res.message
     assert abs(res.transfer.arrival_epoch - res.arrival_epoch) <= TOLERANCE
     assert res.transfer.success and res.transfer.miss()[0] < 1e3
