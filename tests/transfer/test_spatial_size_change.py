@@ -22,6 +22,7 @@ from esail.constants import AU, DEG
 pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not installed")
 
 EARTH = planet_orbit("earth", circular=True)
+EARTH_CIRCLE = circular_orbit(AU)
 # arrival, circular?, the flight time of docs/transfer.md [days]
 # The Mercury row's 201-node collocation from the extremal converged in 35 IPOPT iterations in one
 # process and exceeded 3000 in another, from the same extremal (591.21263 d): an open
@@ -38,7 +39,7 @@ def test_which_transfers_get_the_second_opinion():
     dep = OrbitDeparture(circular_orbit(AU))
     assert polishable(law, dep, OrbitArrival(planet_orbit("mars")))
     assert not polishable(law, dep, OrbitArrival(circular_orbit(1.524 * AU)))           # coplanar circles
-    assert not polishable(law, dep, OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3)))     # a pure plane change
+    assert polishable(law, dep, OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3)))     # a pure plane change (long ones)
     photon, _ = spatial_law("photon", None, MM_S2)
     assert not polishable(photon, dep, OrbitArrival(planet_orbit("mars")))
 
@@ -72,3 +73,33 @@ def test_size_and_plane_changes_indirect_equals_direct(row):
     d = direct_transfer_3d(EARTH, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=201))
     assert d.success, d.message
     assert d.tof == pytest.approx(ind.tof, rel=1e-4)
+
+
+def test_a_short_plane_change_takes_no_second_opinion():
+    """One revolution or less: the cold start and the collocation agree there (docs), so no IPOPT."""
+    from types import SimpleNamespace
+
+    from esail.transfer.spatial.polish import PLANE_CHANGE_PERIODS, direct_polish
+
+    law, _ = spatial_law("refined", None, MM_S2)
+    dep, arr = OrbitDeparture(circular_orbit(AU)), OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3))
+    attempts = []
+    short = SimpleNamespace(success=True, tof=0.99 * PLANE_CHANGE_PERIODS * dep.orbit.period, a_c=MM_S2)
+    assert direct_polish(short, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
+    failed = SimpleNamespace(success=False, tof=math.nan, a_c=MM_S2)
+    assert direct_polish(failed, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
+
+
+@pytest.mark.slow  # the walk's cold start, a 201- and a 401-node collocation, the re-solve: 3-5 min
+def test_a_long_plane_change_is_shortened_by_the_second_opinion():
+    """1 au inclined 30 deg at 1 mm/s^2: the family walk crosses at 1183.99 days; the collocation
+    from it, refined on 401 nodes, seeds a verified extremal 11 % shorter, which the collocation
+    on 401 nodes confirms."""
+    arr = circular_orbit(AU, 30 * DEG, 0.3)
+    ind = min_time_transfer_3d(EARTH_CIRCLE, arr, MM_S2)
+    assert ind.success and "refined" in ind.method, ind.method
+    cold = min(a.tof for a in ind.attempts if a.verified and not a.start.startswith("the collocation"))
+    assert ind.tof < 0.95 * cold
+    assert ind.residual < 1e-9 and ind.h_drift < 1e-8
+    d = direct_transfer_3d(EARTH_CIRCLE, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=401))
+    assert d.success and d.tof == pytest.approx(ind.tof, rel=1e-4)

@@ -35,7 +35,8 @@ from .boundary import OrbitArrival, OrbitDeparture, orbit_state_nd
 from .laws import SpatialLaw
 from .shooting import SpatialProblem
 
-__all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS"]
+__all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
+           "PLANE_CHANGE_PERIODS", "REFINE"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -45,6 +46,16 @@ SHORTER = 1e-4
 #: a capped budget: on the Mercury row it failed after IPOPT's default 3000 (133 s); on Mars's mean
 #: orbit it converges in 494.
 COLLOCATIONS = (("from the extremal", 201, 300), ("from the crude guess", 101, 800))
+#: A pure plane change (same size, free phases) gets the collocation from the extremal only, and
+#: only once it lasts this many departure periods: there the cold start walks families in the
+#: arrival anomaly and may cross on a local one (measured, 1 au inclined 30 deg at 1 mm/s^2: the
+#: walk's 1183.99 days against 1055.32 through the collocation); a shorter one is a single
+#: revolution, where the cold start and the collocation agree (10 deg: 3.7e-7).
+PLANE_CHANGE_PERIODS = 1.5
+#: Where a shorter plane-change collocation's seeds do not converge, it is refined on this many
+#: nodes (from itself, IPOPT iterations at most) and seeds again: 201 nodes over three
+#: revolutions were 1.4 % long (1070.57 against 1055.32 days), too far for Newton.
+REFINE = (401, 400)
 
 
 def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
@@ -71,7 +82,14 @@ def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
     dep, arr = departure.orbit, arrival.orbit
     coplanar = float(dep.normal @ arr.normal) > 1.0 - 1e-12
     circles = dep.e == 0.0 and arr.e == 0.0
-    return abs(arr.a / dep.a - 1.0) >= 0.03 and not (coplanar and circles)
+    return (abs(arr.a / dep.a - 1.0) >= 0.03 or _plane_change(departure, arrival)) and not (coplanar and circles)
+
+
+def _plane_change(departure: OrbitDeparture, arrival: OrbitArrival) -> bool:
+    """Whether the transfer is a pure plane change: circles of one size in different planes."""
+    dep, arr = departure.orbit, arrival.orbit
+    return (dep.e == 0.0 and arr.e == 0.0 and abs(arr.a / dep.a - 1.0) < 1e-9
+            and float(dep.normal @ arr.normal) <= 1.0 - 1e-12)
 
 
 def seed_from_direct(prob: SpatialProblem, direct: Any) -> np.ndarray:
@@ -166,29 +184,46 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         (problem, z, identity) of the shorter verified extremal, or None.
     """
     from . import direct as dm
-    from .solve import _try
 
     if not dm.available():
         return None
+    plane = _plane_change(departure, arrival)
+    if plane and not (res.success and res.tof >= PLANE_CHANGE_PERIODS * departure.orbit.period):
+        return None
     prob, best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None
     t_best = res.tof if res.success else math.inf
-    for where, nodes, iterations in COLLOCATIONS:
-        if where == "from the extremal" and not res.success:
-            continue
-        d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max,
-                                  guess=res if where == "from the extremal" else None,
+
+    def collocate(where: str, guess: Any, nodes: int, iterations: int) -> Any:
+        d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=guess,
                                   options=dm.DirectOptions3D(nodes=nodes, max_iter=iterations))
         shorter = d.success and d.tof < t_best * (1.0 - SHORTER)
         note = f"{d.message}; {d.tof_days:.6g} days" if d.success else d.message
         attempts.append(Attempt(f"collocation {where}", d.success, False, 0.0 if d.success else math.inf, d.tof, 0,
                                 note + ("" if not d.success else ", shorter: re-solved from it" if shorter else
                                         ", not shorter")))
-        if not shorter:
+        return d if shorter else None
+
+    for where, nodes, iterations in COLLOCATIONS[:1] if plane else COLLOCATIONS:
+        if where == "from the extremal" and not res.success:
             continue
-        for label, z0 in (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d))):
-            z = None if z0 is None else _try(prob, z0, f"the collocation's optimum {where} (costates from {label})",
-                                             attempts)
-            if z is not None and prob.split(z)[2] * HELIO.time < t_best:
-                best, t_best = z, prob.split(z)[2] * HELIO.time
-                break
+        d = collocate(where, res if where == "from the extremal" else None, nodes, iterations)
+        z = None if d is None else _reseed(prob, d, where, attempts, t_best)
+        if z is None and d is not None and plane:
+            d = collocate(f"{where}, refined on {REFINE[0]} nodes", d, *REFINE)
+            z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best)
+        if z is not None:
+            best, t_best = z, prob.split(z)[2] * HELIO.time
     return None if best is None else (prob, best, np.eye(3))
+
+
+def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t_best: float) -> np.ndarray | None:
+    """The verified extremal shorter than ``t_best`` [s] from a collocation's seeds (multipliers
+    first, then control), or None."""
+    from .solve import _try
+
+    for label, z0 in (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d))):
+        z = None if z0 is None else _try(prob, z0, f"the collocation's optimum {where} (costates from {label})",
+                                         attempts)
+        if z is not None and prob.split(z)[2] * HELIO.time < t_best:
+            return z
+    return None
