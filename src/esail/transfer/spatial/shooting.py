@@ -270,8 +270,8 @@ def newton_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_i
     return norm < tol, z, norm, max_iter
 
 
-def chord_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 16,
-                refresh: int = 2) -> tuple[bool, np.ndarray, float, int]:
+def chord_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 12,
+                refresh: int = 3) -> tuple[bool, np.ndarray, float, int]:
     """Newton's iteration with the Jacobian held and updated by Broyden's rank-one rule (a chord
     iteration), refreshed by a full evaluation where a step does not halve |F|, ``refresh`` times
     at most: each plain iteration costs one propagation without the tangents, about an eighth of
