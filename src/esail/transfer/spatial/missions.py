@@ -139,7 +139,8 @@ class BodyTransferResult:
         Returns
         -------
         dict
-            The transfer's summary with the bodies, dates and arrival differences.
+            The transfer's summary with the bodies, dates and arrival differences
+            (``thrust_start_date``: the departure date plus a slip's wait, :mod:`.slip`).
         """
         from ...bodies import format_date
 
@@ -148,6 +149,7 @@ class BodyTransferResult:
         out.update({"departure_body": self.departure_body, "target": self.target, "flyby": self.flyby,
                     "v_inf_km_s": self.v_inf / 1e3, "departure_date": format_date(self.departure_epoch),
                     "departure_epoch_tdb_s": self.departure_epoch,
+                    "thrust_start_date": format_date(self.departure_epoch + self.transfer.wait) if self.success else None,
                     "arrival_date": format_date(self.arrival_epoch) if self.success else None,
                     "arrival_epoch_tdb_s": self.arrival_epoch if self.success else None,
                     "arrival_position_difference_m": miss_r if self.success else None,
