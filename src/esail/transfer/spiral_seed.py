@@ -55,7 +55,7 @@ EPS_END, EPS_STEP = 1e-4, math.log(3.0)
 #: the first solve's starts per law: (|delta0| [rad], |lam_r0| [n0], t1 over Eq. 49, eps). The
 #: classical's first two are near the extremals measured on its inward spirals to 0.3 au (0.2 to
 #: 1 mm/s^2: delta0 -101 to -105 deg, lam_r0 -0.835 to -0.846); the tangential spiral is the
-#: refined law's first (its own spiral start, Quarta & Mengali 2016 Sec. 5) and every law's last
+#: refined law's first (its own spiral start, Quarta & Mengali 2016 Sec. 5) and the classical's last
 FIRST_STARTS = {
     "classical": ((math.radians(104.0), 0.835, 1.05, 0.01), (math.radians(101.0), 0.84, 1.05, 0.01),
                   (math.radians(104.0), 0.835, 1.05, 0.03), (0.5 * math.pi, 1.0, 1.0, 0.03)),
@@ -76,7 +76,7 @@ SEED_MAX_WORK = 3.0e6
 SMOOTH_TOL = 1e-9
 #: a continuation step: Gauss-Newton-like LM to |F|_inf <= WALK_TOL in WALK_ITER iterations at
 #: most, given up after WALK_STALL iterations without a threefold gain (then the step is halved;
-#: measured on the six long classical spirals of the grid: 18 % less work than 20 iterations to 1e-9)
+#: measured on eight spirals of 5 to 22 revolutions: 18 % less work than 20 iterations to 1e-9)
 WALK_TOL, WALK_ITER, WALK_STALL = 1e-8, 10, 4
 
 
