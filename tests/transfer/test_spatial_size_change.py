@@ -103,3 +103,34 @@ def test_a_long_plane_change_is_shortened_by_the_second_opinion():
     assert ind.residual < 1e-9 and ind.h_drift < 1e-8
     d = direct_transfer_3d(EARTH_CIRCLE, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=401))
     assert d.success and d.tof == pytest.approx(ind.tof, rel=1e-4)
+
+
+def test_an_unconfirmed_shorter_collocation_is_said_in_the_message():
+    from esail.transfer.results import Attempt
+    from esail.transfer.spatial.polish import unconfirmed
+
+    tof = 1864.5 * DAY
+    att = [Attempt("collocation from the extremal", True, False, 0.0, 1864.49 * DAY, 0, "not shorter"),
+           Attempt("collocation from the crude guess", True, False, 0.0, 1532.5 * DAY, 0, "shorter"),
+           Attempt("collocation from the crude guess, refined on 401 nodes", True, False, 0.0, 1529.6 * DAY, 0, "")]
+    note = unconfirmed(att, tof)
+    assert "1529.60 days (18.0 % shorter)" in note and "local one" in note
+    assert unconfirmed(att[:1], tof) == ""
+    failed = [Attempt("collocation from the crude guess", False, False, math.inf, 1000 * DAY, 0, "failed")]
+    assert unconfirmed(failed, tof) == ""
+
+
+@pytest.mark.slow  # eight phase-fixed continuations and a regula falsi over the phase: 30-90 s
+def test_a_small_inclination_with_a_size_change_converges_through_the_phase_root():
+    """1 au -> 1.524 au inclined 1 deg: the free-phase release from the eight phase-fixed extremals
+    stalls (T(phase) is nearly flat); the root of the transversality condition over the phase does
+    not. Its time lies above the coplanar one and below every phase-fixed one."""
+    from esail.transfer import min_time_transfer
+
+    res = min_time_transfer_3d(EARTH_CIRCLE, circular_orbit(1.524 * AU, 1 * DEG, 0.3), MM_S2)
+    assert res.success, res.message
+    assert "root of its transversality condition" in res.method
+    fixed = [a.tof for a in res.attempts if a.start.endswith("(phase fixed)") and a.verified]
+    planar = min_time_transfer(AU, 1.524 * AU, MM_S2)
+    assert planar.tof < res.tof < min(fixed)
+    assert res.residual < 1e-9 and res.h_drift < 1e-8

@@ -36,7 +36,7 @@ from .laws import SpatialLaw
 from .shooting import SpatialProblem
 
 __all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
-           "PLANE_CHANGE_PERIODS", "REFINE"]
+           "PLANE_CHANGE_PERIODS", "REFINE", "unconfirmed"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -46,8 +46,8 @@ SHORTER = 1e-4
 #: a capped budget: on the Mercury row it failed after IPOPT's default 3000 (133 s); on Mars's mean
 #: orbit it converges in 494.
 COLLOCATIONS = (("from the extremal", 201, 300), ("from the crude guess", 101, 800))
-#: A pure plane change (same size, free phases) gets the collocation from the extremal only, and
-#: only once it lasts this many departure periods: there the cold start walks families in the
+#: A pure plane change (same size, free phases) gets the second opinion only once it lasts this
+#: many departure periods: there the cold start walks families in the
 #: arrival anomaly and may cross on a local one (measured, 1 au inclined 30 deg at 1 mm/s^2: the
 #: walk's 1183.99 days against 1055.32 through the collocation); a shorter one is a single
 #: revolution, where the cold start and the collocation agree (10 deg: 3.7e-7).
@@ -203,7 +203,7 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
                                         ", not shorter")))
         return d if shorter else None
 
-    for where, nodes, iterations in COLLOCATIONS[:1] if plane else COLLOCATIONS:
+    for where, nodes, iterations in COLLOCATIONS:
         if where == "from the extremal" and not res.success:
             continue
         d = collocate(where, res if where == "from the extremal" else None, nodes, iterations)
@@ -227,3 +227,29 @@ def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t
         if z is not None and prob.split(z)[2] * HELIO.time < t_best:
             return z
     return None
+
+
+def unconfirmed(attempts: list[Attempt], tof: float) -> str:
+    """A note for the result's message where a collocation of the second opinion was shorter than
+    the returned extremal by more than :data:`SHORTER` but no extremal converged from it ("" else).
+
+    Parameters
+    ----------
+    attempts : list of Attempt
+        The search's attempts.
+    tof : float
+        The returned extremal's flight time [s].
+
+    Returns
+    -------
+    str
+        The note (starting with "; "), or "".
+    """
+    from ...constants import DAY
+
+    short = [a.tof for a in attempts if a.start.startswith("collocation") and a.converged and a.tof < tof * (1 - SHORTER)]
+    if not short:
+        return ""
+    t = min(short)
+    return (f"; a collocation of the second opinion reached {t / DAY:.2f} days ({100 * (1 - t / tof):.1f} % shorter), "
+            "from which no extremal converged: this extremal is a local one")

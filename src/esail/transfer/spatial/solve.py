@@ -35,7 +35,7 @@ from ..work import SearchTimeout, WorkMeter
 from .boundary import EscapeGoal, OrbitArrival, OrbitDeparture, check_goal
 from .laws import SpatialLaw, spatial_law
 from .orbits import Orbit
-from .polish import direct_polish, polishable
+from .polish import direct_polish, polishable, unconfirmed
 from .results import SpatialTransferResult
 from .shooting import SpatialProblem, newton_solve
 from .verify import build_result
@@ -150,6 +150,8 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
         res = (build_result(shorter, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0,
                             samples) if shorter else replace(res, attempts=tuple(attempts), work=meter.spent,
                                                              seconds=time.perf_counter() - t0))
+        if res.success:
+            res = replace(res, message=res.message + unconfirmed(attempts, res.tof))
     if res.success and isinstance(arrival, EscapeGoal) and arrival.min_radius is None:
         res = replace(res, message=f"{res.message}: a local extremal, never inside {res.min_radius / AU:.4g} au; "
                       "without a bound on the solar distance an escape may have no minimum (to 100 au it has "

@@ -22,7 +22,7 @@ at that relative inclination, from which :func:`.solve._follow` continues to the
 from __future__ import annotations
 
 import math
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -201,23 +201,68 @@ def planar_seed_starts(law: SpatialLaw, a_nd: float, dep: Orbit, arr: Orbit, met
         return SpatialProblem(law, a_nd, OrbitDeparture(Orbit(dep.a), nu=phi),
                               OrbitArrival(Orbit(arr.a, 0.0, incl, arr.raan, arr.argp)), meter=meter)
 
-    ends = []
+    def residual(phi: float, z: np.ndarray) -> float:
+        """The departure's transversality condition lam(t0) . dx0/dphi, normalised (0 at the optimum)."""
+        d1 = orbit_state_nd(Orbit(dep.a), phi, 1)
+        return float(z[:6] @ d1) / (np.linalg.norm(z[:6]) * np.linalg.norm(d1))
+
+    ends = []       # (phi, z, residual) in phase order
     for j in range(N_PHASES):
         phi = arr.raan + 2.0 * math.pi * j / N_PHASES
         z0 = np.concatenate([_rotated(lam0, phi), [math.log(t1), phi + turns - arr.argp]])
         label = f"planar extremal at phase {math.degrees(phi) % 360:.0f} deg"
         z = _follow(lambda s, _p=phi: fixed(_p, s * arr.i), z0, label + " (phase fixed)", attempts, meter)
-        if z is None:
-            continue
-        d1 = orbit_state_nd(Orbit(dep.a), phi, 1)
-        ends.append((abs(float(z[:6] @ d1)) / (np.linalg.norm(z[:6]) * np.linalg.norm(d1)), phi, z))
-    for _t, phi, z in sorted(ends, key=lambda e: e[0]):
+        if z is not None:
+            ends.append((phi, z, residual(phi, z)))
+    released = False
+    free = SpatialProblem(law, a_nd, OrbitDeparture(Orbit(dep.a)),
+                          OrbitArrival(Orbit(arr.a, 0.0, arr.i, arr.raan, arr.argp)), meter=meter)
+    for phi, z, _t in sorted(ends, key=lambda e: abs(e[2])):
         label = f"planar extremal at phase {math.degrees(phi) % 360:.0f} deg, phase released"
-        prob = SpatialProblem(law, a_nd, OrbitDeparture(Orbit(dep.a)),
-                              OrbitArrival(Orbit(arr.a, 0.0, arr.i, arr.raan, arr.argp)), meter=meter)
-        out = _try(prob, np.concatenate([[phi], z]), label, attempts, newton_first=True)
+        out = _try(free, np.concatenate([[phi], z]), label, attempts, newton_first=True)
         if out is not None:
+            released = True
             yield label, out, arr.i, a_nd
+    if not released:    # small inclinations: T(phi) is nearly flat and the release stalls
+        for phi, z in _phase_roots(lambda p: fixed(p, arr.i), ends, residual, attempts):
+            label = f"phase-fixed extremal at the root of its transversality condition, {math.degrees(phi) % 360:.2f} deg"
+            out = _try(free, np.concatenate([[phi], z]), label + ", phase released", attempts, newton_first=True)
+            if out is not None:
+                yield label, out, arr.i, a_nd
+
+
+def _phase_roots(fixed: Callable[[float], SpatialProblem], ends: list, residual: Callable[[float, np.ndarray], float],
+                 attempts: list[Attempt], steps: int = 12) -> Iterator[tuple[float, np.ndarray]]:
+    """The departure phases between neighbouring phase-fixed extremals where their transversality
+    condition changes sign, closed by regula falsi over the phase (each solve by Newton from the
+    nearer end, rotated to the phase), shortest pairs first: (phase, unknowns of the fixed problem)."""
+    from .solve import _solve
+    from .arrival_date import regula_falsi
+
+    n = len(ends)
+    pairs = [(ends[k], ends[(k + 1) % n]) for k in range(n) if n > 1 and ends[k][2] * ends[(k + 1) % n][2] < 0.0]
+    for a, b in sorted(pairs, key=lambda p: min(p[0][1][6], p[1][1][6])):
+        phi_b = a[0] + math.remainder(b[0] - a[0], 2.0 * math.pi)     # b's phase next to a's
+        found: dict[float, np.ndarray] = {a[0]: a[1], phi_b: b[1]}
+
+        def f(phi: float) -> float:
+            near = min(found, key=lambda p: abs(p - phi))
+            zn = found[near]
+            dphi = phi - near
+            guess = np.concatenate([_rotated(zn[:6], dphi), [zn[6], zn[7] + dphi]])
+            res = _solve(fixed(phi), guess, 40, newton_first=True)
+            if not res.success:
+                return math.nan
+            found[phi] = res.z
+            return residual(phi, res.z)
+
+        phi = regula_falsi(f, a[0], a[2], phi_b, b[2], steps, tol=1e-9)
+        if phi in found:
+            yield phi, found[phi]
+        else:
+            attempts.append(Attempt(f"the phase root between {math.degrees(a[0]) % 360:.0f} and "
+                                    f"{math.degrees(b[0]) % 360:.0f} deg", False, False, math.inf, math.nan, 0,
+                                    "a phase-fixed solve of the search did not converge"))
 
 
 def _turns(prob0: SpatialProblem, lam0: np.ndarray, t1: float) -> float:
