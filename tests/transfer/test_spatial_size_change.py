@@ -24,11 +24,14 @@ pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not in
 EARTH = planet_orbit("earth", circular=True)
 EARTH_CIRCLE = circular_orbit(AU)
 # arrival, circular?, the flight time of docs/transfer.md [days]
-# The Mercury row's 201-node collocation from the extremal converged in 35 IPOPT iterations in one
-# process and exceeded 3000 in another, from the same extremal (591.21263 d): an open
-# run-to-run difference of the collocation (docs/transfer.md), so that row is an expected failure.
-MERCURY_FLAKY = pytest.mark.xfail(strict=False, reason="the collocation from the extremal converges in some runs "
-                                  "only (35 against >3000 IPOPT iterations, same input): open")
+# The Mercury row's 201-node collocation from the extremal does not converge: the cold start's
+# extremal (591.21263 d), pickled and given to the collocation in three fresh processes (one with a
+# single BLAS/OpenMP thread), exceeded the iteration cap in each, identically (session 4). So the
+# collocation is deterministic for the same input; the 35-iteration agreement of an earlier session
+# came from another input (an earlier version's extremal). An expected failure, strict: if it passes,
+# the mark must go.
+MERCURY_FLAKY = pytest.mark.xfail(strict=True, reason="the 201-node collocation from the extremal exceeds IPOPT's "
+                                  "iteration cap on this row (deterministically; docs/transfer.md)")
 ROWS = {"venus-circle": ("venus", True, 294.84613), "mercury-circle": ("mercury", True, 591.21263),
         "venus": ("venus", False, 294.73055), "mars-circle": ("mars", True, 520.78159),
         "mars": ("mars", False, 462.02292)}
