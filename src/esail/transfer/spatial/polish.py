@@ -60,8 +60,9 @@ REFINE = (401, 400)
 
 def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
     """Whether an extremal of this problem gets the direct second opinion: orbit to orbit with
-    free phases that changes the size (the pure plane change and coplanar circles have their own
-    searches), for the refined law (whose control gives the primer).
+    free phases that changes the size, or a pure plane change (the long ones only: see
+    :func:`direct_polish`); not coplanar circles (their own search), and for the refined law only
+    (whose control gives the primer).
 
     Parameters
     ----------
@@ -157,7 +158,9 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     """The indirect extremal from the collocation's optimum, started from ``res`` and from the
     crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
-    found nothing (``res`` not a success), the crude guess's collocation is the rescue.
+    found nothing (``res`` not a success), the crude guess's collocation is the rescue. A pure
+    plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` or more,
+    and a shorter collocation whose seeds fail is refined on :data:`REFINE` nodes first.
 
     Parameters
     ----------
