@@ -78,11 +78,12 @@ def test_size_and_plane_changes_indirect_equals_direct(row):
     assert d.tof == pytest.approx(ind.tof, rel=1e-4)
 
 
-def test_a_short_plane_change_takes_no_second_opinion():
-    """One revolution or less: the cold start and the collocation agree there (docs), so no IPOPT."""
+def test_a_short_or_very_long_plane_change_takes_no_second_opinion():
+    """One revolution or less: the cold start and the collocation agree there (docs), so no IPOPT;
+    many revolutions: beyond the collocations' meshes."""
     from types import SimpleNamespace
 
-    from esail.transfer.spatial.polish import PLANE_CHANGE_PERIODS, direct_polish
+    from esail.transfer.spatial.polish import PLANE_CHANGE_PERIODS, PLANE_CHANGE_PERIODS_MAX, direct_polish
 
     law, _ = spatial_law("refined", None, MM_S2)
     dep, arr = OrbitDeparture(circular_orbit(AU)), OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3))
@@ -91,6 +92,9 @@ def test_a_short_plane_change_takes_no_second_opinion():
     assert direct_polish(short, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
     failed = SimpleNamespace(success=False, tof=math.nan, a_c=MM_S2)
     assert direct_polish(failed, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
+    # nor a spiral of many revolutions, which the collocations' meshes do not resolve
+    long = SimpleNamespace(success=True, tof=1.01 * PLANE_CHANGE_PERIODS_MAX * dep.orbit.period, a_c=MM_S2)
+    assert direct_polish(long, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
 
 
 @pytest.mark.slow  # the walk's cold start, a 201- and a 401-node collocation, the re-solve: 3-5 min

@@ -36,7 +36,7 @@ from .laws import SpatialLaw
 from .shooting import SpatialProblem
 
 __all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
-           "PLANE_CHANGE_PERIODS", "REFINE", "unconfirmed"]
+           "PLANE_CHANGE_PERIODS", "PLANE_CHANGE_PERIODS_MAX", "REFINE", "unconfirmed"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -52,6 +52,10 @@ COLLOCATIONS = (("from the extremal", 201, 300), ("from the crude guess", 101, 8
 #: walk's 1183.99 days against 1055.32 through the collocation); a shorter one is a single
 #: revolution, where the cold start and the collocation agree (10 deg: 3.7e-7).
 PLANE_CHANGE_PERIODS = 1.5
+#: ... and at most this many: the meshes of :data:`COLLOCATIONS` and :data:`REFINE` resolve a few
+#: revolutions only (201 nodes were 1.4 % long over three), and a coarse optimum's mesh error
+#: could pass for a shorter family.
+PLANE_CHANGE_PERIODS_MAX = 6.0
 #: Where a shorter plane-change collocation's seeds do not converge, it is refined on this many
 #: nodes (from itself, IPOPT iterations at most) and seeds again: 201 nodes over three
 #: revolutions were 1.4 % long (1070.57 against 1055.32 days), too far for Newton.
@@ -159,8 +163,9 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
     found nothing (``res`` not a success), the crude guess's collocation is the rescue. A pure
-    plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` or more,
-    and a shorter collocation whose seeds fail is refined on :data:`REFINE` nodes first.
+    plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` to
+    :data:`PLANE_CHANGE_PERIODS_MAX` periods, and a shorter collocation whose seeds fail is
+    refined on :data:`REFINE` nodes first.
 
     Parameters
     ----------
@@ -191,7 +196,8 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     if not dm.available():
         return None
     plane = _plane_change(departure, arrival)
-    if plane and not (res.success and res.tof >= PLANE_CHANGE_PERIODS * departure.orbit.period):
+    if plane and not (res.success and PLANE_CHANGE_PERIODS <= res.tof / departure.orbit.period
+                      <= PLANE_CHANGE_PERIODS_MAX):
         return None
     prob, best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None
     t_best = res.tof if res.success else math.inf
