@@ -171,27 +171,27 @@ def test_grazing_rate_flags_the_end_of_the_bang_off_family():
 
 
 @pytest.mark.slow
-def test_long_classical_inward_spiral_by_the_chain_and_collocation_steps():
-    # Earth to 0.3 au at 0.2 mm/s^2 (classical): the chain loses the followed family near
-    # 0.39 au, where the extremals change structure; the collocation started from the last
-    # extremal crosses the change (before: no cold start within 60 s, 300 s without a limit)
+def test_long_classical_inward_spiral_by_the_smoothed_seed():
+    # Earth to 0.3 au at 0.2 mm/s^2 (classical), 11 revolutions: the chain of final orbits lost
+    # the followed family near 0.39 au and needed the collocation's steps (6.1e6 work units); the
+    # smoothed spiral seed reaches the same extremal directly (issue 18, docs/design.md)
     res = min_time_transfer(AU, 0.3 * AU, 0.2 * MM_S2, "classical")
     assert res.success and res.status == 0, res.message
-    assert "chain of" in res.method
+    assert res.method.startswith("smoothed spiral seed"), res.method
+    assert res.work < 1e6
     _assert_collocation_agrees(res, 240)
 
 
 @pytest.mark.slow
 def test_longest_classical_inward_spiral_within_the_default_budget():
-    # Earth to 0.3 au at 0.1 mm/s^2 (classical), the longest cold start of the surveys: the
-    # chain of final orbits meets a fold of the followed family every few percent of r1 (more
-    # revolutions); it sets the default work budget (docs/design.md, "Determinism")
-    from esail.transfer.settings import DEFAULT_MAX_WORK
-
+    # Earth to 0.3 au at 0.1 mm/s^2 (classical), 22 revolutions, the longest cold start of the
+    # surveys: the chain of final orbits met a fold of the followed family every few percent of r1
+    # and took 2.27e7 work units, which set the default budget (docs/design.md, "Determinism");
+    # the smoothed spiral seed now takes about 7e5 (issue 18)
     res = min_time_transfer(AU, 0.3 * AU, 0.1 * MM_S2, "classical")
     assert res.success and res.status == 0, res.message
-    assert "chain of" in res.method
-    assert res.work < DEFAULT_MAX_WORK
+    assert res.method.startswith("smoothed spiral seed"), res.method
+    assert res.work < 2e6
     assert res.revolutions > 10 and res.arc_modes.count("off") >= 5
     assert res.h_drift < 1e-8 and res.structure_ok
     _assert_collocation_agrees(res, 320)
