@@ -217,6 +217,15 @@ class SpatialProblem:
         return h
 
 
+def _bounded_step(J: np.ndarray, F: np.ndarray, lim: np.ndarray) -> np.ndarray:
+    """The least-squares Newton step -J^+ F, scaled down so that no unknown moves more than ``lim``."""
+    dz = np.linalg.lstsq(J, -F, rcond=None)[0]
+    big = float(np.max(np.abs(dz) / lim))
+    if big > 1.0:
+        dz /= big
+    return dz
+
+
 def newton_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_iter: int = 15,
                  growth: float = 30.0) -> tuple[bool, np.ndarray, float, int]:
     """Newton's method with bounded steps, non-monotone: a step may raise |F| up to ``growth``
@@ -253,10 +262,7 @@ def newton_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_i
             return True, z, norm, it - 1
         if prob.meter is not None and prob.meter.spent > prob.meter.max_work:
             return False, z, norm, it - 1      # the search's work budget is spent
-        dz = np.linalg.lstsq(J, -F, rcond=None)[0]
-        big = float(np.max(np.abs(dz) / lim))
-        if big > 1.0:
-            dz /= big
+        dz = _bounded_step(J, F, lim)
         for _ in range(5):
             zn = prob.clip(z + dz)
             Fn, Jn, _ = prob.evaluate(zn)
@@ -307,11 +313,7 @@ def chord_solve(prob: SpatialProblem, z0: np.ndarray, tol: float = 1e-10, max_it
             return True, z, norm, it - 1
         if prob.meter is not None and prob.meter.spent > prob.meter.max_work:
             return False, z, norm, it - 1
-        dz = np.linalg.lstsq(B, -F, rcond=None)[0]
-        big = float(np.max(np.abs(dz) / lim))
-        if big > 1.0:
-            dz /= big
-        zn = prob.clip(z + dz)
+        zn = prob.clip(z + _bounded_step(B, F, lim))
         Fn = prob.evaluate(zn, jacobian=False)[0]
         if Fn is None or float(np.max(np.abs(Fn))) > 30.0 * norm:
             return False, z, norm, it
