@@ -231,7 +231,7 @@ def rhs_function(exponent: float, kind: str, backend: str = "heyoka"):
         exprs = [e if isinstance(e, hy.expression) else hy.expression(float(e))
                  for e in canonical_rhs(xs, ps, heyoka_ops(), exponent, kind)]
         cf = hy.cfunc(exprs, vars=xs)
-        n_used = {"axial": 4, "perp": 3, "photon": 1, "off": 0}[kind]   # the highest par[] used, + 1
+        n_used = {"axial": 4, "perp": 3, "photon": 1, "off": 0, "smooth": 4}[kind]   # the highest par[] used, + 1
 
         def fn(y, pars, _cf=cf, _n=n_used):
             return _cf(y, pars=np.ascontiguousarray(pars[:_n])) if _n else _cf(y)

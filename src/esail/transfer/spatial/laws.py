@@ -25,6 +25,7 @@ primer, so one expression covers every attitude.
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 from dataclasses import dataclass
@@ -33,7 +34,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..hamiltonian import ControlLaw, RadialLaw, law_for
-from ...errors import InputError
+from ...errors import InputError, check_range
 
 __all__ = ["STATE_NAMES", "N_STATE", "PAR_NAMES", "SpatialMode", "SpatialLaw", "spatial_law",
            "spatial_hamiltonian", "exit_event", "primer_split", "photon_pitch"]
@@ -88,8 +89,10 @@ def spatial_hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: 
         The thrust falls off as (r_E/r)^exponent.
     kind : str
         "axial" (k0_r lam_rad + k1 |lam_v|: no lam_perp, smooth where the primer is radial),
-        "perp" (k0_r lam_rad + k0_p lam_perp, on modes where lam_perp > 0), "photon", or "off"
-        (a coast: no thrust term).
+        "perp" (k0_r lam_rad + k0_p lam_perp, on modes where lam_perp > 0), "photon", "off"
+        (a coast: no thrust term), or "smooth" (the on-off law smoothed, :meth:`SpatialLaw.smoothed`:
+        the switching function S = k0_r lam_rad + k1 |lam_v| enters as (S + sqrt(S^2 + eps^2)) / 2
+        with eps = k0_p, so the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 goes from 0 to 1 smoothly).
 
     Returns
     -------
@@ -112,6 +115,9 @@ def spatial_hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: 
         return h_ballistic
     elif kind == "perp":
         h_prime = p[0] * scale * (p[1] * lam_rad + p[2] * ops.sqrt(perp2))
+    elif kind == "smooth":      # 0.5 (S + sqrt(S^2 + eps^2)), a smooth max(S, 0), S the switching function
+        s_fn = p[1] * lam_rad + p[3] * lam
+        h_prime = p[0] * scale * 0.5 * (s_fn + ops.sqrt(s_fn * s_fn + p[2] * p[2]))
     else:
         h_prime = p[0] * scale * (p[1] * lam_rad + p[3] * lam)
     return h_ballistic + h_prime
@@ -290,6 +296,38 @@ class SpatialLaw:
         mag = np.cos(a) ** 2
         on = (d < math.pi).astype(float)
         return {"tau": on, "alpha": a, "alpha_n": a, "a_r": on * mag * np.cos(a), "a_p": on * mag * np.sin(a)}
+
+    def smoothed(self, eps: float) -> "SpatialLaw":
+        """This on-off law with its switch smoothed: one mode of kind "smooth" that never exits
+        (:func:`spatial_hamiltonian`), the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 of the switching
+        function S; eps -> 0 gives the law back. For continuations across the birth or death of a
+        coast arc, where the bang-off shooting function is not differentiable.
+
+        Parameters
+        ----------
+        eps : float
+            The smoothing width, canonical (S is of the order of |lam_v| = 1 at the departure), > 0.
+
+        Returns
+        -------
+        SpatialLaw
+            The smoothed law (same name with " (smoothed)", exponent and planar law).
+
+        Raises
+        ------
+        InputError
+            For a law other than a full-thrust mode and a coast (the classical cone limit, the
+            photon sail) or eps <= 0.
+        """
+        check_range("eps", eps, 0.0, lo_open=True)
+        on = [m for m in self.modes if m.kind == "axial" and m.tau == 1.0]
+        if len(self.modes) != 2 or len(on) != 1 or not any(m.kind == "off" for m in self.modes):
+            raise InputError(f"law = {self.name!r}: only a law of one thrust mode and a coast can be smoothed")
+        law = copy.copy(self)
+        law.name = f"{self.name} (smoothed)"
+        law.modes = (SpatialMode("smooth", 1.0, on[0].k0_r, float(eps), on[0].k1, 0.0, math.pi, "smooth"),)
+        law.kind = "smooth"
+        return law
 
     def describe(self) -> str:
         """The law in words."""

@@ -47,7 +47,8 @@ from ..results import Attempt
 from .boundary import KeplerTrajectory, OrbitArrival, StateDeparture, TargetArrival, orbit_state_nd
 from .kernels import SpatialPropagator
 from .orbits import Orbit, kepler_true_anomaly
-from .shooting import SpatialProblem, chord_solve, newton_solve
+from .homotopy import march as _march
+from .shooting import SpatialProblem
 
 __all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame"]
 
@@ -490,64 +491,11 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
                    chord=False)     # measured: the chord iteration stalls there (2031-01-01), Newton does not
     if z is not None:
         z = _march(problem, z, f"target's phase moved to the real one ({abs(math.degrees(lead)):.0f} deg {side})",
-                    attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)))
+                   attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)), rescue=True)
     if z is not None:
         z = _march(lambda s: problem(1.0, s), z, "Keplerian stand-in deformed into the real body", attempts, meter,
-                   min_step=min_step)
+                   min_step=min_step, rescue=True)
     return z
-
-
-def _march(make: Any, z0: np.ndarray, label: str, attempts: list, meter: Any, first: float = 0.25,
-           min_step: float = 1.0 / 1024.0, reached: list | None = None, chord: bool = True) -> np.ndarray | None:
-    """Continue the solution ``z0`` of make(0) to make(1) by chord steps (:func:`.shooting.chord_solve`;
-    Newton's with ``chord`` False) from secant predictions
-    (grown by 1.5 on success, at most 0.5; halved on failure), the end verified.
-
-    Newton alone, without the Levenberg-Marquardt fallback of :func:`.solve._follow`: a failed step
-    here is cheap (measured: a failed step with the fallback costs about 55 residual evaluations,
-    most of a cold start's work), and a smaller step is what a failure needs. ``reached``, when
-    given, is updated to [s, z] of the last solved step. The end is checked lightly (residual and
-    the sign of H - lam . dX_T/dt, one plain propagation): the H drift and the structure are
-    checked once, on the extremal posed in the ecliptic (each full check is a dense propagation and
-    some 500 evaluations of H: measured, a tenth of a warm cold start).
-    """
-
-    s_cur, z_cur, prev, h, steps = 0.0, np.asarray(z0, float), None, first, 0
-    while s_cur < 1.0:
-        if meter.spent > meter.max_work:
-            attempts.append(Attempt(label, False, False, math.inf, math.nan, steps, "work budget spent"))
-            return None
-        s_new = min(1.0, s_cur + h)
-        pred = z_cur if prev is None else z_cur + (z_cur - prev[1]) * (s_new - s_cur) / (s_cur - prev[0])
-        prob = make(s_new)
-        ok, z, norm, _it = chord_solve(prob, pred, 1e-10) if chord else newton_solve(prob, pred, 1e-10, 12)
-        steps += 1
-        verdict = _light_accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
-        if verdict[0]:
-            prev, s_cur, z_cur, h = (s_cur, z_cur), s_new, z, min(0.5, 1.5 * h)
-            if reached is not None:
-                reached[:] = [s_cur, z_cur]
-            continue
-        h *= 0.5
-        if h < min_step:
-            why = f" (last: {verdict[1]})" if verdict[1] else ""
-            attempts.append(Attempt(label, False, False, norm, math.nan, steps,
-                                    f"continuation stalled at {s_cur:.4f} of the way{why}"))
-            return None
-    attempts.append(Attempt(label, True, True, 0.0, math.exp(z_cur[6]) * HELIO.time, steps, "verified"))
-    return z_cur
-
-
-def _light_accept(prob: SpatialProblem, z: np.ndarray) -> tuple[bool, str]:
-    """The boundary residual and the sign of the costates' scale at a stage's end."""
-    from .verify import RESIDUAL_TOL
-
-    F, _, ex = prob.evaluate(z, jacobian=False)
-    if F is None or float(np.max(np.abs(F))) > RESIDUAL_TOL:
-        return False, "boundary residual"
-    if prob.costate_scale(z, ex.y1) <= 0.0:
-        return False, "H - lam . dX_T/dt <= 0: a maximum-time extremal"
-    return True, "residual and costate scale checked"
 
 
 def as_state_departure(departure: Any) -> bool:

@@ -1,0 +1,254 @@
+"""Continuations of moving-target extremals, and what to do where one stalls.
+
+:func:`march` continues the solution of make(0) to make(1) by secant-predicted chord steps. The
+3-D single shooting follows a bang-off extremal, whose shooting function is not differentiable
+where an arc is born or dies: its Jacobian grows without bound as two switches close in, so a
+continuation stalls there however small its steps. Measured on Earth-Venus at 0.5 mm/s^2
+(refined model): the phase stage of the cold start stalls on every half-yearly date 2031-2033,
+and a continuation in the departure date 10 days after 2032-01-01, where a coast arc is born
+near the arrival.
+
+With ``rescue``, a stall is handed on, in turn, to:
+
+1. :func:`leap`: the end solved at once by Levenberg-Marquardt from the last point reached (it
+   crosses a vanishing arc when the far side is regular);
+2. :func:`smoothed_rest`: the rest of the way on the law with its switch smoothed
+   (:meth:`.laws.SpatialLaw.smoothed`: the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 of the switching
+   function S), where arcs are born and die smoothly: eps continued up from :data:`EPS_MIN` to
+   :data:`EPS_START` at the stall, the rest of the way at that width, eps continued down again,
+   and the sharp law solved from there. This is the smoothing homotopy of
+   Bertrand & Epenoy (2002) with a hyperbolic instead of a logarithmic barrier; the planar
+   solver's spiral seed smooths its switch the same way (:mod:`esail.transfer.spiral_seed`).
+
+The end is checked lightly (:func:`light_accept`); the whole extremal is checked once afterwards
+by the caller.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any, Callable
+
+import numpy as np
+
+from ...errors import InputError
+from ...scales import HELIO
+from ..results import Attempt
+from .shooting import SpatialProblem, chord_solve, newton_solve
+
+__all__ = ["march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS"]
+
+#: Levenberg-Marquardt iterations of a leap to a stalled continuation's end: measured, 25 on
+#: Earth-Venus at 0.5 mm/s^2 (2032-01-01, the phase stage).
+LEAP_ITERATIONS = 80
+#: The smoothing width the rest of a stalled continuation is followed at (S is of the order of
+#: |lam_v(t0)| = 1). Measured on Earth-Venus at 0.5 mm/s^2 from 2032-01-01: 60 days of departure
+#: dates in 10 steps at 0.05, where the sharp law stalled after 10.
+EPS_START = 0.05
+#: The smallest smoothing width of the continuation down in eps; the sharp law is solved from
+#: there (measured: Newton converged in 2 iterations from 1e-4 on the case above).
+EPS_MIN = 1e-4
+
+
+def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, attempts: list, meter: Any,
+          first: float = 0.25, min_step: float = 1.0 / 1024.0, reached: list | None = None, chord: bool = True,
+          rescue: bool = False) -> np.ndarray | None:
+    """Continue the solution ``z0`` of make(0) to make(1) by chord steps (:func:`.shooting.chord_solve`;
+    Newton's with ``chord`` False) from secant predictions (grown by 1.5 on success, at most 0.5;
+    halved on failure), the end checked by :func:`light_accept`.
+
+    Newton alone, without the Levenberg-Marquardt fallback of :func:`.solve._follow`: a failed step
+    here is cheap (measured: a failed step with the fallback costs about 55 residual evaluations,
+    most of a cold start's work), and a smaller step is what a failure needs. The H drift and the
+    structure are checked once, on the extremal posed in the ecliptic (each full check is a dense
+    propagation and some 500 evaluations of H: measured, a tenth of a warm cold start).
+
+    Parameters
+    ----------
+    make : callable
+        s in [0, 1] -> the problem at s (the unknowns (lam0, ln t1, ...): no departure parameter).
+    z0 : numpy.ndarray
+        The solution at s = 0.
+    label : str
+        The stage's name in the attempts.
+    attempts : list of Attempt
+        Appended with the stage's outcome.
+    meter : WorkMeter
+        The search's work meter.
+    first : float
+        The first step in s.
+    min_step : float
+        The step below which the continuation has stalled.
+    reached : list or None
+        Updated to [s, z] of the last solved step.
+    chord : bool
+        Chord steps (True) or Newton's.
+    rescue : bool
+        Hand a stall on to :func:`leap`, then to :func:`smoothed_rest` (module docstring).
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The solution at s = 1, or None.
+    """
+    s_cur, z_cur, prev, h, steps = 0.0, np.asarray(z0, float), None, first, 0
+    while s_cur < 1.0:
+        if meter.spent > meter.max_work:
+            attempts.append(Attempt(label, False, False, math.inf, math.nan, steps, "work budget spent"))
+            return None
+        s_new = min(1.0, s_cur + h)
+        pred = z_cur if prev is None else z_cur + (z_cur - prev[1]) * (s_new - s_cur) / (s_cur - prev[0])
+        prob = make(s_new)
+        ok, z, norm, _it = chord_solve(prob, pred, 1e-10) if chord else newton_solve(prob, pred, 1e-10, 12)
+        steps += 1
+        verdict = light_accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
+        if verdict[0]:
+            prev, s_cur, z_cur, h = (s_cur, z_cur), s_new, z, min(0.5, 1.5 * h)
+            if reached is not None:
+                reached[:] = [s_cur, z_cur]
+            continue
+        h *= 0.5
+        if h >= min_step:
+            continue
+        if rescue:
+            saved = leap(make, s_cur, z_cur, label, attempts)
+            if saved is None:
+                saved = smoothed_rest(make, s_cur, z_cur, label, attempts, meter)
+            if saved is not None:
+                return saved
+        why = f" (last: {verdict[1]})" if verdict[1] else ""
+        attempts.append(Attempt(label, False, False, norm, math.nan, steps,
+                                f"continuation stalled at {s_cur:.4f} of the way{why}"))
+        return None
+    attempts.append(Attempt(label, True, True, 0.0, math.exp(z_cur[6]) * HELIO.time, steps, "verified"))
+    return z_cur
+
+
+def leap(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.ndarray, label: str,
+         attempts: list) -> np.ndarray | None:
+    """The end of a stalled continuation solved at once by Levenberg-Marquardt from the last point
+    reached.
+
+    Measured on Earth-Venus at 0.5 mm/s^2 (2032-01-01): the phase march stalls at 0.698 of the
+    way with a 2.4-day coast arc before the arrival; from there the end converges in 25
+    iterations, to an extremal without that arc, while every intermediate point tried within 0.1
+    of the stall went to LM's local minima.
+
+    Parameters
+    ----------
+    make : callable
+        s -> the problem at s.
+    s_cur : float
+        Where the continuation stalled.
+    z_cur : numpy.ndarray
+        The solution there.
+    label : str
+        The stage's name.
+    attempts : list of Attempt
+        Appended with the outcome.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The solution at s = 1 (checked by :func:`light_accept`), or None.
+    """
+    from .solve import _solve
+
+    prob = make(1.0)
+    sol = _solve(prob, z_cur, LEAP_ITERATIONS)
+    ok, why = light_accept(prob, sol.z) if sol.success else (False, sol.message)
+    note = f"leapt from {s_cur:.4f} of the way to its end" + ("" if ok else f": {why}")
+    attempts.append(Attempt(label + ", the rest at once", sol.success, ok, sol.residual,
+                            math.exp(sol.z[6]) * HELIO.time if ok else math.nan, sol.iterations, note))
+    return sol.z if ok else None
+
+
+def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.ndarray, label: str,
+                  attempts: list, meter: Any) -> np.ndarray | None:
+    """The rest of a stalled continuation on the smoothed law, then eps down and the sharp law
+    (module docstring).
+
+    Parameters
+    ----------
+    make : callable
+        s -> the problem at s (sharp law).
+    s_cur : float
+        Where the continuation stalled.
+    z_cur : numpy.ndarray
+        The sharp solution there.
+    label : str
+        The stage's name.
+    attempts : list of Attempt
+        Appended with each step's outcome.
+    meter : WorkMeter
+        The search's work meter.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The sharp solution at s = 1 (checked by :func:`light_accept`), or None; None at once for a
+        law that cannot be smoothed (the classical cone limit, the photon sail).
+    """
+    try:
+        make(s_cur).law.smoothed(EPS_START)
+    except InputError:
+        return None
+
+    def smooth(s: float, eps: float) -> SpatialProblem:
+        prob = make(s)
+        return replace(prob, law=prob.law.smoothed(eps))
+
+    where = f"{label}: smoothed from {s_cur:.4f} of the way"
+    ok, z, norm, it = newton_solve(smooth(s_cur, EPS_MIN), z_cur, 1e-10, 20)
+    if not ok:
+        attempts.append(Attempt(where, False, False, norm, math.nan, it, "the smoothed law did not converge"))
+        return None
+    z = march(lambda u: smooth(s_cur, EPS_MIN * (EPS_START / EPS_MIN) ** u), z,
+              f"{where}: eps {EPS_MIN:g} -> {EPS_START:g}", attempts, meter, first=0.1)
+    if z is not None:
+        z = march(lambda u: smooth(s_cur + u * (1.0 - s_cur), EPS_START), z, f"{where} (eps = {EPS_START:g})",
+                  attempts, meter, first=0.25)
+    if z is not None:
+        z = march(lambda u: smooth(1.0, EPS_START * (EPS_MIN / EPS_START) ** u), z,
+                  f"{where}: eps {EPS_START:g} -> {EPS_MIN:g}", attempts, meter, first=0.1)
+    if z is None:
+        return None
+    prob = make(1.0)
+    ok, z_sharp, norm, it = newton_solve(prob, z, 1e-10, 20)
+    if not ok:      # a short arc at eps_min, whose end the sharp law must find: LM is more patient there
+        from .solve import _solve
+
+        sol = _solve(prob, z, LEAP_ITERATIONS)
+        ok, z_sharp, norm, it = sol.success, sol.z, sol.residual, it + sol.iterations
+    z = z_sharp
+    verdict = light_accept(prob, z) if ok else (False, "Newton and Levenberg-Marquardt did not converge")
+    attempts.append(Attempt(f"{where}: the sharp law", ok, verdict[0], norm,
+                            math.exp(z[6]) * HELIO.time if verdict[0] else math.nan, it,
+                            "verified" if verdict[0] else verdict[1]))
+    return z if verdict[0] else None
+
+
+def light_accept(prob: SpatialProblem, z: np.ndarray) -> tuple[bool, str]:
+    """The boundary residual and the sign of the costates' scale at a stage's end.
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The problem.
+    z : numpy.ndarray
+        The unknowns.
+
+    Returns
+    -------
+    tuple
+        (accepted, why).
+    """
+    from .verify import RESIDUAL_TOL
+
+    F, _, ex = prob.evaluate(z, jacobian=False)
+    if F is None or float(np.max(np.abs(F))) > RESIDUAL_TOL:
+        return False, "boundary residual"
+    if prob.costate_scale(z, ex.y1) <= 0.0:
+        return False, "H - lam . dX_T/dt <= 0: a maximum-time extremal"
+    return True, "residual and costate scale checked"
