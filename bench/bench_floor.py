@@ -3,8 +3,8 @@
 Run:  python bench/bench_floor.py [--repeat N] [--quick]
 
 For each call the benchmark first records what the call asks of the propagation layer (every
-``Propagator.propagate`` / ``propagate_legs`` / ``advance``: the system, the start, the end or the leg
-edges with their parameters, the tolerance). The floor replays exactly those spans on a
+``Propagator.propagate`` / ``propagate_legs`` / ``advance`` / ``advance_legs``: the system, the
+start, the end or the leg edges with their parameters, the tolerance). The floor replays exactly those spans on a
 ``heyoka.taylor_adaptive`` built here from the same symbolic equations (``OdeSystem.symbolic()``)
 at the same tolerance, without events and without output (``propagate_until``; for legs, the
 parameters set and ``propagate_until`` to each edge). The call is timed as a user makes it (input
@@ -50,7 +50,7 @@ def _recording(name: str, original: Callable) -> Callable:
 
 def record(call: Callable[[], Any]) -> list[tuple]:
     """The propagation-layer calls one public call makes."""
-    saved = {n: getattr(Propagator, n) for n in ("propagate", "propagate_legs", "advance")}
+    saved = {n: getattr(Propagator, n) for n in ("propagate", "propagate_legs", "advance", "advance_legs")}
     RECORDED.clear()
     try:
         for n, f in saved.items():
@@ -82,7 +82,7 @@ def replay(records: list[tuple]) -> Callable[[], None]:
     plan = []
     for name, prop, args, kwargs in records:
         ta = raw_integrator(prop)
-        if name == "propagate_legs":
+        if name in ("propagate_legs", "advance_legs"):
             y0, edges, pars = args[0], np.asarray(args[1], float), np.asarray(args[2], float)
             plan.append((ta, np.asarray(y0, float), float(edges[0]),
                          [(t, p[:len(ta.pars)]) for t, p in zip(edges[1:].tolist(), pars)]))
@@ -153,6 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=15, help="timings of each call (best taken)")
     ap.add_argument("--quick", action="store_true", help="fewer repeats and Monte Carlo runs")
     ap.add_argument("--batch", action="store_true", help="also time the Monte Carlo legs in heyoka's batch mode")
+    ap.add_argument("--only", default="", help="time only the calls whose label contains this text")
     ap.add_argument("--wall", action="store_true",
                     help="time by the wall clock (default: this thread's CPU time, which other processes on a "
                          "shared machine disturb less)")
@@ -167,6 +168,8 @@ def main(argv: list[str] | None = None) -> int:
     print("| call | calls of the layer | steps | call [ms] | floor [ms] | ratio | target |")
     print("|---|---|---|---|---|---|---|")
     for label, call, per, target in cases(args.quick):
+        if args.only not in label:
+            continue
         call()                                  # warm: integrators, numba kernels, caches
         recs = record(call)
         floor = replay(recs)
@@ -249,7 +252,7 @@ def _floor_steps(records: list[tuple]) -> int:
     n = 0
     for name, prop, args, _ in records:
         ta = raw_integrator(prop)
-        if name == "propagate_legs":
+        if name in ("propagate_legs", "advance_legs"):
             edges, pars = np.asarray(args[1], float), np.asarray(args[2], float)
             ta.time, ta.state[:] = float(edges[0]), np.asarray(args[0], float)
             for t_end, p in zip(edges[1:], pars):

@@ -54,3 +54,59 @@ def test_hermite_max_and_sqrt_integral_equal_brute_force():
     assert tmax == pytest.approx(t[k[0]] + s[k[1]] * h[k[0], 0], abs=2e-3)
     fine = np.trapezoid(np.sqrt(np.maximum(vals, 0.0)), s, axis=1) @ h[:, 0]
     assert hm.hermite_sqrt_integral(t, f, fd) == pytest.approx(fine, rel=1e-6)
+
+
+@pytest.mark.parametrize("spatial", [False, True])
+def test_leg_pass_equals_the_rows_it_replaces(spatial):
+    """``sampling.postprocess_legs`` (one compiled pass over legs that differ in q and s_cap) gives
+    ``postprocess`` with the legs' parameter rows bit for bit: random states, 40 legs with caps the
+    command crosses, samples on every edge and between, the leg of each sample as
+    ``random_wind._leg_of_samples`` finds it."""
+    from esail.equilibria import random_wind as rw
+
+    aep = aep_at_distance(0.980521)
+    rng = np.random.default_rng(5)
+    n_leg, n = 40, 6 if spatial else 4
+    edges = np.arange(n_leg + 1) * 0.02
+    s = np.union1d(np.linspace(0.0, edges[-1], 97), edges)
+    y = rng.normal(scale=3e-3, size=(len(s), n))
+    y[:, 0] += aep.x0
+    qc = np.vstack((rng.uniform(0.8, 1.0, n_leg), rng.uniform(1.0, 1.1, n_leg)))
+    base = np.array([aep.mass_ratio, aep.beta0, 5.0, 0.0, aep.x0])
+
+    def rows(idx):
+        r = np.empty((len(idx), len(kern.CIRCULAR_PARS)))
+        r[:, :5], r[:, 5], r[:, 6], r[:, 7], r[:, 8] = base, qc[0, idx], qc[1, idx], kern.NO_EVENT, 0.01
+        return r
+
+    def t_of(x):
+        return np.asarray(x) * smp.scales(aep.mass_ratio).time
+
+    leg_of, mid_leg = rw._leg_of_samples(s, edges, n_leg)
+    ref = smp.postprocess(aep, (False, spatial, 0.0), s, y, rows(leg_of), t_of, interval_pars=rows(mid_leg))
+    got, got_leg = smp.postprocess_legs(aep, s, y, t_of, base, (edges, qc))
+    assert np.array_equal(got_leg, leg_of)
+    assert 0 < np.mean(got["beta"] == aep.beta0 * qc[1, leg_of]) < 1     # the cap is reached on some samples
+    assert list(got) == list(ref)
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+    # one leg (a constant wind): the samples' own parameters
+    one = rows(np.zeros(len(s), dtype=int))
+    ref1 = smp.postprocess(aep, (False, spatial, 0.0), s, y, one, t_of)
+    got1 = smp.postprocess(aep, (False, spatial, 0.0), s, y, np.broadcast_to(one[0], one.shape), t_of)
+    for k in ref1:
+        assert np.array_equal(got1[k], ref1[k]), k
+
+
+def test_sample_grid_is_the_uniform_grid_below_the_end_plus_the_end():
+    """``sample_grid`` without temporaries against its definition: k * step for the k with
+    k * step < s_end (1 - 1e-13), then s_end; with extra points merged (sorted, unique)."""
+    rng = np.random.default_rng(6)
+    for _ in range(300):
+        s_end = rng.uniform(1e-3, 1e3)
+        step = s_end / rng.choice([1.0, 3.0, 10.0, 1826.25, float(rng.integers(1, 5000)), rng.uniform(1.0, 4e3)])
+        g = np.arange(int(np.floor(s_end / step + 1e-9)) + 1) * step
+        ref = np.append(g[g < s_end * (1 - 1e-13)], s_end)
+        assert np.array_equal(smp.sample_grid(s_end, step), ref)
+    extra = np.array([0.25, 0.5, 0.5 + 1e-17])
+    assert np.array_equal(smp.sample_grid(1.0, 0.25, extra), np.union1d([0.0, 0.25, 0.5, 0.75, 1.0], extra))

@@ -259,7 +259,7 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
     else:
         pars = np.array([aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0, 1.0, kern.NO_CAP,
                          kern.NO_EVENT, r_lost2])
-        res = prop.propagate(y0, 0.0, tau_end, pars, t_eval=tau)
+        res = prop.advance(y0, 0.0, tau_end, pars, tau)     # the grid is valid by construction
 
         def t_of(s: Any) -> Any:
             return np.asarray(s) * sc.time

@@ -38,6 +38,7 @@ their magnitude (measured here: an event function of size 5e4 halved the number 
 from __future__ import annotations
 
 import math
+import threading
 from typing import Any
 
 import numpy as np
@@ -45,7 +46,7 @@ import numpy as np
 from ..core.propagate import Event, NUMPY_OPS, OdeSystem
 
 __all__ = ["CIRCULAR_PARS", "ELLIPTIC_PARS", "NO_CAP", "NO_EVENT", "circular_system", "elliptic_system", "events_for",
-           "evaluate_rhs", "circular_samples"]
+           "evaluate_rhs", "circular_samples", "circular_leg_samples"]
 
 CIRCULAR_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "q_ff", "s_cap", "s_event", "r_lost2")
 ELLIPTIC_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "ecc", "feedforward", "r_lost2")
@@ -325,3 +326,141 @@ def circular_samples(y: np.ndarray, p: np.ndarray, acc: np.ndarray, scale: np.nd
     out, offset = np.empty((7, len(y))), np.empty((len(y), 3))
     _COMPILED[0](y, p, acc, scale, float(conv), float(b_ref), out, offset)
     return out, offset
+
+
+# --- the same pass for a run of legs that differ in q and s_cap only (the random wind) ---------------
+def _g_of_py(x_off, vx, b0, q, cap, k1, k2, conv, b_ref):  # pragma: no cover  (compiled by numba)
+    """beta, beta_nominal, g = (beta - b_ref)^2 and dg/dt of one sample with a leg's q and cap
+    (no derivative gain's acceleration term): the formulas and operation order of
+    :func:`_circular_samples_py`."""
+    bnom = b0 * q
+    c = b0 * cap
+    bcmd = bnom - k1 * x_off - k2 * vx
+    dcmd = 0.0 - k1 * vx
+    beta = min(max(bcmd, 0.0), c)
+    dbeta = dcmd * conv if (bcmd > 0.0 and bcmd < c) else 0.0
+    return beta, bnom, (beta - b_ref) ** 2, 2.0 * (beta - b_ref) * dbeta
+
+
+_g_of = _g_of_py
+
+
+def _leg_samples_py(y, s, edges, base, legs, consts, leg_of, out, offset, ends):  # pragma: no cover  (numba)
+    """:func:`_circular_samples_py` for a run of legs (``base`` = mu, beta0, k1, k2, x0; leg k has
+    q = ``legs[0, k]``, s_cap = ``legs[1, k]``; ``consts`` = l^2, 2 l^2 / T, l, 1 / T, the reference
+    beta and the tolerance of "on a leg edge"), without a derivative gain's acceleration term, and in the same
+    pass the leg of each sample (``leg_of``: a sample on a leg edge belongs to the leg before it,
+    as in ``propagate_legs``) and, when ``ends`` has rows, g and dg/dt at both ends of every
+    interval with the parameters of the leg holding it (the leg of its midpoint): ``ends`` (4,
+    m - 1) = g and dg/dt at the left ends, then at the right ends. ``out`` (7, m) has the rows of
+    :func:`circular_samples` (each row may be a separate array: the caller keeps rows 2-4)."""
+    m, n = y.shape
+    nv = n // 2
+    n_leg = edges.shape[0] - 1
+    b0, k1, k2, x0 = base[1], base[2], base[3], base[4]
+    q_leg, cap_leg = legs[0], legs[1]
+    scale, conv, b_ref, edge_tol = consts[:3], consts[3], consts[4], consts[5]
+    idx = np.searchsorted(edges, s, side="right")
+    for j in range(m):
+        lg = min(max(idx[j] - 1, 0), n_leg - 1)
+        if lg > 0 and abs(s[j] - edges[lg]) <= edge_tol:
+            lg -= 1
+        leg_of[j] = lg
+        dx = y[j, 0] - x0
+        dy = y[j, 1]
+        dz = y[j, 2] if nv == 3 else 0.0
+        s2 = dx * dx + dy * dy
+        sd = dx * y[j, nv] + dy * y[j, nv + 1]
+        if nv == 3:
+            s2 += dz * dz
+            sd += dz * y[j, nv + 2]
+        d2 = s2 * scale[0]
+        out[0][j] = d2
+        out[1][j] = sd * scale[1]
+        offset[j, 0] = dx * scale[2]
+        offset[j, 1] = dy * scale[2]
+        offset[j, 2] = dz * scale[2]
+        out[2][j] = math.sqrt(d2)
+        out[3][j], out[4][j], out[5][j], out[6][j] = _g_of(dx, y[j, nv], b0, q_leg[lg], cap_leg[lg], k1, k2, conv,
+                                                          b_ref)
+    if ends.shape[0] == 0:
+        return
+    for k in range(m - 1):
+        lg = min(max(np.searchsorted(edges, 0.5 * (s[k] + s[k + 1]), side="right") - 1, 0), n_leg - 1)
+        q, c = q_leg[lg], cap_leg[lg]
+        _, _, ends[0, k], ends[1, k] = _g_of(y[k, 0] - x0, y[k, nv], b0, q, c, k1, k2, conv, b_ref)
+        _, _, ends[2, k], ends[3, k] = _g_of(y[k + 1, 0] - x0, y[k + 1, nv], b0, q, c, k1, k2, conv, b_ref)
+
+
+_COMPILED_LEGS: list = []
+
+
+def circular_leg_samples(y: np.ndarray, s: np.ndarray, edges: np.ndarray, base: np.ndarray, legs: np.ndarray,
+                         consts: tuple, interval_ends: bool) -> tuple:
+    """:func:`circular_samples` for a run of legs differing in q and s_cap only, with the leg of
+    each sample and g at the ends of the intervals, in one compiled pass (see
+    :func:`_leg_samples_py`); for runs without a derivative gain (k2 = 0, so no acceleration term).
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        (m, n_state) canonical states.
+    s : numpy.ndarray
+        (m,) canonical times of the samples, increasing.
+    edges : numpy.ndarray
+        (n_leg + 1,) leg edges (canonical time), increasing.
+    base : numpy.ndarray
+        (5,) mu, beta0, k1, k2, x0.
+    legs : numpy.ndarray
+        (2, n_leg) feedforward factor and cap (over beta0) of each leg.
+    consts : tuple
+        (scale, conv, b_ref): (3,) l^2 [m^2], 2 l^2 / T [m^2/s], l [m]; 1 / T [1/s]; the reference
+        beta of the variation.
+    interval_ends : bool
+        Also g and dg/dt at the ends of each interval with the parameters of its leg.
+
+    Returns
+    -------
+    rows : numpy.ndarray
+        (7, m) as :func:`circular_samples`.
+    offset : numpy.ndarray
+        (m, 3) offset from the AEP [m].
+    leg_of : numpy.ndarray
+        (m,) the leg of each sample.
+    ends : numpy.ndarray
+        (4, m - 1) g and dg/dt at the left, then the right ends ((0, m - 1) without ``interval_ends``).
+    """
+    if not _COMPILED_LEGS:
+        try:
+            from numba import njit
+
+            global _g_of
+            _g_of = njit(inline="always")(_g_of_py)
+            _COMPILED_LEGS.append(njit(cache=True, nogil=True)(_leg_samples_py))
+        except ImportError:  # pragma: no cover
+            _COMPILED_LEGS.append(_leg_samples_py)
+    m = len(y)
+    scale, conv, b_ref = consts
+    # rows 2-4 (distance, beta, beta_nominal) go to the caller's result; the others, and the
+    # interval ends, are scratch kept per thread (fresh pages cost ~0.5 us each: measured
+    # ~470 page faults a call for a 50-year daily run before)
+    work = _scratch(8 if interval_ends else 4, m)
+    keep = np.empty((3, m))
+    out = (work[0], work[1], keep[0], keep[1], keep[2], work[2], work[3])
+    ends = work[4:8, :max(m - 1, 0)] if interval_ends else work[4:4, :max(m - 1, 0)]
+    offset, leg_of = np.empty((m, 3)), np.empty(m, dtype=np.int64)
+    c = np.array([scale[0], scale[1], scale[2], conv, b_ref, 1e-12 * max(1.0, float(edges[-1]))], dtype=float)
+    _COMPILED_LEGS[0](y, s, edges, base, legs, c, leg_of, out, offset, ends)
+    return out, offset, leg_of, ends
+
+
+_SCRATCH = threading.local()
+
+
+def _scratch(rows: int, m: int) -> np.ndarray:
+    """A (rows, m) float work array of this thread, reused from call to call (its contents are
+    overwritten; valid until the next call in the thread)."""
+    buf = getattr(_SCRATCH, "buf", None)
+    if buf is None or buf.shape[0] < rows or buf.shape[1] < m:
+        buf = _SCRATCH.buf = np.empty((max(rows, 8), max(m, 1024)))
+    return buf[:rows, :m]

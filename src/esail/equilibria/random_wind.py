@@ -24,25 +24,33 @@ from .closed_loop import MAX_DURATION, MAX_LEGS, MERGE_CAP, RunOptions, RunSetup
 from .control import PAPER_PERTURBATION, Feedback, Perturbation, VoltageLaw
 from .design import Aep
 from .results import STATUS_OK, RandomWindResult
-from .sampling import postprocess, sample_grid, samples, scales
+from .sampling import postprocess, postprocess_legs, sample_grid, samples, scales
 
 __all__ = ["simulate_random_wind"]
 
 
 @dataclass(frozen=True)
 class _Legs:
-    """The legs of a run: feedforward factor ``q``, cap ``s_cap`` (over beta0), leg edges (canonical
-    time), the parameter columns every leg shares and the squared neighbourhood radius (canonical)."""
+    """The legs of a run: ``qc`` (2, n) their feedforward factor ``q`` and cap ``s_cap`` (over beta0),
+    leg edges (canonical time), the parameter columns every leg shares and the squared
+    neighbourhood radius (canonical)."""
 
-    q: np.ndarray
-    s_cap: np.ndarray
+    qc: np.ndarray
     edges: np.ndarray
     base: list
     r_lost2: float
 
     @property
+    def q(self) -> np.ndarray:
+        return self.qc[0]
+
+    @property
+    def s_cap(self) -> np.ndarray:
+        return self.qc[1]
+
+    @property
     def n(self) -> int:
-        return len(self.q)
+        return self.qc.shape[1]
 
     def rows(self, idx: np.ndarray, s_cap: np.ndarray, s_event: float) -> np.ndarray:
         """Parameter rows (len(idx), n_par) of the legs ``idx`` with caps ``s_cap`` and guard ``s_event``."""
@@ -55,13 +63,14 @@ class _Legs:
 def _legs_of(aep: Aep, feedback: Feedback, law: VoltageLaw, v_opt: np.ndarray, edges: np.ndarray,
              lost_distance: float) -> _Legs:
     """The legs' feedforward factors and caps for the leg-wise optimal voltages ``v_opt`` [V]."""
-    ratio = law.V_max / v_opt
-    n = len(v_opt)
+    qc = np.empty((2, len(v_opt)))          # q and s_cap side by side (the compiled pass takes both)
     if law.cap == "feedforward":
-        q, s_cap = np.minimum(1.0, ratio), np.full(n, kern.NO_CAP)
+        np.minimum(1.0, law.V_max / v_opt, out=qc[0])
+        qc[1] = kern.NO_CAP
     else:
-        q, s_cap = np.ones(n), ratio
-    return _Legs(q, s_cap, edges, [aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0],
+        qc[0] = 1.0
+        np.divide(law.V_max, v_opt, out=qc[1])
+    return _Legs(qc, edges, [aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0],
                  (lost_distance / AU) ** 2)
 
 
@@ -92,7 +101,7 @@ def _integrate(prop: Any, y0: np.ndarray, legs: _Legs, shared: float | None, law
     idx = np.nonzero(keep)[0]
     m_edges = np.append(legs.edges[idx], legs.edges[-1])
     grid = sample_grid(legs.edges[-1], step, m_edges)
-    return prop.propagate_legs(y0, m_edges, legs.rows(idx, sc_, se), t_eval=grid), len(idx)
+    return prop.advance_legs(y0, m_edges, legs.rows(idx, sc_, se), grid), len(idx)   # inputs valid by construction
 
 
 def _merged_run(prop: Any, y0: np.ndarray, legs: _Legs, run: RunSetup, aep: Aep, feedback: Feedback,
@@ -182,9 +191,12 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
 
     status, message, t_lost = outcome(res, t_of, run.lost_distance)
     s, y = samples(res)
-    leg_of, mid_leg = _leg_of_samples(s, legs.edges, n)
-    post = postprocess(aep, (False, run.spatial, 0.0), s, y, legs.rows(leg_of, s_cap, kern.NO_EVENT), t_of,
-                       interval_pars=legs.rows(mid_leg, s_cap, kern.NO_EVENT))
+    if feedback.k2 == 0.0 and len(s) >= 2:     # one compiled pass (the same numbers as the rows below)
+        post, leg_of = postprocess_legs(aep, s, y, t_of, np.array(legs.base), (legs.edges, legs.qc))
+    else:
+        leg_of, mid_leg = _leg_of_samples(s, legs.edges, n)
+        post = postprocess(aep, (False, run.spatial, 0.0), s, y, legs.rows(leg_of, s_cap, kern.NO_EVENT), t_of,
+                           interval_pars=legs.rows(mid_leg, s_cap, kern.NO_EVENT))
     voltage = v_opt[leg_of] * post["beta"] / aep.beta0
     saturated = v_opt > law.V_max
     n_done = int(min(n, math.ceil(post["t_end"] / leg - 1e-9))) if status != STATUS_OK else n

@@ -20,7 +20,7 @@ from . import kernels as kern
 from .design import Aep
 from .hermite import hermite_max, hermite_sqrt_integral
 
-__all__ = ["sample_grid", "samples", "postprocess", "scales"]
+__all__ = ["sample_grid", "samples", "postprocess", "postprocess_legs", "scales"]
 
 
 def sample_grid(s_end: float, step: float, extra: np.ndarray | None = None) -> np.ndarray:
@@ -41,9 +41,13 @@ def sample_grid(s_end: float, step: float, extra: np.ndarray | None = None) -> n
         The sorted grid.
     """
     n = int(math.floor(s_end / step + 1e-9))
-    g = np.arange(n + 1) * step
-    g = g[g < s_end * (1 - 1e-13)]
-    g = np.append(g, s_end)
+    g = np.empty(n + 2)
+    u = g[:n + 1]
+    u[:] = np.arange(n + 1.0)
+    u *= step                               # = np.arange(n + 1) * step
+    k = int(np.searchsorted(u, s_end * (1 - 1e-13), side="left"))   # the points below the end (u increases)
+    g[k] = s_end
+    g = g[:k + 1]
     if extra is not None and len(extra):
         g = np.union1d(g, extra)
     return g
@@ -216,9 +220,13 @@ def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: n
         ``t_max_distance``, ``mean_distance``, ``max_beta_variation`` and ``t_end`` of a
         :class:`ClosedLoopResult`.
     """
+    need_acc = _any_nonzero(pars_rows[:, 3]) or (interval_pars is not None and _any_nonzero(interval_pars[:, 3]))
+    if not problem[0] and not need_acc and interval_pars is None and pars_rows.strides[0] == 0 and len(s) >= 2:
+        # one parameter row for every sample (a constant wind): the run is one leg
+        p = pars_rows[0]
+        return postprocess_legs(aep, s, y, t_of, p[:5], (np.array([s[0], s[-1]]), p[5:7].reshape(2, 1)), False)[0]
     t = np.asarray(t_of(s), dtype=float)
     t[0] = 0.0
-    need_acc = _any_nonzero(pars_rows[:, 3]) or (interval_pars is not None and _any_nonzero(interval_pars[:, 3]))
     b_ref = aep.beta0
     if problem[0]:      # elliptic: numpy
         D2, dD2, offset, conv = _distance_squared(aep, problem, s, y)
@@ -247,3 +255,56 @@ def postprocess(aep: Aep, problem: tuple[bool, bool, float], s: np.ndarray, y: n
     return dict(t=t, offset=offset, distance=distance, beta=beta, beta_nominal=bnom,
                 max_distance=math.sqrt(max(dmax2, 0.0)), t_max_distance=t_dmax, mean_distance=mean_d,
                 max_beta_variation=math.sqrt(max(gmax, 0.0)) / b_ref, t_end=float(t[-1]))
+
+
+def postprocess_legs(aep: Aep, s: np.ndarray, y: np.ndarray, t_of: Any, base: np.ndarray, legs: tuple,
+                     interval_ends: bool = True) -> tuple[dict[str, Any], np.ndarray]:
+    """:func:`postprocess` of a circular-problem run of legs that differ in q and s_cap only,
+    without a derivative gain (k2 = 0), through one compiled pass
+    (:func:`esail.equilibria.kernels.circular_leg_samples`): the same numbers as
+    :func:`postprocess` with the legs' parameter rows (tested).
+
+    Parameters
+    ----------
+    aep : Aep
+        The equilibrium point.
+    s : numpy.ndarray
+        (m,) canonical times of the samples, increasing, m >= 2.
+    y : numpy.ndarray
+        (m, n_state) canonical states at the samples.
+    t_of : callable
+        Time [s] of the canonical time.
+    base : numpy.ndarray
+        (5,) the parameter columns every leg shares: mu, beta0, k1, k2 (0), x0.
+    legs : tuple
+        ``(edges, q_cap)``: (n_leg + 1,) leg edges and (2, n_leg) the feedforward factor and the cap
+        (over beta0) of each leg.
+    interval_ends : bool
+        Take g at the ends of each interval with the parameters of the leg holding it (legs that
+        differ); False: the samples' own (one leg).
+
+    Returns
+    -------
+    post : dict
+        The fields of :func:`postprocess`.
+    leg_of : numpy.ndarray
+        (m,) the leg of each sample (one on an edge: the leg before it).
+    """
+    edges, q_cap = legs
+    sc = scales(aep.mass_ratio)
+    t = np.asarray(t_of(s), dtype=float)
+    t[0] = 0.0
+    rows, offset, leg_of, ends = kern.circular_leg_samples(
+        np.ascontiguousarray(y, dtype=float), s, edges, np.asarray(base, dtype=float), q_cap,
+        (np.array([AU**2, 2 * AU**2 / sc.time, AU]), 1.0 / sc.time, aep.beta0), interval_ends)
+    D2, dD2, distance = rows[0], rows[1], rows[2]    # D2, dD2 and g are scratch: used here only
+    dmax2, t_dmax = hermite_max(t, D2, dD2)
+    if interval_ends:
+        gmax, _ = hermite_max(t, ends[0], ends[1], ends[2], ends[1], ends[3])
+    else:
+        gmax, _ = hermite_max(t, rows[5], rows[6])
+    mean_d = hermite_sqrt_integral(t, D2, dD2) / (t[-1] - t[0]) if t[-1] > t[0] else float(distance[0])
+    post = dict(t=t, offset=offset, distance=distance, beta=rows[3], beta_nominal=rows[4],
+                max_distance=math.sqrt(max(dmax2, 0.0)), t_max_distance=t_dmax, mean_distance=mean_d,
+                max_beta_variation=math.sqrt(max(gmax, 0.0)) / aep.beta0, t_end=float(t[-1]))
+    return post, leg_of

@@ -138,6 +138,16 @@ def _taylor_grid(run: Run, seg: TaylorSegment, grid: np.ndarray, reached: bool) 
         run.commit_grid(grid[:k])
 
 
+def _joined_grid(t0: float, spans: list[Span]) -> np.ndarray | None:
+    """``t0`` and the legs' grids in one array when every leg's grid ends at the leg's end (leg k
+    then integrates over one slice of it), else None."""
+    for sp in spans:
+        g = sp.grid
+        if g is None or not len(g) or g[-1] != sp.t_end:
+            return None
+    return np.concatenate([np.array((t0,))] + [sp.grid for sp in spans])
+
+
 class HeyokaBackend(Backend):
     """heyoka's adaptive Taylor integrator (compiled; the default backend).
 
@@ -267,7 +277,22 @@ class HeyokaBackend(Backend):
         rows = run.grid_rows(n_pts) if n_pts else None    # written here, committed on success
         off = 0
         pars = ta.pars          # the view, taken once (each property read builds a new one)
+        full = _joined_grid(t0, spans) if n_pts and len(spans) > 1 else None
         try:
+            if full is not None:    # every leg ends on a grid point: each call takes a view of one array
+                for sp in spans:
+                    pars[:] = sp.pars
+                    out = ta.propagate_grid(full[off:off + len(sp.grid) + 1], max_steps=self.max_steps - n)
+                    states = out[5]
+                    k = len(states) - 1
+                    rows[off:off + k] = states[1:]
+                    off += k
+                    n += out[3]
+                    if out[0] not in _HY_OK:
+                        break
+                if off:
+                    done_ts.append(full[1:off + 1])
+                spans = ()
             for sp in spans:
                 pars[:] = sp.pars
                 left = self.max_steps - n

@@ -195,12 +195,14 @@ class Propagator:
         grid = _check_grid(t_eval, t0, t1)
         return self._run(self._integrator, y0, t0, [Span(t1, grid, p)], grid, bool(dense))
 
-    def advance(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray) -> PropagationResult:
-        """:meth:`propagate` without the input checks, the grid and the dense output.
+    def advance(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
+                t_eval: np.ndarray | None = None) -> PropagationResult:
+        """:meth:`propagate` without the input checks and the dense output.
 
-        For inner loops (a shooting residual integrates one arc per call) whose inputs are float
-        arrays of the right shapes by construction. Same integration, events, statuses and
-        result; a non-finite ``y0`` comes back as a failure result.
+        For inner loops (a shooting residual integrates one arc per call) and analyses whose
+        inputs are float arrays of the right shapes by construction (a sample grid they built).
+        Same integration, events, statuses and result; a non-finite ``y0`` comes back as a
+        failure result.
 
         Parameters
         ----------
@@ -210,6 +212,9 @@ class Propagator:
             Initial and final time.
         pars : numpy.ndarray
             ``(n_par,)`` float parameters.
+        t_eval : numpy.ndarray, optional
+            Float output times within ``[t0, t1]``, strictly monotonic in the direction of
+            integration (not checked; not modified).
 
         Returns
         -------
@@ -217,11 +222,39 @@ class Propagator:
             The run, as :meth:`propagate` gives it.
         """
         t0, t1 = float(t0), float(t1)
+        if t_eval is not None:
+            return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, False)
         if t1 != t0:
             res = self._integrator.advance(y0, t0, t1, pars)
             if res is not None:
                 return res
         return self._run(self._integrator, y0, t0, [Span(t1, None, pars)], None, False)
+
+    def advance_legs(self, y0: np.ndarray, t_edges: np.ndarray, pars_per_leg: np.ndarray,
+                     t_eval: np.ndarray | None = None) -> PropagationResult:
+        """:meth:`propagate_legs` without the input checks and the dense output.
+
+        For analyses whose legs and grid are float arrays of the right shapes by construction
+        (a Monte Carlo run's legs and samples). Same integration, events, statuses and result.
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` float initial state at ``t_edges[0]``.
+        t_edges : numpy.ndarray
+            ``(n_legs + 1,)`` float times, strictly monotonic (not checked).
+        pars_per_leg : numpy.ndarray
+            ``(n_legs, n_par)`` float parameters, one row per leg.
+        t_eval : numpy.ndarray, optional
+            Float output times within the edges, strictly monotonic in the direction of
+            integration (not checked; not modified).
+
+        Returns
+        -------
+        PropagationResult
+            The run, as :meth:`propagate_legs` gives it.
+        """
+        return self._legs(y0, t_edges, pars_per_leg, t_eval)
 
     def propagate_legs(self, y0: Any, t_edges: Any, pars_per_leg: Any, t_eval: Any = None,
                        dense: bool = False) -> PropagationResult:
@@ -258,21 +291,26 @@ class Propagator:
         """
         y0 = self._check_y0(y0)
         edges = _leg_edges(t_edges)
-        sgn = 1.0 if edges[-1] >= edges[0] else -1.0
-        n_legs = len(edges) - 1
-        pl = self._check_leg_pars(pars_per_leg, n_legs)
+        pl = self._check_leg_pars(pars_per_leg, len(edges) - 1)
         grid = _check_grid(t_eval, edges[0], edges[-1])
-        spans = []
-        if grid is not None:
+        return self._legs(y0, edges, pl, grid, bool(dense))
+
+    def _legs(self, y0: np.ndarray, edges: np.ndarray, pl: np.ndarray, grid: np.ndarray | None,
+              dense: bool = False) -> PropagationResult:
+        """The legs of checked (or trusted) inputs as spans, and the run."""
+        n_legs = len(edges) - 1
+        ends = edges.tolist()
+        if grid is None:
+            spans = [Span(ends[k + 1], None, pl[k]) for k in range(n_legs)]
+        else:
             # leg k takes the grid points in (edge_k, edge_k+1] (the first leg also edge_0 itself);
             # the grid is monotonic in the direction of integration, so split it by bisection
-            key, cuts = sgn * grid, sgn * edges
-            bounds = np.searchsorted(key, cuts, side="right")
-            bounds[0] = np.searchsorted(key, cuts[0], side="left")
-        for k in range(n_legs):
-            g = None if grid is None else grid[bounds[k]:bounds[k + 1]]
-            spans.append(Span(float(edges[k + 1]), g, pl[k]))
-        return self._run(self._integrator, y0, float(edges[0]), spans, grid, bool(dense))
+            sgn = 1.0 if ends[-1] >= ends[0] else -1.0
+            key, cuts = (grid, edges) if sgn > 0 else (-grid, -edges)
+            bounds = np.searchsorted(key, cuts, side="right").tolist()
+            bounds[0] = int(np.searchsorted(key, cuts[0], side="left"))
+            spans = [Span(ends[k + 1], grid[bounds[k]:bounds[k + 1]], pl[k]) for k in range(n_legs)]
+        return self._run(self._integrator, y0, ends[0], spans, grid, dense)
 
     def ensemble(self, y0s: Any, t0: float, t1: float, pars: Any = (), t_eval: Any = None,
                  dense: bool = False, max_workers: int | None = None) -> list[PropagationResult]:
