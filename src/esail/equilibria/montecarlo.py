@@ -444,28 +444,48 @@ def _fixed_settings(pressure: Any, fixed: dict[str, Any], opts: dict[str, Any]) 
 
 
 def _statistics(tab: Any, runs: int, n_leg: int) -> dict[str, Any]:
-    """Status, message and statistics of a Monte Carlo's table (the fields of :class:`MonteCarloResult`)."""
-    failed = tab[~tab["success"] & (tab["status"] != 1)] if len(tab) else tab
-    ok = tab[tab["status"].isin([0, 1])] if len(tab) else tab
-    n_lost = int((tab["status"] == 1).sum()) if len(tab) else 0
-    mx = ok["max_distance"].to_numpy(dtype=float) if len(ok) else np.array([math.nan])
-    mean_d = ok["mean_distance"].to_numpy(dtype=float) if len(ok) else np.array([math.nan])
-    sat = float(ok["n_saturated"].sum() / (n_leg * max(len(ok), 1))) if len(ok) else math.nan
-    status = MonteCarloStatus.FAILED if len(failed) else (MonteCarloStatus.LOST if n_lost else MonteCarloStatus.OK)
-    if len(failed):
-        msg = f"{len(failed)} of {runs} runs failed: {failed['message'].iloc[0]}"
+    """Status, message and statistics of a Monte Carlo's table (the fields of :class:`MonteCarloResult`).
+
+    On the table's columns as numpy arrays: pandas' boolean indexing cost ~2 ms a call (2 % of a
+    100-run Monte Carlo); the reductions are pandas' own (NaN skipped) to the bit.
+    """
+    if not len(tab):
+        ok_n, n_lost, first_failed, n_failed = 0, 0, None, 0
+    else:
+        st = tab["status"].to_numpy()
+        is_ok = (st == 0) | (st == 1)
+        failed = np.flatnonzero(~tab["success"].to_numpy(dtype=bool) & (st != 1))
+        ok_n, n_lost, n_failed = int(np.count_nonzero(is_ok)), int(np.count_nonzero(st == 1)), len(failed)
+        first_failed = failed[0] if n_failed else None
+
+    def col(name: str) -> np.ndarray:
+        return tab[name].to_numpy(dtype=float)[is_ok]
+
+    def skipna(name: str, mean: bool) -> float:     # pandas' mean / max: NaN set to 0 (-inf), then reduced
+        a = col(name)
+        nan = np.isnan(a)
+        cnt = a.size - np.count_nonzero(nan)
+        a = np.where(nan, 0.0 if mean else -np.inf, a) if cnt < a.size else a
+        return (float(np.sum(a) / cnt) if mean else float(np.max(a))) if cnt else math.nan
+
+    mx = col("max_distance") if ok_n else np.array([math.nan])
+    mean_d = col("mean_distance") if ok_n else np.array([math.nan])
+    sat = float(tab["n_saturated"].to_numpy()[is_ok].sum() / (n_leg * max(ok_n, 1))) if ok_n else math.nan
+    status = MonteCarloStatus.FAILED if n_failed else (MonteCarloStatus.LOST if n_lost else MonteCarloStatus.OK)
+    if n_failed:
+        msg = f"{n_failed} of {runs} runs failed: {tab['message'].iloc[first_failed]}"
     elif n_lost:
-        first = float(np.nanmin(ok["t_lost"].to_numpy(dtype=float)))
+        first = float(np.nanmin(col("t_lost")))
         msg = f"{n_lost} of {runs} runs lost the point (first at t = {first / YEAR:.4g} years)"
     else:
         msg = f"{runs} runs held the AEP; global maximum distance {np.max(mx) / KM:.6g} km"
     return dict(
-        success=len(failed) == 0, status=status, message=msg, mean_distance=float(np.mean(mean_d)),
+        success=n_failed == 0, status=status, message=msg, mean_distance=float(np.mean(mean_d)),
         mean_max_distance=float(np.mean(mx)), global_max_distance=float(np.max(mx)),
         max_distance_percentiles={q: float(np.percentile(mx, q)) for q in (50, 90, 99)}, saturated_fraction=sat,
-        n_lost=n_lost, max_beta_variation=float(ok["max_beta_variation"].max()) if len(ok) else math.nan,
-        voltage_mean=float(ok["voltage_mean"].mean()) if len(ok) else math.nan,
-        voltage_peak=float(ok["voltage_peak"].max()) if len(ok) else math.nan)
+        n_lost=n_lost, max_beta_variation=skipna("max_beta_variation", False) if ok_n else math.nan,
+        voltage_mean=skipna("voltage_mean", True) if ok_n else math.nan,
+        voltage_peak=skipna("voltage_peak", False) if ok_n else math.nan)
 
 
 def run_monte_carlo(aep: Aep | None = None, feedback: Feedback = Feedback(5.0, 0.0), law: VoltageLaw = VoltageLaw(),

@@ -201,8 +201,9 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
     saturated = v_opt > law.V_max
     n_done = int(min(n, math.ceil(post["t_end"] / leg - 1e-9))) if status != STATUS_OK else n
     n_done = max(n_done, 1)
-    sat_frac = float(saturated[:n_done].mean())
-    v_leg = np.minimum(v_opt, law.V_max)[:n_done]
+    sat_frac = np.count_nonzero(saturated[:n_done]) / n_done      # = saturated[:n_done].mean()
+    leg_voltage = np.minimum(v_opt, law.V_max)
+    v_leg = leg_voltage[:n_done]
     if status == STATUS_OK:
         message = (f"held the AEP for {run.duration / YEAR:.6g} years under a random wind: max distance "
                    f"{post['max_distance'] / 1e3:.6g} km, {sat_frac:.3%} of legs saturated")
@@ -210,7 +211,7 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
         success=status == STATUS_OK, status=status, message=message, aep=aep, feedback=feedback, model="circular",
         eccentricity=0.0, f0=0.0, feedforward=False, spatial=run.spatial, duration=run.duration,
         lost_distance=run.lost_distance, t_lost=t_lost, n_steps=res.n_steps, s_nd=s, y_nd=y, **post,
-        law=law, leg=leg, pressures=p, leg_voltage=np.minimum(v_opt, law.V_max), saturated=saturated,
+        law=law, leg=leg, pressures=p, leg_voltage=leg_voltage, saturated=saturated,
         voltage=voltage, saturated_fraction=sat_frac, voltage_mean=float(v_leg.mean()), voltage_std=float(v_leg.std()),
         voltage_peak=float(voltage.max()), voltage_low=float(v_leg.min()), n_legs_integrated=n_int,
         merged=n_int < n)

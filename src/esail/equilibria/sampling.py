@@ -49,7 +49,14 @@ def sample_grid(s_end: float, step: float, extra: np.ndarray | None = None) -> n
     g[k] = s_end
     g = g[:k + 1]
     if extra is not None and len(extra):
-        g = np.union1d(g, extra)
+        # np.union1d(g, extra), without its layers of Python (~20 us of a Monte Carlo run): the
+        # sorted concatenation, each value once
+        g = np.concatenate((g, np.ravel(extra)))
+        g.sort()
+        keep = np.empty(len(g), dtype=bool)
+        keep[0] = True
+        np.not_equal(g[1:], g[:-1], out=keep[1:])
+        g = g[keep]
     return g
 
 
