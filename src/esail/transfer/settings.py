@@ -59,6 +59,9 @@ class Effort:
         The starts only, no continuation (the nested cold starts of the search).
     beside_guess : bool
         With a converged guess, two cheap starts beside it ("normal": competing extremals).
+    ac_only : bool
+        The starts and the continuation in a_c only (the outward problem of a short
+        time-reversed start).
     """
 
     name: str
@@ -67,6 +70,7 @@ class Effort:
     exhaustive: bool = False
     starts_only: bool = False
     beside_guess: bool = False
+    ac_only: bool = False
 
 
 EFFORT_PRESETS: Mapping[str, Effort] = MappingProxyType({
@@ -80,6 +84,10 @@ EFFORT_PRESETS: Mapping[str, Effort] = MappingProxyType({
     # starts of the outward problem of a time-reversed start
     "neighbour": Effort("neighbour", 2, starts_only=True),
     "starts": Effort("starts", 4, starts_only=True),
+    # internal: the outward problem of the time-reversed start of a short inward transfer (under
+    # one revolution: the classical 1 au -> 0.974 au at 1 mm/s^2 converges from its continuation
+    # in a_c with 8e3 work units; the inward cold start went on to the collocation seed, 2.4e6)
+    "short reversed": Effort("short reversed", 4, stop_at_first=True, ac_only=True),
 })
 
 

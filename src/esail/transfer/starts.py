@@ -11,7 +11,8 @@ transformation). The cold start (:func:`cold_start`) tries, in order, until its
    spiral start to the sharp law;
 3. **continuation in a_c** from a_c x 2^k, where a spiral start converges, back to a_c;
 4. **continuation in r1** from a closer final orbit;
-5. for an inward transfer, the **time-reversed** extremal of the outward problem;
+5. for an inward transfer, the **time-reversed** extremal of the outward problem (its spiral
+   starts; under one revolution also its continuation in a_c);
 6. the **chain of final orbits** (:mod:`esail.transfer.chain`);
 7. a **direct-collocation seed** as the last resort.
 
@@ -108,7 +109,7 @@ def cold_start(s: Search, effort: Effort, limit: float, spiral_direct: bool = Tr
 
         if smoothed_start(s, limit) and not effort.exhaustive:
             return
-    if _continuation_in_ac(s, sp, effort, limit):
+    if _continuation_in_ac(s, sp, effort, limit) or effort.ac_only:
         return
     _continuation_in_r1(s, sp, limit)
     if s.found or s.spent >= limit:
@@ -216,8 +217,12 @@ def time_reversed(s: Search, limit: float) -> bool:
     bool
         Whether a verified extremal was found.
     """
+    from .spiral_seed import spiral_revolutions
+
     q = s.nested(r0=s.r1, r1=s.r0)
-    cold_start(q, s.settings.effort("starts"), limit)   # its starts only (cheap; the chain comes next)
+    # its starts only (cheap; the chain comes next), and under one revolution its continuation in a_c
+    short = spiral_revolutions(s.r0, s.r1, s.a_c_nd, s.law.transverse_max) < 1.0
+    cold_start(q, s.settings.effort("short reversed" if short else "starts"), limit, spiral_direct=False)
     label = "time-reversed solution of the outward problem r1 -> r0"
     if not q.found:
         s.failed(label, "the outward problem did not converge")

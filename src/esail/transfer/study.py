@@ -5,15 +5,17 @@ a_c for Earth-Mars), both for the refined and the classical model. Each study is
 :func:`esail.sweep.run_sweep` over an explicit point list whose points form continuation
 chains: along r1, one chain outward and one inward from r0 (the neighbour of r0 first), along
 a_c from the largest value down. Each point receives the previous point's solution as its
-guess, tries a few cold starts as well, and keeps the fastest verified extremal
-(:func:`esail.transfer.targets.transfer_point`).
+guess, tries a few cold starts as well, and keeps the fastest verified extremal; each chain then
+runs back, every point starting from its neighbour on the way back and from its own first
+answer (:func:`esail.transfer.targets.study_point`). Several studies can share one sweep
+(:func:`transfer_studies`), so that their chains share one pool of workers.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -23,7 +25,7 @@ from .results import Seed, TransferResult
 from .settings import SearchSettings
 from .solve import eq49_flight_time, min_time_transfer
 
-__all__ = ["TransferStudy", "transfer_study", "study_point_result"]
+__all__ = ["TransferStudy", "transfer_study", "transfer_studies", "study_point_result"]
 
 
 @dataclass(frozen=True)
@@ -158,8 +160,8 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
                    progress: bool = False, effort: str = "normal") -> TransferStudy:
     """Minimum time against ``param`` for each model (Quarta & Mengali 2016, Figs. 13 and 15).
 
-    The other two of r0, r1, a_c are fixed. Each chain of points is run twice through
-    :func:`esail.sweep.run_sweep` (outward, then back with the first pass's solutions), so every
+    The other two of r0, r1, a_c are fixed. Each chain of points runs out and back in one task
+    of :func:`esail.sweep.run_sweep` (:func:`esail.transfer.targets.study_point`), so every
     point has seen both neighbours.
 
     Parameters
@@ -196,30 +198,87 @@ def transfer_study(param: str, values: Sequence[float], *, models: Sequence[str]
     esail.errors.InputError
         If ``param``, a value, ``r0`` or a model is not valid.
     """
+    spec = {"param": param, "values": values, "models": models, "r1": r1, "a_c": a_c}
+    return transfer_studies([spec], r0=r0, alpha_max=alpha_max, workers=workers, progress=progress,
+                            effort=effort)[0]
+
+
+def transfer_studies(studies: Sequence[Mapping[str, Any]], *, r0: float = AU, alpha_max: float | None = None,
+                     workers: int | None = 1, progress: bool = False, effort: str = "normal") -> list[TransferStudy]:
+    """Several studies of :func:`transfer_study` in one sweep: one pool of workers, every chain in parallel.
+
+    Parameters
+    ----------
+    studies : sequence of mapping
+        Each study's ``param``, ``values`` and optionally ``models``, ``r1``, ``a_c`` (as
+        :func:`transfer_study` takes them).
+    r0 : float
+        Initial orbit radius [m], common to the studies.
+    alpha_max : float or None
+        The classical model's largest cone angle [rad].
+    workers : int or None
+        As in :func:`esail.sweep.run_sweep`.
+    progress : bool
+        Show the sweep's progress.
+    effort : str
+        The search effort of each point.
+
+    Returns
+    -------
+    list of TransferStudy
+        One per study, in order; each one's ``seconds`` is the whole sweep's.
+
+    Raises
+    ------
+    esail.errors.InputError
+        If a study's ``param``, a value, ``r0`` or a model is not valid.
+    """
     import time
 
-    if param not in ("r1", "a_c"):
-        raise InputError(f"param = {param!r}: valid values are r1, a_c")
-    vals = np.asarray([float(check_range(param, v, 0.0, lo_open=True)) for v in values])
-    if vals.size == 0:
-        raise InputError(f"values = []: a study needs at least one {param}")
     r0 = float(check_range("r0", r0, 0.0, lo_open=True, unit="m"))
-    models = tuple(models)
-    for m in models:
-        if m not in ("refined", "circle", "classical"):
-            raise InputError(f"models contains {m!r}: valid models are refined, circle, classical")
-    rows, chains = _study_rows(param, vals, models, r0, (r1, a_c))
+    rows: list[dict] = []
+    chains: list[list[int]] = []
+    setups = []
+    for k, spec in enumerate(studies):
+        param, vals, models = _checked_study(spec)
+        base = len(rows)
+        r, c = _study_rows(param, vals, models, r0, (spec.get("r1", 1.524 * AU), spec.get("a_c", 1.0 * MM_S2)))
+        rows += [{"study": k, **row} for row in r]
+        chains += [[base + i for i in ch] for ch in c]
+        setups.append((param, vals, models, base, len(r)))
     fixed: dict[str, Any] = {"r0": r0, "effort": effort}
     if alpha_max is not None:
         fixed["alpha_max"] = float(alpha_max)
     t0 = time.perf_counter()
-    first, res2 = _two_passes(rows, chains, fixed, workers, progress)
-    table = res2.table.reset_index()
-    table["pass1_tof_days"] = np.asarray(first["tof_days"])
-    n_bad = int((~table["success"].astype(bool)).sum())
-    msg = f"{len(table)} points, {n_bad} not converged"
-    return TransferStudy(param, vals, models, r0, {k: v for k, v in fixed.items() if k != "effort"},
-                         table, time.perf_counter() - t0, n_bad == 0, msg)
+    table = _out_and_back(rows, chains, fixed, workers, progress)
+    seconds = time.perf_counter() - t0
+    out = []
+    for param, vals, models, base, n in setups:
+        key = table["key"].to_numpy()
+        both = table[(key >= base) & (key < base + n)]
+        first = both[both["pass_no"] == 1].sort_values("key")
+        t = both[both["pass_no"] == 2].sort_values("key").drop(columns=["study", "pass_no"])
+        t = t.assign(point_id=t["key"] - base).drop(columns=["key"]).reset_index(drop=True)
+        t["pass1_tof_days"] = np.asarray(first["tof_days"])
+        n_bad = int((~t["success"].astype(bool)).sum())
+        out.append(TransferStudy(param, vals, models, r0, {k: v for k, v in fixed.items() if k != "effort"},
+                                 t, seconds, n_bad == 0, f"{len(t)} points, {n_bad} not converged"))
+    return out
+
+
+def _checked_study(spec: Mapping[str, Any]) -> tuple[str, np.ndarray, tuple[str, ...]]:
+    """A study's param, values (SI) and models, checked."""
+    param = spec.get("param")
+    if param not in ("r1", "a_c"):
+        raise InputError(f"param = {param!r}: valid values are r1, a_c")
+    vals = np.asarray([float(check_range(param, v, 0.0, lo_open=True)) for v in spec.get("values", ())])
+    if vals.size == 0:
+        raise InputError(f"values = []: a study needs at least one {param}")
+    models = tuple(spec.get("models", ("refined", "classical")))
+    for m in models:
+        if m not in ("refined", "circle", "classical"):
+            raise InputError(f"models contains {m!r}: valid models are refined, circle, classical")
+    return param, vals, models
 
 
 def _study_rows(param: str, vals: np.ndarray, models: tuple[str, ...], r0: float,
@@ -239,25 +298,20 @@ def _study_rows(param: str, vals: np.ndarray, models: tuple[str, ...], r0: float
     return rows, chains
 
 
-def _two_passes(rows: list[dict], chains: list[list[int]], fixed: dict[str, Any], workers: int | None,
-                progress: bool) -> tuple[Any, Any]:
-    """Pass 1: the chains outward from r0 (or down in a_c); pass 2: the same chains reversed,
-    each point also given its pass-1 solution, so every point has seen both neighbours."""
+def _out_and_back(rows: list[dict], chains: list[list[int]], fixed: dict[str, Any], workers: int | None,
+                  progress: bool) -> Any:
+    """Every chain out (outward from r0, or down in a_c) and back in one task, so every point has
+    seen both neighbours; the second pass's points also start from their first-pass solution.
+    Returns the sweep's table (both passes; ``key`` is the point's row in ``rows``)."""
     from ..sweep import point_list, run_sweep
-    from .targets import prior_transfer_point, transfer_point
+    from .targets import study_point
 
-    design = point_list(rows, chains=chains)
-    design = type(design)(design.params, design.n, design.chains, None, design.seed, labels=("index",))
-    res = run_sweep(transfer_point, design, fixed=fixed, workers=workers, out=None, progress=progress)
-    first = res.table
-    rows2 = []
-    for i, r in enumerate(rows):
-        ok = bool(first.loc[i, "success"])
-        rows2.append({**r, **{f"prior_z{k}": float(first.loc[i, f"z{k}"]) if ok else 0.0 for k in range(3)}})
-    design2 = point_list(rows2, chains=[c[::-1] for c in chains])
-    design2 = type(design2)(design2.params, design2.n, design2.chains, None, design2.seed, labels=("index",))
-    res2 = run_sweep(prior_transfer_point, design2, fixed=fixed, workers=workers, out=None, progress=progress)
-    return first, res2
+    n = len(rows)
+    both = [{**r, "key": i, "pass_no": 1} for i, r in enumerate(rows)]
+    both += [{**r, "key": i, "pass_no": 2} for i, r in enumerate(rows)]
+    design = point_list(both, chains=[c + [n + i for i in c[::-1]] for c in chains])
+    design = type(design)(design.params, design.n, design.chains, None, design.seed, labels=("index", "study"))
+    return run_sweep(study_point, design, fixed=fixed, workers=workers, out=None, progress=progress).table
 
 
 def study_point_result(study: TransferStudy, model: str, i: int, n_output: int = 1001) -> TransferResult:

@@ -13,15 +13,17 @@ starts from its neighbour's converged unknowns and cold-starts only where they f
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, Mapping
 
 from ..constants import AU
 from ..sweep import STATUS_FAILED, PointResult
 from ..sweep.targets import Target, register_target
 from .quantities import QUANTITIES, SWEEP_3D_QUANTITIES
 
-__all__ = ["transfer_point", "prior_transfer_point", "transfer3d_point"]
+__all__ = ["transfer_point", "prior_transfer_point", "study_point", "StudyCarry", "transfer3d_point"]
 
 
 def transfer_point(r1: float, a_c: float, model: str = "refined", r0: float = AU,
@@ -90,14 +92,98 @@ def prior_transfer_point(r1: float, a_c: float, model: str = "refined", r0: floa
     return _point(r1, a_c, model, r0, alpha_max, None, effort, guesses)
 
 
+@dataclass(frozen=True)
+class StudyCarry:
+    """What a study's chain carries from point to point (:func:`study_point`).
+
+    Parameters
+    ----------
+    seed : Seed or None
+        The last converged point's solution (the chain's guess).
+    pass_no : int
+        The pass that point belongs to (1 or 2).
+    first : mapping of int to tuple of float
+        The canonical unknowns (delta0, lam_r0, ln t1) each point converged to in the first
+        pass, by the point's ``key``.
+    """
+
+    seed: Any = None
+    pass_no: int = 1
+    first: Mapping[int, tuple[float, float, float]] = field(default_factory=dict)
+
+
+def study_point(r1: float, a_c: float, model: str = "refined", r0: float = AU, alpha_max: float | None = None,
+                effort: str = "normal", key: int = 0, pass_no: int = 1, guess: Any = None) -> PointResult:
+    """One point of a study's chain, which runs out and back (:func:`esail.transfer.study.transfer_study`).
+
+    The first pass is :func:`transfer_point` with the previous point's solution as guess. The
+    second runs the chain backwards: each point starts from the previous point of the second
+    pass (none at the turn) and from its own first-pass solution, as
+    :func:`prior_transfer_point`. Where that first-pass solution is given, the two cold starts
+    beside the guesses are not run again: the first pass ran them on the same problem, and
+    what they converge to cannot be faster than the first pass's answer, which the second pass
+    starts from (the same deterministic starts on the same problem; equal flight times keep the
+    extremal found first, and they come last).
+
+    Parameters
+    ----------
+    r1, a_c, model, r0, alpha_max, effort
+        As for :func:`transfer_point` (the final angle is free).
+    key : int
+        The point's key, the same in both passes.
+    pass_no : int
+        1 (out) or 2 (back).
+    guess : StudyCarry or None
+        What the chain carries (the sweep layer passes it).
+
+    Returns
+    -------
+    PointResult
+        As :func:`transfer_point`, carrying a :class:`StudyCarry`.
+    """
+    carry = guess if isinstance(guess, StudyCarry) else StudyCarry()
+    revisit = False
+    if pass_no == 1:
+        guesses = [carry.seed]
+    else:
+        guesses = [carry.seed if carry.pass_no == 2 else None]
+        z = carry.first.get(key)
+        if z is not None:
+            from .hamiltonian import law_for
+            from .results import Seed
+
+            law = law_for(model, alpha_max=alpha_max if model == "classical" else None)[0]
+            guesses.append(Seed(z, r0, r1, a_c, law.describe()))
+            revisit = True
+    pr = _point(r1, a_c, model, r0, alpha_max, None, effort, guesses, revisit)
+    if not pr.success:
+        return pr
+    first = carry.first
+    if pass_no == 1:
+        first = {**first, key: tuple(float(pr.outputs[f"z{k}"]) for k in range(3))}
+    return dataclasses.replace(pr, carry=StudyCarry(pr.carry, pass_no, first))
+
+
+def _revisit_settings() -> Any:
+    """The search settings of a point solved before on the same problem: effort "normal" without the
+    two cold starts beside the guesses."""
+    from types import MappingProxyType
+
+    from .settings import EFFORT_PRESETS, SearchSettings
+
+    normal = dataclasses.replace(EFFORT_PRESETS["normal"], beside_guess=False)
+    return SearchSettings(n_output=2, efforts=MappingProxyType({**EFFORT_PRESETS, "normal": normal}))
+
+
 def _point(r1: float, a_c: float, model: str, r0: float, alpha_max: float | None, theta1: float | None,
-           effort: str, guesses: list[Any]) -> PointResult:
+           effort: str, guesses: list[Any], revisit: bool = False) -> PointResult:
     from .settings import SearchSettings
     from .solve import min_time_transfer
 
     am = alpha_max if model == "classical" else None
+    settings = _revisit_settings() if revisit else SearchSettings(n_output=2)
     res = min_time_transfer(r0, r1, a_c, model, alpha_max=am, theta1=theta1, guess=guesses,
-                            effort=effort, settings=SearchSettings(n_output=2))
+                            effort=effort, settings=settings)
     z = list(res.seed.z) + [math.nan] * (4 - len(res.seed.z)) if res.seed is not None else [math.nan] * 4
     out = {"tof": res.tof, "tof_days": res.tof_days, "revolutions": res.revolutions,
            "n_switches": res.n_switches, "n_coast_arcs": len(res.coast_arcs), "residual": res.residual,
