@@ -63,15 +63,30 @@ def on_cluster(client, fn) -> tuple[float, float]:
     return wall, compute
 
 
+def _process_cpu() -> float:
+    """CPU time of this whole process [s] (all its threads; run in each worker by ``client.run``)."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def monte_carlo_rows(client, workers: int, max_runs: int, serial_max: int) -> list[dict]:
-    """One row per number of runs: serial and cluster wall times [s], the workers' compute time [s]."""
+    """One row per number of runs: serial and cluster wall times [s], the workers' compute time [s]
+    (task stream), the CPU time of the worker processes and of this process (client and scheduler)
+    over the cluster run [s], and the serial run's CPU time [s]."""
     run_monte_carlo(runs=10, seed=99)                          # warm this process
     run_monte_carlo(runs=4 * workers, seed=98, client=client)  # warm the workers
     rows = []
     for n in decades(max_runs):
+        cpu0 = time.process_time()
         serial = timed(lambda: run_monte_carlo(runs=n, seed=1)) if n <= serial_max else float("nan")
+        serial_cpu = time.process_time() - cpu0 if n <= serial_max else float("nan")
+        w0, c0 = client.run(_process_cpu), time.process_time()
         cluster, compute = on_cluster(client, lambda: run_monte_carlo(runs=n, seed=1, client=client))
-        rows.append({"n": n, "serial": serial, "cluster": cluster, "compute": compute})
+        w1, c1 = client.run(_process_cpu), time.process_time()
+        rows.append({"n": n, "serial": serial, "cluster": cluster, "compute": compute, "serial_cpu": serial_cpu,
+                     "worker_cpu": sum(w1[k] - w0[k] for k in w0), "client_cpu": c1 - c0})
     base = rows[0]["cluster"] / rows[0]["n"]
     print(f"\n## Monte Carlo, 10 years, 1-day legs: time against runs ({workers}-worker LocalCluster)\n")
     print("| runs | serial [s] | per run, serial [ms] | cluster [s] | per run, cluster [ms] | "
@@ -82,6 +97,14 @@ def monte_carlo_rows(client, workers: int, max_runs: int, serial_max: int) -> li
         s = f"{r['serial']:.3f} | {r['serial'] / r['n'] * 1e3:.3f}" if r["serial"] == r["serial"] else "- | -"
         print(f"| {r['n']} | {s} | {r['cluster']:.3f} | {r['cluster'] / r['n'] * 1e3:.3f} | "
               f"{r['cluster'] / r['n'] / base:.2f} | {overhead:.1%} |")
+    print("\nWhere the cluster's time goes (CPU time, all threads of each process):\n")
+    print("| runs | serial CPU per run [ms] | workers' CPU per run [ms] | workers' CPU / (workers x wall) | "
+          "client + scheduler CPU [s] |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        s = f"{r['serial_cpu'] / r['n'] * 1e3:.3f}" if r["serial_cpu"] == r["serial_cpu"] else "-"
+        print(f"| {r['n']} | {s} | {r['worker_cpu'] / r['n'] * 1e3:.3f} | "
+              f"{r['worker_cpu'] / (workers * r['cluster']):.1%} | {r['client_cpu']:.2f} |")
     per_serial = min(r["serial"] / r["n"] for r in rows if r["serial"] == r["serial"])
     print(f"\nserial cost per run (best row): {per_serial * 1e3:.3f} ms (target <= 1.0 ms); overhead: the part of "
           "the workers' time not spent in the tasks (scheduling, transfers, the client's table; target < 5 %)")
@@ -146,9 +169,11 @@ def main(argv: list[str] | None = None) -> int:
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=50)
     client = Client(cluster)
-    print(f"\ncluster start: {time.perf_counter() - t0:.2f} s (not in the timings below)")
+    print(f"\ncluster start: {time.perf_counter() - t0:.2f} s (not in the timings below); load average "
+          f"{os.getloadavg()[0]:.2f}")
     try:
         mc = monte_carlo_rows(client, args.workers, args.max_runs, args.serial_max)
+        print(f"\nload average after the Monte Carlo rows: {os.getloadavg()[0]:.2f}")
         plot(mc, out / "mc_scaling.png", "Monte Carlo: 10-year runs, 1-day legs", "runs")
         sw = sweep_rows(client, args.max_points)
         plot(sw, out / "sweep_scaling.png", "Sweep overhead: trivial point function", "points")

@@ -3,7 +3,8 @@ closed here, so that no worker process outlives the sweep and a Ctrl-C ends it i
 
 * ``scheduler`` (or the ``ESAIL_SCHEDULER`` environment variable): a running Dask scheduler.
 * Otherwise an embedded ``LocalCluster`` of worker processes (one thread each), whose IO loop
-  and workers ignore SIGINT: the esail process, not each worker, stops the sweep.
+  and workers ignore SIGINT: the esail process, not each worker, stops the sweep. Its workers run
+  without Dask's statistical profiler (:data:`WORKER_CONFIG`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,11 @@ from ..errors import EsailError, InputError
 __all__ = ["SCHEDULER_ENV", "CONNECT_TIMEOUT_S", "dask_setup"]
 
 SCHEDULER_ENV = "ESAIL_SCHEDULER"
+WORKER_CONFIG = {"distributed": {"worker": {"profile": {"enabled": False}}}}
+"""Dask configuration of the embedded cluster's workers. The statistical profiler (which feeds the
+dashboard's profile page) samples the task thread's stack every 10 ms from the worker's event loop,
+taking the GIL each time: measured on a 10-year Monte Carlo run (2 workers, 2 cores), it cost the
+event loop ~0.3 ms of CPU a run and the task thread ~10-25 % more CPU a run (docs/propagation.md)."""
 CONNECT_TIMEOUT_S = 5.0
 _CLOSE_TIMEOUT_S = 10.0
 _INTERRUPTED_CLOSE_TIMEOUT_S = 2.0
@@ -44,7 +50,7 @@ def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     try:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=50, preload=[__name__],  # runs dask_setup in each worker
-                               loop=runner.loop)
+                               loop=runner.loop, config=_worker_config())
     except (RuntimeError, OSError, TimeoutError) as exc:  # e.g. a worker process killed while it started
         runner.stop(timeout=_INTERRUPTED_CLOSE_TIMEOUT_S)  # the cluster closed itself; its loop too
         raise EsailError(f"workers = {n}: the local Dask cluster could not start ({exc}); "
@@ -59,6 +65,14 @@ def _connect(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     except BaseException:
         _abandon([cluster], runner)
         raise
+
+
+def _worker_config() -> dict:
+    """This process's Dask configuration with :data:`WORKER_CONFIG` over it (a nanny replaces the
+    top-level sections it is given: they must be whole)."""
+    import dask
+
+    return dask.config.merge(dask.config.config, WORKER_CONFIG)
 
 
 def _loop_without_sigint() -> Any:
