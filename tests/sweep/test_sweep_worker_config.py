@@ -4,6 +4,7 @@ process's configuration whole (a nanny replaces each top-level section it is giv
 from __future__ import annotations
 
 import dask
+import distributed  # noqa: F401  (registers Dask's distributed configuration)
 
 from esail.sweep.cluster import WORKER_CONFIG, _worker_config
 
