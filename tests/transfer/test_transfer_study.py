@@ -57,3 +57,38 @@ def test_full_studies_converge(which):
     if which == "fig15":
         ref = st.tof("refined") / DAY
         assert ref[-1] == pytest.approx(3281, rel=1e-3)
+
+
+def test_studies_in_one_sweep_match_each_study_alone(small_r1_study):
+    # the report runs Fig. 13 and Fig. 15 in one sweep: every chain is its own task, so a study's
+    # points do not depend on the other study beside it
+    from esail.transfer.study import transfer_studies
+
+    r1 = np.array([0.8, 0.9, 1.2, 1.4]) * AU
+    st_r1, st_ac = transfer_studies([{"param": "r1", "values": r1, "a_c": 1.0 * MM_S2, "models": ("refined",)},
+                                     {"param": "a_c", "values": np.array([1.0, 0.9]) * MM_S2,
+                                      "models": ("refined",)}], workers=1)
+    assert st_r1.success and st_ac.success
+    np.testing.assert_array_equal(st_r1.tof("refined"), small_r1_study.tof("refined"))
+    assert st_ac.tof("refined")[1] > st_ac.tof("refined")[0]          # less thrust, longer
+    assert list(st_r1.table["point_id"]) == [0, 1, 2, 3] and "pass_no" not in st_r1.table
+
+
+def test_second_pass_with_its_first_answer_runs_no_cold_start(monkeypatch):
+    # the cold starts beside the guesses ran on this problem in the first pass: with the point's
+    # first answer given they are not run again (and the answer is the same)
+    import esail.transfer.solve as solve
+    from esail.transfer.targets import StudyCarry, study_point
+
+    calls = []
+    cold = solve.cold_start
+    monkeypatch.setattr(solve, "cold_start", lambda *a, **k: (calls.append(a[1].name), cold(*a, **k))[1])
+    first = study_point(1.524 * AU, 1.0 * MM_S2, "refined", key=7)
+    assert first.success and calls == ["normal"] and set(first.carry.first) == {7}
+    calls.clear()
+    again = study_point(1.524 * AU, 1.0 * MM_S2, "refined", key=7, pass_no=2, guess=first.carry)
+    assert again.success and calls == []
+    assert again.outputs["tof"] == first.outputs["tof"]
+    calls.clear()
+    other = study_point(1.524 * AU, 1.0 * MM_S2, "refined", key=8, pass_no=2, guess=StudyCarry(first.carry.seed, 2, {}))
+    assert other.success and calls == ["neighbour"]          # no first answer: the starts beside the guess

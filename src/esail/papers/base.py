@@ -399,6 +399,10 @@ class Paper:
         What is not implemented yet (shown in the report); "" when all is.
     parts : list of (str, callable)
         The registered parts, (title, function), in the report's order.
+    shared_results : list of (str, callable)
+        The costly results several parts use, (``shared`` key, function of no argument): when
+        the parts run in parallel (:func:`esail.papers.parallel.run_parallel`) each is computed
+        once, before the paper's parts, which find it in ``ctx.shared``.
     """
 
     key: str
@@ -406,6 +410,22 @@ class Paper:
     citation: str
     pending: str = ""
     parts: list[tuple[str, PartFn]] = field(default_factory=list)
+    shared_results: list[tuple[str, Callable[[], Any]]] = field(default_factory=list)
+
+    def shares(self, key: str, fn: Callable[[], Any]) -> None:
+        """Declare a result several of the paper's parts use (see ``shared_results``).
+
+        A part still finds it missing when run alone (or in the serial report, where the first
+        part that needs it stores it), and computes it itself.
+
+        Parameters
+        ----------
+        key : str
+            The key in ``ctx.shared``.
+        fn : callable
+            ``fn()`` computes it.
+        """
+        self.shared_results.append((key, fn))
 
     def part(self, title: str) -> Callable[[PartFn], PartFn]:
         """Decorator registering a part of this paper's reproduction.

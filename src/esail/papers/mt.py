@@ -2,9 +2,12 @@
 
 Parts: the thrust models (Secs. 2 and 4: Figs. 3, 5, 6, 10, 11 and the numbers of Eqs. 29-30,
 41-42); the optimal control law (Figs. 7-9); the minimum-time transfers (Sec. 5: Figs. 13-18,
-Eq. 49 and the published flight times), computed by :mod:`esail.transfer`; the 3-D solver
-(:mod:`esail.papers.mt_spatial`: the coplanar case against the planar solver, an ideal photon sail
-against the E-sail, Kelley's Earth-Mars problem of an ideal sail).
+Eq. 49 and the published flight times), computed by :mod:`esail.transfer`; five of their
+extremals against direct collocation; the 3-D solver (:mod:`esail.papers.mt_spatial`: the
+coplanar case against the planar solver, an ideal photon sail against the E-sail, Kelley's
+Earth-Mars problem of an ideal sail; then the escapes to 100 au). The Fig. 13 and Fig. 15 studies
+are a shared result of the paper (:meth:`~esail.papers.base.Paper.shares`): computed once when
+the parts run in parallel, by the first part that needs them when they run in order.
 """
 
 from __future__ import annotations
@@ -166,12 +169,16 @@ def fig13_fig15_studies():
         the a_c values of Fig. 15 [m/s^2].
     """
     from ..constants import AU
-    from ..transfer.study import transfer_study
+    from ..transfer.study import transfer_studies
 
-    st13 = transfer_study("r1", _r1_values(), a_c=1.0 * MM_S2, workers=None)
     ac_vals = np.linspace(1.0, 0.1, 19) * MM_S2
-    st15 = transfer_study("a_c", ac_vals, r1=1.524 * AU, workers=None)
+    # one sweep: the six chains of the two studies share one pool of workers
+    st13, st15 = transfer_studies([{"param": "r1", "values": _r1_values(), "a_c": 1.0 * MM_S2},
+                                   {"param": "a_c", "values": ac_vals, "r1": 1.524 * AU}], workers=None)
     return st13, st15, ac_vals
+
+
+MT.shares(STUDIES_KEY, fig13_fig15_studies)
 
 
 @MT.part("Optimal control law (Sec. 3.1 and 4: Figs. 7-9, 12)")
@@ -228,18 +235,27 @@ def transfers(ctx: PartContext) -> None:
     em_low, em_printed, inv_low, inv_pr = _earth_mars_times(ctx, st15, ac_vals, inv15, r_mars)
     _eq49_numbers(ctx, em_low, em_printed, inv_low, inv_pr, r_mars)
     e49 = _eq49_validity(ctx, em_low, st15, ac_vals, inv_low)
-    _collocation_check(ctx, st13, st15, ac_vals, r_mars)
     _transfer_figures(ctx, st13, st15, ac_vals, em_low, e49)
+
+
+@MT.part("Minimum-time transfers: indirect against direct collocation (Sec. 5)")
+def collocation(ctx: PartContext) -> None:
+    from ..constants import AU
+
+    if STUDIES_KEY not in ctx.shared:
+        ctx.shared[STUDIES_KEY] = fig13_fig15_studies()
+    st13, st15, ac_vals = ctx.shared[STUDIES_KEY]
+    _collocation_check(ctx, st13, st15, ac_vals, 1.524 * AU)
 
 
 def _transfer_studies(ctx: PartContext):
     """The Fig. 13 and Fig. 15 studies (sweep layer, continuation chains both ways) and their invariants;
     the studies are left in ``ctx.shared`` for the 3-D part."""
-    st13, st15, ac_vals = fig13_fig15_studies()
-    ctx.shared[STUDIES_KEY] = (st13, st15, ac_vals)
-    for st, fig_ref in ((st13, "Fig. 13"), (st15, "Fig. 15")):
-        ctx.note(f"{fig_ref}: {st.message} ({st.seconds:.1f} s through the sweep layer, two passes along "
-                 f"the continuation chains).")
+    if STUDIES_KEY not in ctx.shared:
+        ctx.shared[STUDIES_KEY] = fig13_fig15_studies()
+    st13, st15, ac_vals = ctx.shared[STUDIES_KEY]
+    ctx.note(f"Fig. 13: {st13.message}; Fig. 15: {st15.message} (both in one sweep of {st13.seconds:.1f} s, "
+             f"each continuation chain out and back).")
     # Fig. 13 has no published number: its drift is in the invariants table only.
     _study_invariant(ctx, st13, "Fig. 13 study, a_c = 1 mm/s^2, r1 = 0.3-1.6 au")
     inv15 = _study_invariant(ctx, st15, "Fig. 15 study, Earth-Mars, a_c = 0.1-1 mm/s^2")
@@ -402,3 +418,10 @@ def spatial(ctx: PartContext) -> None:
     from .mt_spatial import spatial_part
 
     spatial_part(ctx)
+
+
+@MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)")
+def spatial_escapes(ctx: PartContext) -> None:
+    from .mt_spatial import escape_part
+
+    escape_part(ctx)

@@ -1,6 +1,7 @@
 """Quarta & Mengali (2016) through the three-dimensional solver (issue 16), and beyond the paper.
 
-The MT part "The 3-D solver" (registered in :mod:`esail.papers.mt`) runs :func:`spatial_part`:
+The MT parts "The 3-D solver" (registered in :mod:`esail.papers.mt`) run :func:`spatial_part`
+(the first three items) and :func:`escape_part` (the last):
 
 * the coplanar circular special case: the Earth-Mars flight times behind MT's published numbers
   (Figs. 15 and 17) solved by :func:`esail.transfer.spatial.min_time_transfer_3d`, once seeded
@@ -29,7 +30,7 @@ import numpy as np
 from ..constants import AU, DAY, GM_SUN, MM_S2, YEAR
 from .base import PartContext
 
-__all__ = ["spatial_part", "escape_table", "escape_cases", "perturbed_fixed_phase", "photon_chains",
+__all__ = ["spatial_part", "escape_part", "escape_table", "escape_cases", "perturbed_fixed_phase", "photon_chains",
            "kelley_transfers", "ESCAPE_CASES", "ESCAPE_RADIUS", "ESCAPE_SEARCH", "KELLEY_A_C", "KELLEY_R1",
            "KELLEY_V1", "COPLANAR_POINTS", "PERTURBATION"]
 
@@ -71,7 +72,17 @@ def spatial_part(ctx: PartContext) -> None:
     _coplanar(ctx, st15, ac_vals)
     _photon_contrast(ctx, st13)
     _kelley(ctx)
-    _escapes(ctx)
+
+
+def escape_part(ctx: PartContext) -> None:
+    """The MT part "The 3-D solver: escapes": :func:`escape_table` of :func:`escape_cases`.
+
+    Parameters
+    ----------
+    ctx : PartContext
+        The part's context.
+    """
+    escape_table(ctx, escape_cases())
 
 
 def _studies(ctx: PartContext):
@@ -401,7 +412,3 @@ def escape_cases() -> Callable[[float, float], Any]:
                 prev = res if res.success else prev
         return solved[(a_c, min_radius)]
     return escape
-
-
-def _escapes(ctx: PartContext) -> None:
-    escape_table(ctx, escape_cases())

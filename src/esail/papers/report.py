@@ -113,7 +113,8 @@ def _counts(numbers: Sequence[Number]) -> dict[str, int]:
     return out
 
 
-def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None = None) -> Report:
+def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None = None,
+               workers: int | None = 1) -> Report:
     """Run the parts of the papers ``keys``, in that order.
 
     Parameters
@@ -121,13 +122,24 @@ def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None =
     keys : sequence of str
         Paper keys, e.g. :data:`esail.papers.PAPER_KEYS` for the whole report.
     on_part : callable, optional
-        ``on_part(paper_key, part_title)``, called as each part starts (progress display).
+        ``on_part(paper_key, text)``, called as each part starts (serial) or finishes
+        (parallel), for a progress display.
+    workers : int or None
+        1: every part in this process, in order; N > 1: on a pool of N processes
+        (:func:`esail.papers.parallel.run_parallel`; the same numbers); None: one per core.
 
     Returns
     -------
     Report
         What every part recorded; a part that raised is recorded as failed.
     """
+    import os
+
+    n = (os.cpu_count() or 1) if workers is None else int(workers)
+    if n > 1:
+        from .parallel import run_parallel
+
+        return Report([PaperResult(paper, parts) for paper, parts in run_parallel(keys, n, on_part)])
     results = []
     for key in keys:
         paper = PAPERS[key]

@@ -1,0 +1,69 @@
+"""The report's parts run on a pool of processes (esail.papers.parallel) give the serial report's numbers."""
+
+import pytest
+
+from esail.papers.base import PAPERS, Paper
+
+
+def _paper_with_a_figure():
+    p = Paper("XPAR", "t", "c")
+
+    @p.part("drawn")
+    def drawn(ctx):
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [0, ctx.shared.get("slope", 0.0)])
+        ctx.figure("XPAR-fig1", "Fig. 1", "a line", fig)
+        ctx.number("Eq. (1)", "the slope", "", "2", ctx.shared.get("slope", float("nan")))
+
+    p.shares("slope", lambda: 2.0)
+    return p
+
+
+def test_a_part_run_for_the_pool_renders_its_figures_and_sees_the_shared_results(monkeypatch, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from esail.papers.parallel import PngFigure, _run_one, _shared_results
+    from esail.papers.report import PaperResult, Report, write_report
+
+    p = _paper_with_a_figure()
+    monkeypatch.setitem(PAPERS, "XPAR", p)
+    shared = _shared_results("XPAR", None)
+    assert shared == {"slope": 2.0}
+    res = _run_one("XPAR", 0, shared)
+    assert not res.error, res.error
+    (fig,) = res.figures
+    assert isinstance(fig.figure, PngFigure) and fig.figure.png.startswith(b"\x89PNG")
+    assert res.numbers[0].computed == 2.0 and res.numbers[0].verdict == "match"
+    write_report(Report([PaperResult(p, [res])]), tmp_path)
+    assert (tmp_path / "figures" / "XPAR-fig1.png").read_bytes() == fig.figure.png
+    with pytest.raises(ValueError, match="dpi"):
+        fig.figure.savefig(tmp_path / "x.png", dpi=300)
+
+
+def test_a_shared_result_that_raises_is_left_to_the_parts(monkeypatch):
+    from esail.papers.parallel import _shared_results
+
+    p = Paper("XPAR", "t", "c")
+    p.shares("bad", lambda: 1 / 0)
+    monkeypatch.setitem(PAPERS, "XPAR", p)
+    assert _shared_results("XPAR", None) == {}
+
+
+@pytest.mark.slow
+def test_parallel_report_gives_the_serial_numbers(tmp_path):
+    # two worker processes (spawned: each imports esail) against this process, DNKO's parts
+    import csv
+
+    from esail.papers.report import run_report, write_report
+
+    rows = []
+    for workers, out in ((1, tmp_path / "serial"), (2, tmp_path / "pool")):
+        report = run_report(["DNKO"], workers=workers)
+        assert not report.failed_parts, report.failed_parts
+        out.mkdir()
+        write_report(report, out)
+        rows.append((out / "numbers.csv").read_text())
+    assert rows[0] == rows[1] and len(list(csv.reader(rows[0].splitlines()))) > 5
