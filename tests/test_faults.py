@@ -183,7 +183,7 @@ def test_disk_full_leaves_nothing(tmp_path, capsys, command, tiny_fs, monkeypatc
         import esail.papers
         from esail.papers import Report
 
-        monkeypatch.setattr(esail.papers, "run_report", lambda keys, on_part=None: Report([]))
+        monkeypatch.setattr(esail.papers, "run_report", lambda keys, on_part=None, workers=None: Report([]))
     _fill(tiny_fs)
     out = tiny_fs / "o"
     code = main(_commands(tmp_path, out)[command])

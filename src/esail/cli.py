@@ -145,7 +145,9 @@ def _paper_keys() -> list[str]:
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-report"), show_default=True,
               help="Output directory for index.html, numbers.csv and figures/ (replaced whole on success).")
 @click.option("--quiet", is_flag=True, help="No progress display and no summary table.")
-def reproduce(paper: str, out: Path, quiet: bool) -> None:
+@click.option("--workers", type=click.IntRange(1, 4096),
+              help="Processes running the parts in parallel (1: in order, in this process); default one per core.")
+def reproduce(paper: str, out: Path, quiet: bool, workers: int | None) -> None:
     """Recompute the figures and published numbers of the papers and write the report."""
     import matplotlib
 
@@ -162,7 +164,8 @@ def reproduce(paper: str, out: Path, quiet: bool) -> None:
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
                   console=console, transient=True, disable=quiet) as progress:
         task = progress.add_task("starting", total=None)
-        report = run_report(keys, on_part=lambda k, t: progress.update(task, description=f"{k}: {t}"))
+        report = run_report(keys, on_part=lambda k, t: progress.update(task, description=f"{k}: {t}"),
+                            workers=workers)
         progress.update(task, description="writing the report")
         with atomic_output_dir(out) as tmp:
             write_report(report, tmp)
