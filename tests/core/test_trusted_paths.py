@@ -52,6 +52,11 @@ def test_advance_legs_and_advance_with_a_grid_equal_the_checked_calls(backend, e
         res = prop.advance_legs(Y0, edges, gms, on_edges)
         assert res.terminal_event == "x_low" and edges[2] < res.t_final < edges[3]
         assert res.t[-1] <= res.t_final and len(res.t) < len(on_edges)
+    if backend == "heyoka":          # the tight leg loop (joined grid or not) against the general loop
+        general = Propagator(KEPLER, events=events)
+        general._integrator._fast = None
+        for grid in (on_edges, off_edges, None):
+            _same(prop.advance_legs(Y0, edges, gms, grid), general.propagate_legs(Y0, edges, gms, t_eval=grid))
 
 
 def test_legs_over_one_joined_grid_equal_leg_by_leg_runs():
