@@ -11,7 +11,8 @@ Run:  python bench/bench_transfer.py [--skip-studies]
    (compiled integrators loaded from the cache: the first call of a process is timed apart).
 3. The Fig. 13 study (28 final radii 0.3-1.6 au, both models) and the Fig. 15
    study (19 values of a_c from 1 to 0.1 mm/s^2, both models) through the sweep layer on all
-   cores, with every point converged: target < 60 s each.
+   cores, with every point converged: target < 60 s each (bench/bench_studies.py times them on a
+   warm pool against issue 18's 10 s).
 """
 
 from __future__ import annotations
@@ -167,7 +168,7 @@ def main() -> None:
         return
     from esail.transfer import transfer_study
 
-    print("\n3. studies through the sweep layer (two passes along the chains), all cores")
+    print("\n3. studies through the sweep layer (each chain out and back; cluster start included), all cores")
     vals = np.linspace(0.3, 1.6, 28) * AU
     t = time.perf_counter()
     st = transfer_study("r1", vals, a_c=1.0 * MM_S2, workers=None)
