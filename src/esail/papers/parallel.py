@@ -127,13 +127,18 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
     -------
     list of (Paper, list of PartResult)
         Each paper with its parts' results, in the order of ``keys`` and of its parts.
+
+    Notes
+    -----
+    The workers are spawned, as Dask's are: a script that calls this at import time needs the
+    ``if __name__ == "__main__":`` guard (the ``esail`` command has it).
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
     futures: dict[tuple[str, int], Any] = {}
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                             initializer=_init_worker) as pool:
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker)
+    try:
         def submit(key: str, shared: dict[str, Any] | None) -> None:
             for k in range(len(PAPERS[key].parts)):
                 futures[(key, k)] = pool.submit(_run_one, key, k, shared)
@@ -152,4 +157,8 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
                 if on_part is not None:
                     on_part(key, f"{title}: done")
             out.append((PAPERS[key], parts))
+    except BaseException:   # Ctrl-C: the workers got it too; do not wait for the parts queued
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
     return out
