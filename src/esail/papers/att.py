@@ -322,8 +322,15 @@ def _drift_against_tethers(ctx: PartContext, s5) -> None:
                for c, z in zip(*groups)])
 
 
-@ATT.part("Flying MT's Earth-Mars transfers with the Table 1 sails (issue 19, beyond the papers)")
+@ATT.part("Flying MT's Earth-Mars transfer at a_c = 1 mm/s^2 with the Table 1 sails (issue 19, beyond the papers)")
 def flying(ctx: PartContext) -> None:
     from .att_fly import fly_part
 
-    fly_part(ctx)
+    fly_part(ctx, (1.0,))
+
+
+@ATT.part("Flying MT's Earth-Mars transfer at a_c = 0.1 mm/s^2 with the Table 1 sails (issue 19, beyond the papers)")
+def flying_low(ctx: PartContext) -> None:
+    from .att_fly import fly_part
+
+    fly_part(ctx, (0.1,))

@@ -14,6 +14,8 @@ thrust arcs, flight-time penalty and arrival miss.
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
 from ..constants import AU, DAY, DEG, MM_S2
@@ -38,13 +40,16 @@ def _flown(f) -> list[str]:
             f"{f.miss_position / 1e3:.3g}"]
 
 
-def fly_part(ctx: PartContext) -> None:
+def fly_part(ctx: PartContext, transfers: Sequence[float] = TRANSFERS) -> None:
     """The table of the modulation needed, per transfer and sail.
 
     Parameters
     ----------
     ctx : PartContext
         The part's context.
+    transfers : sequence of float
+        The transfers flown, by a_c [mm/s^2] (the report gives each its own part, so that they
+        run in parallel).
     """
     from ..attitude import SteeringLaw, from_case, with_tether_inertia
     from ..fly import FlightOptions, fly_transfer
@@ -52,7 +57,7 @@ def fly_part(ctx: PartContext) -> None:
     from ..transfer import min_time_transfer
 
     rows, worst, pointing = [], {}, {}
-    for a_mm in TRANSFERS:
+    for a_mm in transfers:
         tr = min_time_transfer(AU, 1.524 * AU, a_mm * MM_S2, "refined")
         if not tr.success:
             ctx.note(f"Earth-Mars at {a_mm:g} mm/s^2 did not converge ({tr.message}): not flown.")
