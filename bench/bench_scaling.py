@@ -166,8 +166,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# bench_scaling, {datetime.date.today()}, {platform.machine()} ({os.cpu_count()} CPUs), "
           f"Python {sys.version.split()[0]}, numpy {np.__version__}")
     t0 = time.perf_counter()
+    from esail.sweep.cluster import _worker_config
+
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=50)
+                           silence_logs=50, config=_worker_config())   # the workers esail's own cluster starts
     client = Client(cluster)
     print(f"\ncluster start: {time.perf_counter() - t0:.2f} s (not in the timings below); load average "
           f"{os.getloadavg()[0]:.2f}")
