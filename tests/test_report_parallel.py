@@ -17,6 +17,10 @@ def _paper_with_a_figure():
         ctx.figure("XPAR-fig1", "Fig. 1", "a line", fig)
         ctx.number("Eq. (1)", "the slope", "", "2", ctx.shared.get("slope", float("nan")))
 
+    @p.part("alone", independent=True)
+    def alone(ctx):
+        ctx.note(f"shared here: {sorted(ctx.shared)}")
+
     p.shares("slope", lambda: 2.0)
     return p
 
@@ -41,6 +45,7 @@ def test_a_part_run_for_the_pool_renders_its_figures_and_sees_the_shared_results
     assert (tmp_path / "figures" / "XPAR-fig1.png").read_bytes() == fig.figure.png
     with pytest.raises(ValueError, match="dpi"):
         fig.figure.savefig(tmp_path / "x.png", dpi=300)
+    assert p.independent_parts == {"alone"}        # sent to the pool before the shared result is computed
 
 
 def test_a_shared_result_that_raises_is_left_to_the_parts(monkeypatch):

@@ -403,6 +403,8 @@ class Paper:
         The costly results several parts use, (``shared`` key, function of no argument): when
         the parts run in parallel (:func:`esail.papers.parallel.run_parallel`) each is computed
         once, before the paper's parts, which find it in ``ctx.shared``.
+    independent_parts : set of str
+        The titles of the parts that use none of them (registered with ``independent=True``).
     """
 
     key: str
@@ -411,6 +413,7 @@ class Paper:
     pending: str = ""
     parts: list[tuple[str, PartFn]] = field(default_factory=list)
     shared_results: list[tuple[str, Callable[[], Any]]] = field(default_factory=list)
+    independent_parts: set[str] = field(default_factory=set)
 
     def shares(self, key: str, fn: Callable[[], Any]) -> None:
         """Declare a result several of the paper's parts use (see ``shared_results``).
@@ -427,13 +430,16 @@ class Paper:
         """
         self.shared_results.append((key, fn))
 
-    def part(self, title: str) -> Callable[[PartFn], PartFn]:
+    def part(self, title: str, independent: bool = False) -> Callable[[PartFn], PartFn]:
         """Decorator registering a part of this paper's reproduction.
 
         Parameters
         ----------
         title : str
             The part's title in the report.
+        independent : bool
+            The part uses none of the paper's ``shared_results``: the parallel report runs it
+            without waiting for them (it is listed in ``independent_parts``).
 
         Returns
         -------
@@ -443,6 +449,8 @@ class Paper:
 
         def deco(fn: PartFn) -> PartFn:
             self.parts.append((title, fn))
+            if independent:
+                self.independent_parts.add(title)
             return fn
 
         return deco

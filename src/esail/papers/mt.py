@@ -29,7 +29,7 @@ MT = register_paper(Paper(
 ))
 
 
-@MT.part("Thrust models (Secs. 2 and 4)")
+@MT.part("Thrust models (Secs. 2 and 4)", independent=True)
 def thrust_models(ctx: PartContext) -> None:
     a_c = 1.0 * MM_S2
     refined = get_model("refined", a_c=a_c)
@@ -181,7 +181,7 @@ def fig13_fig15_studies():
 MT.shares(STUDIES_KEY, fig13_fig15_studies)
 
 
-@MT.part("Optimal control law (Sec. 3.1 and 4: Figs. 7-9, 12)")
+@MT.part("Optimal control law (Sec. 3.1 and 4: Figs. 7-9, 12)", independent=True)
 def control_law(ctx: PartContext) -> None:
     from ..plotting.transfer import plot_control_law, plot_thrust_off
     from ..transfer import CircleLaw, PolynomialLaw, control_law_table, law_for
@@ -420,7 +420,7 @@ def spatial(ctx: PartContext) -> None:
     spatial_part(ctx)
 
 
-@MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)")
+@MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)", independent=True)
 def spatial_escapes(ctx: PartContext) -> None:
     from .mt_spatial import escape_part
 

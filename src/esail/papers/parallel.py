@@ -3,8 +3,9 @@
 Every part is a task of a pool of worker processes (``spawn``: each imports esail afresh), sent
 in the report's order, and each part's figures are rendered to PNG in its worker. A paper with
 shared results (:attr:`esail.papers.base.Paper.shared_results`, e.g. MT's Fig. 13 and Fig. 15
-studies) has them computed in this process while the pool runs the other papers' parts; its
-parts follow, each given a copy of them in ``ctx.shared``. The numbers do not depend on the
+studies) has them computed in this process while the pool runs the other parts (those of the
+other papers, and the paper's own parts registered as ``independent``); its other parts follow,
+each given a copy of them in ``ctx.shared``. The numbers do not depend on the
 number of workers: a part computes the same thing in any process (the report's CSV files are the
 same bytes as a serial run's), and nothing outlives the run.
 """
@@ -139,16 +140,17 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
     futures: dict[tuple[str, int], Any] = {}
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker)
     try:
-        def submit(key: str, shared: dict[str, Any] | None) -> None:
-            for k in range(len(PAPERS[key].parts)):
-                futures[(key, k)] = pool.submit(_run_one, key, k, shared)
+        def submit(key: str, shared: dict[str, Any] | None, waiting: bool) -> None:
+            paper = PAPERS[key]
+            for k, (title, _) in enumerate(paper.parts):
+                if waiting == (bool(paper.shared_results) and title not in paper.independent_parts):
+                    futures[(key, k)] = pool.submit(_run_one, key, k, shared)
 
-        later = [k for k in keys if PAPERS[k].shared_results]
+        for key in keys:        # first every part that needs no shared result
+            submit(key, None, False)
         for key in keys:
-            if key not in later:
-                submit(key, None)
-        for key in later:
-            submit(key, _shared_results(key, on_part))
+            if PAPERS[key].shared_results:
+                submit(key, _shared_results(key, on_part), True)
         out = []
         for key in keys:
             parts = []
