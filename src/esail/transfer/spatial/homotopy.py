@@ -15,7 +15,7 @@ With ``rescue``, a stall is handed on, in turn, to:
 2. :func:`smoothed_rest`: the rest of the way on the law with its switch smoothed
    (:meth:`.laws.SpatialLaw.smoothed`: the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 of the switching
    function S), where arcs are born and die smoothly: eps continued up from :data:`EPS_MIN` to
-   :data:`EPS_START` at the stall, the rest of the way at that width, eps continued down again,
+   :data:`EPS_START` at the stall (or as far as it goes, :data:`EPS_WORK_MIN` at least), the rest of the way at that width, eps continued down again,
    and the sharp law solved from there. This is the smoothing homotopy of
    Bertrand & Epenoy (2002) with a hyperbolic instead of a logarithmic barrier; the planar
    solver's spiral seed smooths its switch the same way (:mod:`esail.transfer.spiral_seed`).
@@ -37,7 +37,8 @@ from ...scales import HELIO
 from ..results import Attempt
 from .shooting import SpatialProblem, chord_solve, newton_solve
 
-__all__ = ["march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS"]
+__all__ = ["march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS",
+           "SMOOTH_MIN_STEP", "EPS_WORK_MIN"]
 
 #: Levenberg-Marquardt iterations of a leap to a stalled continuation's end: measured, 25 on
 #: Earth-Venus at 0.5 mm/s^2 (2032-01-01, the phase stage).
@@ -49,6 +50,13 @@ EPS_START = 0.05
 #: The smallest smoothing width of the continuation down in eps; the sharp law is solved from
 #: there (measured: Newton converged in 2 iterations from 1e-4 on the case above).
 EPS_MIN = 1e-4
+#: The smallest smoothing width the rest of the way is followed at, where the continuation up in
+#: eps stalls before :data:`EPS_START`.
+EPS_WORK_MIN = 1e-3
+#: The smallest step of the smoothed continuations (measured: Earth-Mercury at 0.5 mm/s^2 on
+#: 2032-01-01, the free-phase stage's eps continuation down stalled with 1/128 and took 43 steps
+#: with 1/2048; where a stall is the expected answer, no rescue is asked for).
+SMOOTH_MIN_STEP = 1.0 / 2048.0
 
 
 def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, attempts: list, meter: Any,
@@ -200,33 +208,44 @@ def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: 
         return replace(prob, law=prob.law.smoothed(eps))
 
     where = f"{label}: smoothed from {s_cur:.4f} of the way"
-    ok, z, norm, it = newton_solve(smooth(s_cur, EPS_MIN), z_cur, 1e-10, 20)
+    z, ok, norm, it = _sharpen(smooth(s_cur, EPS_MIN), z_cur)
     if not ok:
         attempts.append(Attempt(where, False, False, norm, math.nan, it, "the smoothed law did not converge"))
         return None
-    z = march(lambda u: smooth(s_cur, EPS_MIN * (EPS_START / EPS_MIN) ** u), z,
-              f"{where}: eps {EPS_MIN:g} -> {EPS_START:g}", attempts, meter, first=0.1)
+    reached: list = [0.0, z]      # eps up as far as the smoothed family goes (measured: Earth-Mercury
+    march(lambda u: smooth(s_cur, EPS_MIN * (EPS_START / EPS_MIN) ** u), z,     # stalled at eps 0.02)
+          f"{where}: eps {EPS_MIN:g} -> {EPS_START:g}", attempts, meter, first=0.1, min_step=SMOOTH_MIN_STEP,
+          reached=reached)
+    eps = EPS_MIN * (EPS_START / EPS_MIN) ** reached[0]
+    z = reached[1] if eps >= EPS_WORK_MIN else None
     if z is not None:
-        z = march(lambda u: smooth(s_cur + u * (1.0 - s_cur), EPS_START), z, f"{where} (eps = {EPS_START:g})",
-                  attempts, meter, first=0.25)
+        z = march(lambda u: smooth(s_cur + u * (1.0 - s_cur), eps), z, f"{where} (eps = {eps:.3g})",
+                  attempts, meter, first=0.25, min_step=SMOOTH_MIN_STEP)
     if z is not None:
-        z = march(lambda u: smooth(1.0, EPS_START * (EPS_MIN / EPS_START) ** u), z,
-                  f"{where}: eps {EPS_START:g} -> {EPS_MIN:g}", attempts, meter, first=0.1)
+        z = march(lambda u: smooth(1.0, eps * (EPS_MIN / eps) ** u), z,
+                  f"{where}: eps {eps:.3g} -> {EPS_MIN:g}", attempts, meter, first=0.1, min_step=SMOOTH_MIN_STEP)
     if z is None:
         return None
     prob = make(1.0)
-    ok, z_sharp, norm, it = newton_solve(prob, z, 1e-10, 20)
-    if not ok:      # a short arc at eps_min, whose end the sharp law must find: LM is more patient there
-        from .solve import _solve
-
-        sol = _solve(prob, z, LEAP_ITERATIONS)
-        ok, z_sharp, norm, it = sol.success, sol.z, sol.residual, it + sol.iterations
-    z = z_sharp
+    z, ok, norm, it = _sharpen(prob, z)
     verdict = light_accept(prob, z) if ok else (False, "Newton and Levenberg-Marquardt did not converge")
     attempts.append(Attempt(f"{where}: the sharp law", ok, verdict[0], norm,
                             math.exp(z[6]) * HELIO.time if verdict[0] else math.nan, it,
                             "verified" if verdict[0] else verdict[1]))
     return z if verdict[0] else None
+
+
+def _sharpen(prob: SpatialProblem, z0: np.ndarray) -> tuple[np.ndarray, bool, float, int]:
+    """Newton from z0, then Levenberg-Marquardt if it fails: between the sharp law and the
+    smoothed one at eps_min a short arc's ends move, and LM is more patient there (measured:
+    Earth-Venus at 0.5 mm/s^2 on 2031-01-01, Newton diverged and LM converged in 52 iterations)."""
+    from .solve import _solve
+
+    ok, z, norm, it = newton_solve(prob, z0, 1e-10, 20)
+    if ok:
+        return z, ok, norm, it
+    sol = _solve(prob, z0, LEAP_ITERATIONS)
+    return sol.z, bool(sol.success), float(sol.residual), it + int(sol.iterations)
 
 
 def light_accept(prob: SpatialProblem, z: np.ndarray) -> tuple[bool, str]:

@@ -447,7 +447,7 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
 
     real_dep = _departure_at(departure, x_dep, v_inf)
     z0 = np.concatenate([lam0, [math.log(t1), theta1 - orbit.raan - orbit.argp]])
-    z = _march(to_departure, z0, "coplanar seed deformed into the departure state", attempts, meter)
+    z = _march(to_departure, z0, "coplanar seed deformed into the departure state", attempts, meter, rescue=True)
     if z is None:
         return None
     reached: list = [0.0, z]
@@ -455,7 +455,7 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
     if FREE_SHAPE > 0.0:
         z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * FREE_SHAPE)), meter=meter),
                    z, "then the arrival circle towards the target's orbit (arrival phase free)", attempts, meter,
-                   reached=reached)
+                   reached=reached, rescue=True)
     circle = (shape, z_circle)
     if z is not None:
         return shape(FREE_SHAPE), z, circle
@@ -469,10 +469,12 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,
-                  z0: np.ndarray, min_step: float = 1.0 / 1024.0) -> np.ndarray | None:
+                  z0: np.ndarray, min_step: float = 1.0 / 1024.0, rescue: bool = True) -> np.ndarray | None:
     """From the free-phase extremal (a Keplerian stand-in at the arrival point at T*) the stand-in's
     phase moved by ``lead`` to the real body's, then the stand-in deformed into the real body.
-    ``search`` is (law, a_nd, meter, attempts), ``free`` (orbit, T*, M*)."""
+    ``search`` is (law, a_nd, meter, attempts), ``free`` (orbit, T*, M*); ``rescue``: a stalled
+    stage is rescued (:func:`.homotopy.march`), not where a stall is the expected answer (the slip
+    tries another margin then)."""
 
     law, a_nd, meter, attempts = search
     orbit, t_star, m_star = free
@@ -491,10 +493,10 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
                    chord=False)     # measured: the chord iteration stalls there (2031-01-01), Newton does not
     if z is not None:
         z = _march(problem, z, f"target's phase moved to the real one ({abs(math.degrees(lead)):.0f} deg {side})",
-                   attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)), rescue=True)
+                   attempts, meter, first=min(0.25, PHASE_FIRST / max(abs(lead), 1e-12)), rescue=rescue)
     if z is not None:
         z = _march(lambda s: problem(1.0, s), z, "Keplerian stand-in deformed into the real body", attempts, meter,
-                   min_step=min_step, rescue=True)
+                   min_step=min_step, rescue=rescue)
     return z
 
 

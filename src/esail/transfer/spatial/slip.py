@@ -155,7 +155,7 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
         lo = w_cur
         z_new = z if wait == lo else _march(lambda s: turned(lo + s * (wait - lo))[0], z,
                                             f"departure slipped to {wait * HELIO.time / 86400.0:.2f} days",
-                                            attempts, meter, first=1.0)
+                                            attempts, meter, first=1.0, rescue=True)
         if z_new is None:
             return None
         _prob, R, x = turned(wait)
@@ -205,10 +205,10 @@ def _via_circle(search: tuple, turned: Any, shape: Any, z_circle: np.ndarray,
     law, a_nd, meter, attempts = search
     days = wait * HELIO.time / 86400.0
     z = _march(lambda s: turned(s * wait, shape(0.0))[0], z_circle,
-               f"departure slipped {days:.2f} days (arrival circle)", attempts, meter, first=1.0)
+               f"departure slipped {days:.2f} days (arrival circle)", attempts, meter, first=1.0, rescue=True)
     if z is not None and FREE_SHAPE > 0.0:
         z = _march(lambda s: turned(wait, shape(s * FREE_SHAPE))[0], z,
-                   "then at that date the circle towards the target's orbit", attempts, meter)
+                   "then at that date the circle towards the target's orbit", attempts, meter, rescue=True)
     return None if z is None else (wait, z)
 
 
@@ -225,7 +225,8 @@ def _close(search: tuple, dep: Any, arrival: Any, body: Any, free: tuple, gap: f
                              f"{abs(math.degrees(gap)):.2f} deg behind", True, True, 0.0, t_star * HELIO.time, steps,
                              "verified"))
     shifted = replace(arrival, trajectory=Shifted(arrival.trajectory, wait))
-    return _phase_family(search, dep, shifted, body, (orbit, t_star, m_star), gap, z[:7], min_step=1.0 / 32.0)
+    return _phase_family(search, dep, shifted, body, (orbit, t_star, m_star), gap, z[:7], min_step=1.0 / 32.0,
+                         rescue=False)
 
 
 def _walk_back(search: tuple, departure: Any, arrival: Any, frame: tuple, wait: float, z: np.ndarray,
