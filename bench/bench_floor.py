@@ -11,7 +11,9 @@ parameters set and ``propagate_until`` to each edge). The call is timed as a use
 checks, sampling, post-processing and the result included). Printed: best of ``--repeat`` timings
 of each, and their ratio, both measured in this process, interleaved so that load affects both;
 by this thread's CPU time unless ``--wall`` (on a shared machine the wall clock of a millisecond
-call mostly measures the other processes).
+call mostly measures the other processes). Also printed: the best of ``--repeat`` calls made back to
+back (no floor in between, as a scan makes them) and the minor page faults a call there (fresh pages
+cost ~3 us each on this machine: glibc returns freed memory above its trim threshold).
 
 ``--batch`` adds the Monte Carlo legs three ways (heyoka's batch mode, merged scalar legs, every
 daily leg a stop), the measurement behind the choice of docs/propagation.md.
@@ -50,7 +52,8 @@ def _recording(name: str, original: Callable) -> Callable:
 
 def record(call: Callable[[], Any]) -> list[tuple]:
     """The propagation-layer calls one public call makes."""
-    saved = {n: getattr(Propagator, n) for n in ("propagate", "propagate_legs", "advance", "advance_legs")}
+    saved = {n: getattr(Propagator, n) for n in ("propagate", "propagate_legs", "advance", "advance_legs")
+             if hasattr(Propagator, n)}     # (an older checkout has no advance_legs)
     RECORDED.clear()
     try:
         for n, f in saved.items():
@@ -115,6 +118,20 @@ def timed_pair(call: Callable[[], Any], floor: Callable[[], None], repeat: int,
     return best_c, best_f
 
 
+def back_to_back(call: Callable[[], Any], repeat: int, clock: Callable[[], float]) -> tuple[float, float]:
+    """Best time of ``call`` [s] made ``repeat`` times one after another (as a scan calls it: the
+    memory the last call freed is what the next one gets) and its minor page faults a call."""
+    import resource
+
+    best = math.inf
+    f0 = resource.getrusage(resource.RUSAGE_THREAD).ru_minflt
+    for _ in range(repeat):
+        t0 = clock()
+        call()
+        best = min(best, clock() - t0)
+    return best, (resource.getrusage(resource.RUSAGE_THREAD).ru_minflt - f0) / repeat
+
+
 def cases(quick: bool) -> list[tuple[str, Callable[[], Any], int, str]]:
     """(label, call, runs per call, target) of every public propagation-backed call."""
     from esail.attitude import from_case, simulate_attitude, simulate_torque_removal
@@ -165,8 +182,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# bench_floor, {datetime.date.today()}, {platform.machine()} ({os.cpu_count()} CPUs), Python "
           f"{sys.version.split()[0]}, numpy {np.__version__}, heyoka {heyoka.__version__}; "
           f"{'wall clock' if args.wall else 'thread CPU time'}, best of {repeat}\n")
-    print("| call | calls of the layer | steps | call [ms] | floor [ms] | ratio | target |")
-    print("|---|---|---|---|---|---|---|")
+    print("| call | calls of the layer | steps | call [ms] | floor [ms] | ratio | target | back to back [ms] | "
+          "page faults a call |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for label, call, per, target in cases(args.quick):
         if args.only not in label:
             continue
@@ -175,9 +193,11 @@ def main(argv: list[str] | None = None) -> int:
         floor = replay(recs)
         floor()
         t_call, t_floor = timed_pair(call, floor, repeat, clock)
+        t_loop, faults = back_to_back(call, repeat, clock)
         steps = _floor_steps(recs)
         print(f"| {label} | {len(recs) // per} | {steps // per} | {t_call / per * 1e3:.3f} | "
-              f"{t_floor / per * 1e3:.3f} | {t_call / t_floor:.2f} | {target} |")
+              f"{t_floor / per * 1e3:.3f} | {t_call / t_floor:.2f} | {target} | {t_loop / per * 1e3:.3f} | "
+              f"{faults:.0f} |")
     if args.batch:
         batch_mode()
     return 0
