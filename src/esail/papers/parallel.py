@@ -62,6 +62,30 @@ class PngFigure:
 FIGURE_DPI = 110
 
 
+def _without_sigint(fn: Callable[[], Any]) -> None:
+    """Call ``fn`` in a helper thread with SIGINT blocked, so that the worker processes it starts
+    inherit the blocked signal: a Ctrl-C at the terminal reaches the whole process group, and
+    this process, not each worker (still importing, or in a part), ends the report."""
+    import signal
+    import threading
+
+    errors: list[BaseException] = []
+
+    def run() -> None:
+        if hasattr(signal, "pthread_sigmask"):
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            fn()
+        except BaseException as exc:  # handed to the caller's thread
+            errors.append(exc)
+
+    t = threading.Thread(target=run, name="esail-report-submit", daemon=True)
+    t.start()
+    t.join()
+    if errors:
+        raise errors[0]
+
+
 def _init_worker() -> None:
     import matplotlib
 
@@ -146,11 +170,11 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
                 if waiting == (bool(paper.shared_results) and title not in paper.independent_parts):
                     futures[(key, k)] = pool.submit(_run_one, key, k, shared)
 
-        for key in keys:        # first every part that needs no shared result
-            submit(key, None, False)
+        _without_sigint(lambda: [submit(key, None, False) for key in keys])   # first the parts that wait for nothing
         for key in keys:
             if PAPERS[key].shared_results:
-                submit(key, _shared_results(key, on_part), True)
+                shared = _shared_results(key, on_part)
+                _without_sigint(lambda: submit(key, shared, True))
         out = []
         for key in keys:
             parts = []
@@ -159,8 +183,10 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
                 if on_part is not None:
                     on_part(key, f"{title}: done")
             out.append((PAPERS[key], parts))
-    except BaseException:   # Ctrl-C: the workers got it too; do not wait for the parts queued
+    except BaseException:   # Ctrl-C: the queued parts are cancelled and the workers stopped
         pool.shutdown(wait=False, cancel_futures=True)
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.terminate()
         raise
     pool.shutdown()
     return out
