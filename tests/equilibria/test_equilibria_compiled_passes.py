@@ -90,6 +90,9 @@ def test_leg_pass_equals_the_rows_it_replaces(spatial):
     assert list(got) == list(ref)
     for k in ref:
         assert np.array_equal(got[k], ref[k]), k
+    with pytest.raises(ValueError, match="must not decrease"):    # the pass walks the legs forward
+        kern.circular_leg_samples(y[::-1].copy(), s[::-1].copy(), edges, base, qc,
+                                  (np.ones(3), 1.0, aep.beta0), True)
     # one leg (a constant wind): the samples' own parameters
     one = rows(np.zeros(len(s), dtype=int))
     ref1 = smp.postprocess(aep, (False, spatial, 0.0), s, y, one, t_of)

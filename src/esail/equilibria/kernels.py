@@ -353,16 +353,23 @@ def _leg_samples_py(y, s, edges, base, legs, consts, leg_of, out, offset, ends):
     as in ``propagate_legs``) and, when ``ends`` has rows, g and dg/dt at both ends of every
     interval with the parameters of the leg holding it (the leg of its midpoint): ``ends`` (4,
     m - 1) = g and dg/dt at the left ends, then at the right ends. ``out`` (7, m) has the rows of
-    :func:`circular_samples` (each row may be a separate array: the caller keeps rows 2-4)."""
+    :func:`circular_samples` (each row may be a separate array: the caller keeps rows 2-4). Returns
+    False (nothing written) when the sample times decrease somewhere."""
     m, n = y.shape
     nv = n // 2
     n_leg = edges.shape[0] - 1
     b0, k1, k2, x0 = base[1], base[2], base[3], base[4]
     q_leg, cap_leg = legs[0], legs[1]
     scale, conv, b_ref, edge_tol = consts[:3], consts[3], consts[4], consts[5]
-    idx = np.searchsorted(edges, s, side="right")
+    for j in range(m - 1):
+        if s[j + 1] < s[j]:
+            return False          # the walks below need samples that do not decrease
+    # np.searchsorted(edges, s[j], side="right"), the number of edges <= s[j], by a walk
+    i = 0
     for j in range(m):
-        lg = min(max(idx[j] - 1, 0), n_leg - 1)
+        while i <= n_leg and edges[i] <= s[j]:
+            i += 1
+        lg = min(max(i - 1, 0), n_leg - 1)
         if lg > 0 and abs(s[j] - edges[lg]) <= edge_tol:
             lg -= 1
         leg_of[j] = lg
@@ -384,12 +391,17 @@ def _leg_samples_py(y, s, edges, base, legs, consts, leg_of, out, offset, ends):
         out[3][j], out[4][j], out[5][j], out[6][j] = _g_of(dx, y[j, nv], b0, q_leg[lg], cap_leg[lg], k1, k2, conv,
                                                           b_ref)
     if ends.shape[0] == 0:
-        return
+        return True
+    i = 0
     for k in range(m - 1):
-        lg = min(max(np.searchsorted(edges, 0.5 * (s[k] + s[k + 1]), side="right") - 1, 0), n_leg - 1)
+        mid = 0.5 * (s[k] + s[k + 1])
+        while i <= n_leg and edges[i] <= mid:
+            i += 1
+        lg = min(max(i - 1, 0), n_leg - 1)
         q, c = q_leg[lg], cap_leg[lg]
         _, _, ends[0, k], ends[1, k] = _g_of(y[k, 0] - x0, y[k, nv], b0, q, c, k1, k2, conv, b_ref)
         _, _, ends[2, k], ends[3, k] = _g_of(y[k + 1, 0] - x0, y[k + 1, nv], b0, q, c, k1, k2, conv, b_ref)
+    return True
 
 
 _COMPILED_LEGS: list = []
@@ -406,7 +418,7 @@ def circular_leg_samples(y: np.ndarray, s: np.ndarray, edges: np.ndarray, base: 
     y : numpy.ndarray
         (m, n_state) canonical states.
     s : numpy.ndarray
-        (m,) canonical times of the samples, increasing.
+        (m,) canonical times of the samples, not decreasing (else ValueError).
     edges : numpy.ndarray
         (n_leg + 1,) leg edges (canonical time), increasing.
     base : numpy.ndarray
@@ -429,6 +441,11 @@ def circular_leg_samples(y: np.ndarray, s: np.ndarray, edges: np.ndarray, base: 
         (m,) the leg of each sample.
     ends : numpy.ndarray
         (4, m - 1) g and dg/dt at the left, then the right ends ((0, m - 1) without ``interval_ends``).
+
+    Raises
+    ------
+    ValueError
+        When the sample times decrease somewhere.
     """
     if not _COMPILED_LEGS:
         try:
@@ -450,7 +467,8 @@ def circular_leg_samples(y: np.ndarray, s: np.ndarray, edges: np.ndarray, base: 
     ends = work[4:8, :max(m - 1, 0)] if interval_ends else work[4:4, :max(m - 1, 0)]
     offset, leg_of = np.empty((m, 3)), np.empty(m, dtype=np.int64)
     c = np.array([scale[0], scale[1], scale[2], conv, b_ref, 1e-12 * max(1.0, float(edges[-1]))], dtype=float)
-    _COMPILED_LEGS[0](y, s, edges, base, legs, c, leg_of, out, offset, ends)
+    if not _COMPILED_LEGS[0](y, s, edges, base, legs, c, leg_of, out, offset, ends):
+        raise ValueError("circular_leg_samples: the sample times must not decrease")
     return out, offset, leg_of, ends
 
 
