@@ -13,7 +13,7 @@ from esail.scenario import load_scenario
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 BODY_EXAMPLES = ("transfer_earth_mars_dates", "transfer_earth_venus_dates", "transfer_asteroid", "window_earth_mars",
-                 "window_arrive_on_date", "transfer_fixed_dates")
+                 "window_arrive_on_date", "transfer_fixed_dates", "window_earth_venus_low_ac")
 
 _BASE = 'analysis = "transfer"\n[transfer]\na_c_mm_s2 = 1.0\n'
 _DEP = '[departure]\nbody = "earth"\ndate = "2032-03-01"\n'
@@ -89,6 +89,26 @@ def test_window_example_writes_table_plot_and_best(tmp_path, capsys):
     assert (out / "window.png").stat().st_size > 1000
     s = _check_arrival(out, "mars")
     assert s["window"]["status"] in ("ok", "partial")
+
+
+@pytest.mark.slow  # 37 dates at 0.5 mm/s^2: about 3 minutes in one process
+def test_earth_venus_low_ac_window_converges_on_every_date(tmp_path):
+    """Issue 17's question (Venus, 0.5 mm/s^2, 2031-2033): every date converges (before the rescue
+    of stalled continuations, 3 of 37 did), the flight time falls between the jumps, and the best
+    departure is the window's shortest, arriving at Venus."""
+    out = tmp_path / "v"
+    assert main(["transfer", str(EXAMPLES / "window_earth_venus_low_ac.toml"), "--out", str(out)]) == 0
+    import csv
+
+    lines = [line for line in (out / "window.csv").read_text().splitlines() if not line.startswith("#")]
+    rows = list(csv.DictReader(lines))
+    assert len(rows) == 37 and all(r["converged"] in ("True", "true", "1") for r in rows), \
+        [r["message"] for r in rows]
+    tof = np.array([float(r["tof_days"]) for r in rows])
+    jumps = np.flatnonzero(np.diff(tof) > 0.0)
+    assert len(jumps) <= 3, tof          # falling, but for the jumps by about a synodic period
+    s = _check_arrival(out, "venus")
+    assert s["tof_days"] <= tof.min() + 1e-6 and 500.0 < s["tof_days"] < 560.0
 
 
 @pytest.mark.parametrize("tables,expected", [
