@@ -82,3 +82,21 @@ def test_earth_venus_at_half_a_mm_s2_agrees_with_the_direct_method() -> None:
     d = direct_transfer_3d(dep, arr, 0.5 * MM_S2, guess=res.transfer, options=DirectOptions3D(nodes=201))
     assert d.success, d.message
     assert math.isclose(d.tof, res.tof, rel_tol=1e-5)
+
+
+@pytest.mark.slow
+def test_a_neighbouring_date_is_continued_in_the_departure_date() -> None:
+    """Earth-Mercury at 1 mm/s^2: 2032-01-21 fails from a cold start and from its neighbour's
+    extremal taken directly, and converges when that extremal (2032-01-11) is continued in the
+    departure date (:mod:`esail.transfer.spatial.date_march`)."""
+    from esail.transfer.spatial.date_march import Neighbour
+
+    near = body_transfer("earth", "mercury", "2032-01-11", 1.0 * MM_S2)
+    assert near.success, near.message
+    carry = near.carry()
+    assert isinstance(carry, Neighbour) and carry.epoch == near.departure_epoch
+    res = body_transfer("earth", "mercury", "2032-01-21", 1.0 * MM_S2, guess=carry)
+    assert res.success, res.message
+    assert res.transfer.attempts[0].start == "the guess given"     # the continued extremal, verified
+    assert abs(res.tof / DAY - near.tof / DAY) < 20.0               # the same family, 10 days on
+    assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3

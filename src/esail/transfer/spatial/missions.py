@@ -60,21 +60,24 @@ class BodyTransferResult:
     target_state: np.ndarray
     frame: np.ndarray
 
-    def carry(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """What a neighbouring date starts from: (the unknowns, the departure frame), or None.
+    def carry(self) -> Any:
+        """What a neighbouring date starts from, or None.
 
         Returns
         -------
-        tuple or None
-            (z, frame) when converged; (z, identity, the later departure epoch) for a slipped
-            departure (:mod:`.slip`), whose extremal is posed in the ecliptic.
+        Neighbour, tuple or None
+            A :class:`.date_march.Neighbour` (the unknowns, the departure frame and epoch) when
+            converged; (z, identity, the later departure epoch) for a slipped departure
+            (:mod:`.slip`), whose extremal is posed in the ecliptic.
         """
+        from .date_march import Neighbour
+
         if not self.success or self.transfer.z is None:
             return None
         z = np.array(self.transfer.z, float)
         if self.transfer.wait > 0.0:        # a slipped departure: the extremal leaves on a later date
             return z, np.eye(3), self.departure_epoch + self.transfer.wait
-        return z, self.frame
+        return Neighbour(z, self.frame, float(self.departure_epoch))
 
     @property
     def success(self) -> bool:
@@ -258,10 +261,39 @@ def body_transfer(departure_body: Any, target: Any, date: Any, a_c: float, model
         if res is not None:
             return _body_result(res, (dep_traj, traj), (dep_name, tgt_name), epoch, (flyby, v_inf), frame)
         guess = None
+    marched = 0.0
+    if hasattr(guess, "epoch"):       # a converged neighbour: continued in the date, else its rotated guess
+        guess, marched = _from_neighbour(guess, (dep_body, tgt_body), (departure, arrival, epoch, frame),
+                                         (a_c, model), options)
     if isinstance(guess, tuple) and len(guess) == 2:      # (z, its departure frame): rotated to this one
         guess = rotate_costates(guess[0], frame @ np.asarray(guess[1]).T)
     res = min_time_transfer_3d(departure, arrival, a_c, model, guess=guess, **options)
+    if marched:
+        res = replace(res, work=res.work + marched)
     return _body_result(res, (dep_traj, traj), (dep_name, tgt_name), epoch, (flyby, v_inf), frame)
+
+
+def _from_neighbour(near: Any, bodies: tuple, problem: tuple, sail: tuple, options: dict) -> tuple[Any, float]:
+    """A neighbouring date's extremal as this date's start: continued in the departure date
+    (:func:`.date_march.march_dates`), or, where that fails, (z, its frame) to be rotated; and
+    the work the march spent."""
+    from ..hamiltonian import thrust_scale_nd
+    from ..work import SearchTimeout, WorkMeter
+    from .date_march import march_dates
+    from .laws import spatial_law
+    from .solve import DEFAULT_MAX_WORK, DEFAULT_TIME_LIMIT
+
+    departure, arrival, epoch, frame = problem
+    a_c, model = sail
+    law, a = spatial_law(model, options.get("alpha_max"), a_c)
+    meter = WorkMeter(float(options.get("max_work", DEFAULT_MAX_WORK)) / 4.0,
+                      float(options.get("time_limit", DEFAULT_TIME_LIMIT)))
+    try:
+        z = march_dates((law, thrust_scale_nd(a, law.exponent, HELIO), meter, []), near, bodies, departure,
+                        arrival, epoch)
+    except SearchTimeout:       # the wall-clock guard: the date's own search says so if it fires again
+        z = None
+    return (z if z is not None else (near.z, near.frame)), meter.spent
 
 
 def _slipped_from(guess: tuple, problem: tuple, a_c: float, model: Any, options: dict) -> Any:
@@ -354,13 +386,15 @@ class NearestStart:
         """
         return min(self.solved.values(), key=lambda r: abs(r.departure_epoch - epoch), default=None)
 
-    def solve(self, epoch: float) -> BodyTransferResult:
-        """The transfer leaving at ``epoch``, from the nearest converged one (or a cold start).
+    def solve(self, epoch: float, guess: Any = None) -> BodyTransferResult:
+        """The transfer leaving at ``epoch``, from ``guess`` or the nearest converged one (or a cold start).
 
         Parameters
         ----------
         epoch : float
             The departure [s TDB past J2000].
+        guess : object or None
+            A carry to start from (:meth:`BodyTransferResult.carry`); None: the nearest's.
 
         Returns
         -------
@@ -368,8 +402,9 @@ class NearestStart:
             The transfer (kept when it converged).
         """
         near = self.near(epoch)
-        res = body_transfer(*self.bodies, float(epoch), self.a_c, self.model,
-                            guess=near.carry() if near is not None else None, **self.options)
+        if guess is None and near is not None:
+            guess = near.carry()
+        res = body_transfer(*self.bodies, float(epoch), self.a_c, self.model, guess=guess, **self.options)
         self.solves += 1
         if res.success:
             self.solved[float(epoch)] = res

@@ -182,8 +182,10 @@ def window_point(departure_epoch: float, departure_body: str, target: Any, a_c: 
 
     res = body_transfer(departure_body, target, float(departure_epoch), a_c, model, v_inf=v_inf, flyby=flyby,
                         guess=guess, max_work=max_work, alpha_max=alpha_max, samples=51)
+    from .date_march import pack_carry
+
     out = {"tof": res.tof, "tof_days": res.tof_days, "arrival_epoch": res.arrival_epoch, "work": res.transfer.work,
-           "method": res.transfer.method}
+           "method": res.transfer.method, "carry": pack_carry(res.carry() if res.success else None)}
     return PointResult(out, res.success, 0 if res.success else STATUS_FAILED, res.message,
                        carry=res.carry() if res.success else None)
 
@@ -304,7 +306,13 @@ def _refine(scan: Any, departure_body: Any, target: Any, epochs: np.ndarray, a_c
         return res.tof if res.success else math.inf
 
     g = 0.5 * (math.sqrt(5.0) - 1.0)
-    solve(float(epochs[i]))
+    # the best scanned date again from its own extremal (the scan's chain may have reached a family
+    # its cold start does not: measured on Earth-Venus at 0.5 mm/s^2, 531.58 days against 860.06)
+    from .date_march import unpack_carry
+
+    own = unpack_carry(tbl["carry"].iloc[i]) if "carry" in tbl else None
+    if not starts.solve(float(epochs[i]), guess=own).success and own is not None:
+        starts.solve(float(epochs[i]))
     if iterations == 0:
         return solved.get(float(epochs[i]))
     a, b = lo, hi
