@@ -12,8 +12,8 @@ Boundary conditions (canonical units inside, SI in the constructors; Bryson & Ho
 * Rendezvous (position and velocity): :class:`~.boundary.TargetArrival`.
 
 The cold start (:func:`moving_target_search`) needs no guess; it works in the departure's
-orbit-plane frame, each homotopy by :func:`_march` (secant-predicted Newton steps, halved on
-failure):
+orbit-plane frame, each homotopy by :func:`.homotopy.march` (secant-predicted chord steps,
+halved on failure; a stall rescued by a leap, then by the smoothed law):
 
 1. *free phase*: the planar solver's circle-to-circle extremal (departure radius to the target's
    semi-major axis) with the departure state deformed into the real one and the arrival circle
