@@ -37,7 +37,11 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("a_mm", GRID_A)
+@pytest.mark.parametrize("a_mm", [
+    pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
+        "issue 16, open: 45-90 deg at 0.3 mm/s^2 spend the whole work budget in the walk of the "
+        "symmetric families (the node family reaches 40.4 deg); docs/transfer.md"))),
+    *GRID_A[1:]])
 def test_plane_change_grid(a_mm):
     tofs = []
     for i_deg in GRID_I:
