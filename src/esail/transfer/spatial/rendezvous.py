@@ -50,7 +50,8 @@ from .orbits import Orbit, kepler_true_anomaly
 from .homotopy import march as _march
 from .shooting import SpatialProblem
 
-__all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame"]
+__all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame",
+           "longer_than_waiting", "WAITING_BOUND"]
 
 _L, _V = HELIO.length, HELIO.velocity
 #: How far the free-phase stage deforms the arrival circle towards the target's osculating orbit
@@ -64,6 +65,8 @@ FREE_SHAPE = 0.5
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
 PHASE_FIRST = math.radians(4.0)
+#: The attempt that records the free-phase time plus one synodic period (:func:`longer_than_waiting`).
+WAITING_BOUND = "waiting bound"
 
 
 @dataclass(frozen=True)
@@ -364,6 +367,11 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     # fixed point moved on along the orbit), so the departure slips until the target is behind;
     # failing that, the target is taken the other way round, a revolution less one lead behind
     search = (law, a_nd, meter, attempts)
+    dep_orbit = _elements(x_dep)
+    if dep_orbit is not None and dep_orbit[0].mean_motion != orbit.mean_motion:
+        synodic = 2.0 * math.pi / abs(dep_orbit[0].mean_motion - orbit.mean_motion)
+        attempts.append(Attempt(WAITING_BOUND, False, False, math.inf, t_star * HELIO.time + synodic, 0,
+                                "the free-phase time plus one synodic period"))
     if gap > 0.0 and getattr(departure, "trajectory", None) is not None:    # ahead: the departure slips
         from .slip import slip_search
 
@@ -373,6 +381,34 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     lead = gap if gap <= 0.0 else gap - 2.0 * math.pi
     best = _phase_family(search, real_dep, arrival, body, (orbit, t_star, m_star), lead, z_free[:7])
     return None if best is None else _in_ecliptic(search, departure, arrival, Q, (0.0, None, best))
+
+
+def longer_than_waiting(attempts: list, tof: float) -> str:
+    """A note for the result's message where the extremal found is longer than the free-phase time
+    plus one synodic period ("" else): then waiting for the next alignment and flying about the
+    free-phase time would be shorter, so the extremal is a local one (measured: Earth-Mars at
+    0.5 mm/s^2 on 2031-01-01 went the long way round, 2116.85 days, where this bound is about
+    1780 days).
+
+    Parameters
+    ----------
+    attempts : list of Attempt
+        The search's attempts.
+    tof : float
+        The returned extremal's flight time [s].
+
+    Returns
+    -------
+    str
+        The note (starting with "; "), or "".
+    """
+    from ...constants import DAY
+
+    bound = [a.tof for a in attempts if a.start == WAITING_BOUND]
+    if not bound or not tof > bound[0]:
+        return ""
+    return (f"; a local extremal: it is longer than the free-phase time plus one synodic period "
+            f"({bound[0] / DAY:.0f} days), so waiting for the next alignment would be shorter")
 
 
 def _in_ecliptic(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, found: tuple) -> tuple | None:

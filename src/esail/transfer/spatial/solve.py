@@ -36,6 +36,7 @@ from .boundary import EscapeGoal, OrbitArrival, OrbitDeparture, check_goal
 from .laws import SpatialLaw, spatial_law
 from .orbits import Orbit
 from .polish import direct_polish, polishable, unconfirmed
+from .rendezvous import is_moving_target, longer_than_waiting
 from .results import SpatialTransferResult
 from .shooting import SpatialProblem, newton_solve
 from .verify import build_result
@@ -152,6 +153,9 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
                                                              seconds=time.perf_counter() - t0))
         if res.success:
             res = replace(res, message=res.message + unconfirmed(attempts, res.tof))
+    if res.success and is_moving_target(arrival):      # the cold start recorded its waiting bound
+
+        res = replace(res, message=res.message + longer_than_waiting(attempts, res.tof))
     if res.success and isinstance(arrival, EscapeGoal) and arrival.min_radius is None:
         res = replace(res, message=f"{res.message}: a local extremal, never inside {res.min_radius / AU:.4g} au; "
                       "without a bound on the solar distance an escape may have no minimum (to 100 au it has "
