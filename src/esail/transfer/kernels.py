@@ -232,6 +232,12 @@ class ExtremalPropagator:
         self.prop = propagator_for(self.k, law.exponent, rtol, backend)
         self._f = rhs_function(law.exponent, backend)
         self._pars = [np.array(m.pars(self.a_c_nd)) for m in law.modes]
+        # the parameters of two modes side by side, for one batch call of the compiled rhs at a
+        # switch (heyoka's cfunc evaluates each column as it evaluates one point: bitwise equal)
+        n = len(law.modes)
+        self._pairs = None if backend != "heyoka" else np.array(
+            [[np.ascontiguousarray(np.column_stack([self._pars[a][:4], self._pars[b][:4]])) for b in range(n)]
+             for a in range(n)])
 
     def f(self, y: np.ndarray, mode: int) -> np.ndarray:
         """dy/dt (8,) on ``mode`` at state ``y``."""
@@ -247,13 +253,15 @@ class ExtremalPropagator:
 
     def _propagate(self, y0: np.ndarray, t1: float, w0: np.ndarray | None, dense: bool,
                    t0: float) -> Extremal:
+        # one flat array (state, then the k tangents one after the other), the layer's input
+        # as it is; the saltation updates its tangents in place
         law = self.law
-        y = np.asarray(y0, dtype=float)[:N_STATE].copy()
-        delta = math.atan2(y[7], y[6])
-        mode = law.mode_index(delta)
         k = self.k
+        ya = np.empty(N_STATE * (1 + k))
+        ya[:N_STATE] = np.asarray(y0, dtype=float)[:N_STATE]
         if k:
-            w = np.array(w0, dtype=float).reshape(N_STATE, k)
+            ya[N_STATE:] = np.asarray(w0, dtype=float).reshape(N_STATE, k).T.ravel()
+        mode = law.mode_index(math.atan2(ya[7], ya[6]))
         t = float(t0)
         switch_t: list[float] = []
         modes = [mode]
@@ -261,7 +269,6 @@ class ExtremalPropagator:
         n_steps = 0
         stalls = 0
         while True:
-            ya = np.concatenate([y, w.T.ravel()]) if k else y
             if dense:
                 res = self.prop.propagate(ya, t, t1, self._pars[mode], dense=True)
             else:  # the residual's inner loop: inputs are float arrays of fixed shapes here
@@ -272,10 +279,7 @@ class ExtremalPropagator:
             if not res.success:
                 return Extremal(False, f"integration failed at t = {res.t_final:.6g}: {res.message}",
                                 t1, res.y_final[:N_STATE], None, switch_t, modes, arcs, n_steps)
-            ya = res.y_final
-            y = ya[:N_STATE].copy()
-            if k:
-                w = ya[N_STATE:].reshape(k, N_STATE).T.copy()
+            ya = res.y_final.copy()
             if res.status != 1:            # reached t1
                 break
             t_s = res.t_final
@@ -283,34 +287,45 @@ class ExtremalPropagator:
             if len(switch_t) >= self.max_switches or stalls > 3:
                 why = "chattering (switches without progress)" if stalls > 3 else \
                     f"more than {self.max_switches} switches"
-                return Extremal(False, f"{why} near t = {t_s:.6g}", t1, y, None, switch_t, modes, arcs, n_steps)
+                return Extremal(False, f"{why} near t = {t_s:.6g}", t1, ya[:N_STATE].copy(), None, switch_t,
+                                modes, arcs, n_steps)
             m = law.modes[mode]
-            delta = math.atan2(y[7], y[6])
-            upper = math.sin(delta - m.centre) > 0.0
+            upper = math.sin(math.atan2(ya[7], ya[6]) - m.centre) > 0.0
             new = law.neighbour(mode, upper)
             if k:
-                w = self._saltation(y, w, mode, new)
+                self._saltation(ya, mode, new)
             t = t_s
             mode = new
             switch_t.append(t_s)
             modes.append(mode)
-        return Extremal(True, "reached t1", t1, y, w if k else None, switch_t, modes, arcs, n_steps)
+        w = ya[N_STATE:].reshape(k, N_STATE).T.copy() if k else None
+        return Extremal(True, "reached t1", t1, ya[:N_STATE].copy(), w, switch_t, modes, arcs, n_steps)
 
-    def _saltation(self, y: np.ndarray, w: np.ndarray, old: int, new: int) -> np.ndarray:
+    def _saltation(self, ya: np.ndarray, old: int, new: int) -> None:
         """w+ = w- + (f+ - f-) (grad g . w-) / (grad g . f-) at a switch on the exit surface
-        g = 0 of mode ``old`` (the time of the switch moves with the initial conditions)."""
+        g = 0 of mode ``old`` (the time of the switch moves with the initial conditions), for
+        the tangents of ``ya`` (state, then the tangents), in place."""
         e_u, e_v, e_abs = self.law.modes[old].event
-        lam_u, lam_v = y[6], y[7]
+        lam_u, lam_v = float(ya[6]), float(ya[7])
         lam = math.hypot(lam_u, lam_v)
-        grad = np.zeros(N_STATE)
-        grad[6] = e_u - e_abs * lam_u / lam
-        grad[7] = e_v - e_abs * lam_v / lam
-        f_old = self.f(y, old)
-        f_new = self.f(y, new)
-        g_dot = float(grad @ f_old)
+        # grad g has two nonzero entries (d/d lam_u, d/d lam_v)
+        g_u = e_u - e_abs * lam_u / lam
+        g_v = e_v - e_abs * lam_v / lam
+        f_old, f_new = self.f_pair(ya[:N_STATE], old, new)
+        g_dot = g_u * float(f_old[6]) + g_v * float(f_old[7])
         if g_dot == 0.0:   # a tangent crossing: the switch time is not differentiable
-            return w
-        return w + np.outer(f_new - f_old, grad @ w) / g_dot
+            return
+        w = ya[N_STATE:].reshape(self.k, N_STATE)     # row j: tangent j (a view)
+        w += np.multiply.outer(g_u * w[:, 6] + g_v * w[:, 7], f_new - f_old) / g_dot
+
+    def f_pair(self, y: np.ndarray, a: int, b: int) -> tuple[np.ndarray, np.ndarray]:
+        """dy/dt (8,) on modes ``a`` and ``b`` at one state ``y`` (one compiled call for both)."""
+        if self._pairs is None:
+            return self.f(y, a), self.f(y, b)
+        ys = np.empty((N_STATE, 2))
+        ys[:, 0] = ys[:, 1] = y[:N_STATE]
+        both = self._f(ys, self._pairs[a, b])
+        return both[:, 0], both[:, 1]
 
 
 _LOCAL = threading.local()

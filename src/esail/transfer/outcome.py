@@ -245,9 +245,9 @@ def extremal_history(sp: ShootingProblem, z: np.ndarray, ex: Extremal, scale: fl
         sel = arc == i
         _, _, dense = ex.arcs[i]
         Y[sel] = dense(np.clip(t[sel], dense.t_min, dense.t_max))[:, :N_STATE]
-    modes = np.array([ex.modes[i] for i in arc])
+    modes = np.asarray(ex.modes, dtype=int)[arc]
     H = h_values(sp, Y, modes) * scale
-    tau = np.array([sp.law.modes[m].tau for m in modes])
+    tau = np.array([m.tau for m in sp.law.modes], dtype=float)[modes]
     return _history_from(sp.law, sc, t, Y, scale, tau, H, arc)
 
 
