@@ -43,7 +43,7 @@ from ..attitude.sail import SpinningSail
 from ..attitude.steering import SteeringLaw, steer
 from ..constants import AU, GM_SUN
 from ..errors import InputError, check_choice, check_range
-from .kernels import circle_thrust
+from .kernels import circle_thrust, compiled_flight
 from .quantities import COAST_MODES, SPIN_MODES
 from .results import FlightHistory, FlightResult, flight_outcome
 from .schedule import Arc, AttitudeSchedule, VectorArc, attitude_schedule
@@ -100,6 +100,26 @@ class _Flight:
         self.coast_level = opts.coast_level if opts.coast == "low-voltage" else 0.0
         self.arc: Arc = sched.arcs[0]
         self.k_thrust = sched.a_c * AU ** sched.exponent
+        planar = all(type(a) is Arc for a in sched.arcs)
+        self.kernels = compiled_flight() if planar else None
+
+    def arc_kernels(self, arc: Arc) -> tuple:
+        """The compiled kernels' arguments for ``arc``: its spline and the floats of
+        :data:`~esail.fly.kernels.PARAMS`."""
+        law, avg = self.law, self.avg
+        level = 1.0 if arc.on else self.coast_level
+        p = np.array([self.k_thrust, self.sched.exponent, self.sched.d, self.sched.R, level,
+                      float(self.coast == "actuator"), float(self.spin_held), avg.C1, avg.G1, avg.X1, avg.I_z,
+                      avg.omega0, 1.0 / law.time_constant, law.m_max, arc.t1, AU, GM_SUN, 2.0])
+        return np.array(arc.x, float), np.array(arc.c, float).reshape(-1, 4), p
+
+    def arc_rhs(self, arc: Arc) -> Any:
+        """The right-hand side ``f(t, y)`` on ``arc``: compiled where the kernels are, else :meth:`rhs`."""
+        self.arc = arc
+        if self.kernels is None:
+            return self.rhs
+        rhs, args = self.kernels[0], self.arc_kernels(arc)
+        return lambda t, y: rhs(t, y, *args)
 
     def command(self, t: float, y: Any) -> tuple:
         """(r_hat, r_E/r, n_c, n_c', r) of the schedule in the sail's actual local frame."""
@@ -226,11 +246,11 @@ def _propagate(fl: _Flight, y0: np.ndarray, grid: np.ndarray, t_end: float, rtol
         t0, t1 = arc.t0, (t_end if last else arc.t1)
         if t1 <= t0:
             continue
-        fl.arc = arc
+        fun = fl.arc_rhs(arc)
         starts.append((t0, y.copy()))
         sel = grid[(grid >= t0) & ((grid <= t1) if last else (grid < t1))]
         extra = not (len(sel) and sel[-1] == t1)
-        sol = solve_ivp(fl.rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=rtol * scale,
+        sol = solve_ivp(fun, (t0, t1), y, method="DOP853", rtol=rtol, atol=rtol * scale,
                         t_eval=np.append(sel, t1) if extra else sel, dense_output=last)
         nfev += sol.nfev
         if not sol.success:
@@ -289,7 +309,7 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
     tof = sched.tof
     grid = np.linspace(0.0, tof, int(opts.num))
     run = _propagate(fl, y0, grid, tof * (1.0 + opts.window), opts.rtol)
-    diag = np.array([_diag(fl, t, y) for t, y in zip(run["t"], run["y"])]) if len(run["t"]) else np.zeros((0, 6))
+    diag = _diagnostics(fl, run["t"], run["y"])
     v_lo, v_hi = avg.voltages(diag[:, 1], diag[:, 5]) if len(diag) else (np.zeros(0), np.zeros(0))
     off = diag[:, 5] == 0.0 if len(diag) else np.zeros(0, bool)
     v_lo, v_hi = np.where(off, 0.0, v_lo), np.where(off, 0.0, v_hi)      # voltage off
@@ -324,6 +344,24 @@ def initial_state(fl: _Flight) -> np.ndarray:
     n_c = np.array(fl.command(0.0, y)[2])
     y[6:9] = fl.avg.H0 * n_c
     return y
+
+
+def _diagnostics(fl: _Flight, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The diagnostics (n, 6) of :meth:`_Flight.diagnostics` at the samples, compiled arc by arc where
+    the kernels are."""
+    if fl.kernels is None or not len(t):
+        return np.array([_diag(fl, ti, yi) for ti, yi in zip(t, y)]) if len(t) else np.zeros((0, 6))
+    arcs = fl.sched.arcs
+    which = np.full(len(t), len(arcs) - 1)
+    for i in range(len(arcs) - 1, -1, -1):         # the first arc with t0 <= t < t1, else the last
+        which[(arcs[i].t0 <= t) & (t < arcs[i].t1)] = i
+    out = np.empty((len(t), 6))
+    for i in np.unique(which):
+        sel = which == i
+        res = np.empty((int(sel.sum()), 6))
+        fl.kernels[1](t[sel], np.ascontiguousarray(y[sel]), *fl.arc_kernels(arcs[i]), res)
+        out[sel] = res
+    return out
 
 
 def _diag(fl: _Flight, t: float, y: np.ndarray) -> tuple:
