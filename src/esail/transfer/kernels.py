@@ -232,12 +232,13 @@ class ExtremalPropagator:
         self.prop = propagator_for(self.k, law.exponent, rtol, backend)
         self._f = rhs_function(law.exponent, backend)
         self._pars = [np.array(m.pars(self.a_c_nd)) for m in law.modes]
-        # the parameters of two modes side by side, for one batch call of the compiled rhs at a
-        # switch (heyoka's cfunc evaluates each column as it evaluates one point: bitwise equal)
-        n = len(law.modes)
-        self._pairs = None if backend != "heyoka" else np.array(
-            [[np.ascontiguousarray(np.column_stack([self._pars[a][:4], self._pars[b][:4]])) for b in range(n)]
-             for a in range(n)])
+        # _pairs[a, b]: the rhs parameters of modes a and b as two columns, for one batch call of
+        # the compiled rhs at a switch (heyoka's cfunc evaluates each column as it evaluates one
+        # point: bitwise equal)
+        self._pairs = None
+        if backend == "heyoka" and self.k:
+            p4 = np.array([p[:4] for p in self._pars])
+            self._pairs = np.stack(np.broadcast_arrays(p4[:, None, :], p4[None, :, :]), axis=-1)
 
     def f(self, y: np.ndarray, mode: int) -> np.ndarray:
         """dy/dt (8,) on ``mode`` at state ``y``."""
@@ -336,7 +337,8 @@ _RHS_LOCK = threading.Lock()
 def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
     """``f(y, pars) -> dy/dt`` for the 8 states: heyoka's compiled function (``cfunc``) of the
     same expressions the integrator uses (a few microseconds a call), or numpy for the
-    scipy backend."""
+    scipy backend. The cfunc is kept in the compiled-integrator cache, on disk too (compiling
+    it costs ~0.15 s of CPU in every new process, loading it ~0.02 s)."""
     key = (float(exponent), backend)
     with _RHS_LOCK:
         fn = _RHS_FUNCS.get(key)
@@ -345,13 +347,15 @@ def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
     if backend == "heyoka":
         import heyoka as hy
 
-        from ..core.propagate import heyoka_ops
+        from ..core.propagate import cache, heyoka_ops
 
         xs = list(hy.make_vars(*STATE_NAMES))
         ps = [hy.par[i] for i in range(N_PAR)]
         exprs = [e if isinstance(e, hy.expression) else hy.expression(float(e))
                  for e in canonical_rhs(xs, ps, heyoka_ops(), exponent)]
-        cf = hy.cfunc(exprs, vars=xs)
+        name = ode_system(0, exponent).name + "_cfunc"
+        digest = cache.cache_key(hy.__version__, name, [str(x) for x in xs], [str(e) for e in exprs])
+        cf, _ = cache.fetch(digest, name, lambda: hy.cfunc(exprs, vars=xs))
         n_used = 4      # the rhs uses par[0..3] (a_c, k0, k1); the event coefficients are not in it
 
         def fn(y, pars, _cf=cf):
