@@ -233,21 +233,55 @@ def test_inward_and_outward_times_are_equal_by_time_reversal(model, a_c_mm_s2, m
 
 
 def test_time_reversed_start_of_an_inward_transfer():
-    # Earth -> 0.3 au, classical, 0.5 mm/s^2: no start or continuation converges; the mirrored
-    # extremal of the outward problem 0.3 au -> Earth does
-    res = min_time_transfer(AU, 0.3 * AU, 0.5 * MM_S2, "classical")
-    assert res.success and res.method.startswith("time-reversed"), res.method
-    rev = next(a for a in res.attempts if a.start.startswith("time-reversed"))
+    # Earth -> 0.3 au, classical, 0.5 mm/s^2: the cold start's time-reversal stage, the mirrored
+    # extremal of the outward problem 0.3 au -> Earth (run here as a stage: the cold start now
+    # reaches this transfer earlier, by the smoothed spiral seed; see the next test)
+    from esail.scales import HELIO
+    from esail.transfer.hamiltonian import thrust_scale_nd
+    from esail.transfer.search import Search
+    from esail.transfer.starts import time_reversed
+    from esail.transfer.work import WorkMeter
+
+    law, _ = law_for("classical")
+    st = SearchSettings()
+    s = Search(law, law.name, 1.0, 0.3, thrust_scale_nd(0.5 * MM_S2, 1.0, HELIO), st,
+               WorkMeter(st.max_work, st.time_limit))
+    assert time_reversed(s, st.max_work)
+    rev = next(a for a in s.attempts if a.start.startswith("time-reversed"))
     assert rev.iterations <= 5                          # the mapping is exact: a few iterations
+    best = s.fastest()
+    assert best.check.residual < 1e-8 and best.check.h_drift < 1e-8
+
+
+def test_smoothed_seed_beats_the_time_reversed_extremal():
+    # the same transfer from a cold start: the smoothed spiral seed (its first solve at a_c, on
+    # a classical inward transfer under 5 revolutions) finds a verified extremal faster than
+    # the time-reversed one (two local minima of the same problem)
+    from esail.scales import HELIO
+    from esail.transfer.hamiltonian import thrust_scale_nd
+    from esail.transfer.search import Search
+    from esail.transfer.starts import time_reversed
+    from esail.transfer.work import WorkMeter
+
+    res = min_time_transfer(AU, 0.3 * AU, 0.5 * MM_S2, "classical")
+    assert res.success and res.method.startswith("smoothed spiral seed"), res.method
     assert res.residual < 1e-8 and res.h_drift < 1e-8
+    law, _ = law_for("classical")
+    st = SearchSettings()
+    s = Search(law, law.name, 1.0, 0.3, thrust_scale_nd(0.5 * MM_S2, 1.0, HELIO), st,
+               WorkMeter(st.max_work, st.time_limit))
+    assert time_reversed(s, st.max_work)
+    assert res.tof < s.fastest().tof * (1 - 1e-3)
 
 
 def test_cold_start_of_a_long_inward_classical_spiral():
-    # Earth -> 0.3 au, classical model, 1 mm/s^2: no cold start or continuation in a_c converges
-    # there; the chain of final orbits (as the Fig. 13 study runs it) does
+    # Earth -> 0.3 au, classical model, 1 mm/s^2: no spiral start converges there; the smoothed
+    # spiral seed does (it reaches the extremal of the chain of final orbits, the stage that
+    # found it before: tests/transfer/test_spiral_seed.py compares the two)
     res = min_time_transfer(AU, 0.3 * AU, 1.0 * MM_S2, "classical")
     assert res.success, res.message
-    assert res.method.startswith("chain of")
+    assert res.method.startswith("smoothed spiral seed"), res.method
+    assert res.work < 1e5
     assert res.residual < 1e-8 and res.h_drift < 1e-8
     # the mirror problem 0.3 au -> Earth has the same minimum time (time reversal; the inward
     # search did not use its time-reversal stage here: the outward cold start fails)

@@ -25,7 +25,11 @@ scale, and as eps -> 0 its unknowns (delta0, lam_r0, ln t1) tend to the sharp ex
 The path (:func:`smoothed_path`): the smoothed shooting from a few starts (FIRST_STARTS) at
 a_c itself, or where none converges, at the a_c' whose Eq. (49) time is an anchor of
 T49_FIRST; a continuation in ln a_c from a_c' to a_c; a continuation in ln eps down to
-EPS_END; then the sharp shooting (:func:`smoothed_start`, a stage of the cold start).
+EPS_END; then the sharp shooting (:func:`smoothed_start`, a stage of the cold start). The
+stage runs on spirals of REVS_MIN revolutions or more, and on the shorter inward transfers of
+the classical law (SHORT_LAWS) with the first solve at a_c only: those have the same clipped,
+one-direction thrust and the same kinks, and a start at a_c either converges at once or fails
+cheaply.
 """
 
 from __future__ import annotations
@@ -66,10 +70,15 @@ FIRST_STARTS = {
 T49_FIRST = (40.0, 18.0)
 #: the first step of ln a_c of the continuation in a_c
 A_STEP = math.log(1.5)
-#: the seed runs on the long spirals only: REVS_MIN revolutions or more (spiral_revolutions);
-#: the shorter ones keep the stages that found them before (tests pin two of them: classical,
-#: 0.3 au at 0.5 and 1 mm/s^2, 4.4 and 2.2 revolutions)
+#: the seed runs on the long spirals: REVS_MIN revolutions or more (spiral_revolutions)
 REVS_MIN = 5.0
+#: and on the shorter inward transfers of these laws, with its first solve at a_c only (no
+#: anchors, no continuation in a_c) and at most SHORT_MAX_WORK: on the classical law's inward
+#: transfers of the 48-point grid it reaches the extremal of the later stages (continuation in
+#: r1, time reversal, chain of final orbits) with 8e3-3e4 work units, and where its first solve
+#: fails that costs 2e3-4e4 (docs/design.md); the refined law's shorter spirals stall in a_c
+SHORT_LAWS = ("classical",)
+SHORT_MAX_WORK = 2.0e5
 #: the seed's work at most (work units, integration steps), within its share of the search
 SEED_MAX_WORK = 3.0e6
 #: the smoothed shooting's tolerance on |F|_inf (first solve)
@@ -311,13 +320,14 @@ def _walk(w: _Walk, x_end: float, step: float, problem_at: Any, t_scale: Any, me
 
 
 def _first_solve(law: ControlLaw, a_c_nd: float, r0: float, r1: float, rtol: float, meter: WorkMeter | None,
-                 work_limit: float) -> tuple[Any, float, float, int]:
-    """The first smoothed solve: (result, a_c there, eps there, solves), result None if none converged."""
+                 work_limit: float, anchors: bool = True) -> tuple[Any, float, float, int]:
+    """The first smoothed solve: (result, a_c there, eps there, solves), result None if none converged;
+    at a_c only unless ``anchors`` (then also at the a_c of each T49_FIRST time)."""
     sgn = 1.0 if r1 > r0 else -1.0
     dv = abs(math.sqrt(r1) - math.sqrt(r0)) / law.transverse_max     # Eq. (49) times a_c
     n = 0
     tried = []
-    for a0 in [a_c_nd] + [dv / t for t in T49_FIRST]:
+    for a0 in [a_c_nd] + ([dv / t for t in T49_FIRST] if anchors else []):
         if any(abs(a0 / a - 1.0) < 0.1 for a in tried):
             continue
         tried.append(a0)
@@ -335,7 +345,7 @@ def _first_solve(law: ControlLaw, a_c_nd: float, r0: float, r1: float, rtol: flo
 
 
 def smoothed_path(law: ControlLaw, a_c_nd: float, r0: float, r1: float, *, rtol: float = 1e-12,
-                  meter: WorkMeter | None = None, work_limit: float = math.inf) -> SmoothedPath:
+                  meter: WorkMeter | None = None, work_limit: float = math.inf, anchors: bool = True) -> SmoothedPath:
     """From a spiral start along the smoothing homotopy to the start of the sharp shooting.
 
     The smoothed problem is first solved from the starts of FIRST_STARTS, at a_c itself, or
@@ -356,13 +366,16 @@ def smoothed_path(law: ControlLaw, a_c_nd: float, r0: float, r1: float, *, rtol:
         The work meter.
     work_limit : float
         Stop once the meter has spent this much.
+    anchors : bool
+        Whether the first solve may also be made at the a_c of the T49_FIRST times (and then
+        continued in a_c); False: at a_c only.
 
     Returns
     -------
     SmoothedPath
         Where the path ended.
     """
-    res, a0, eps0, n = _first_solve(law, a_c_nd, r0, r1, rtol, meter, work_limit)
+    res, a0, eps0, n = _first_solve(law, a_c_nd, r0, r1, rtol, meter, work_limit, anchors)
     if res is None:
         return SmoothedPath(False, np.full(3, math.nan), n, "no start of the smoothed problem converged")
     w = _Walk(res.z, math.log(a0), solves=n)
@@ -412,17 +425,20 @@ def smoothed_start(s: Any, limit: float) -> bool:
     -------
     bool
         Whether a verified extremal was found (False at once for a spiral of fewer than
-        REVS_MIN revolutions by :func:`spiral_revolutions`, or a law without FIRST_STARTS).
+        REVS_MIN revolutions by :func:`spiral_revolutions` unless it is an inward transfer of a
+        law of SHORT_LAWS, or a law without FIRST_STARTS).
     """
     from .search import consider, lm_both
 
     label = "smoothed spiral seed"
     if s.law.name not in FIRST_STARTS or s.law.exponent != 1.0:   # H' ~ 1/r only
         return False
-    if spiral_revolutions(s.r0, s.r1, s.a_c_nd, s.law.transverse_max) < REVS_MIN:
+    short = spiral_revolutions(s.r0, s.r1, s.a_c_nd, s.law.transverse_max) < REVS_MIN
+    if short and not (s.law.name in SHORT_LAWS and s.r1 < s.r0):
         return False
-    d_seed = min(s.share(limit, s.settings.stage_shares[0]), s.spent + SEED_MAX_WORK)
-    p = smoothed_path(s.law, s.a_c_nd, s.r0, s.r1, rtol=s.rtol, meter=s.meter, work_limit=d_seed)
+    d_seed = min(s.share(limit, s.settings.stage_shares[0]), s.spent + (SHORT_MAX_WORK if short else SEED_MAX_WORK))
+    p = smoothed_path(s.law, s.a_c_nd, s.r0, s.r1, rtol=s.rtol, meter=s.meter, work_limit=d_seed,
+                      anchors=not short)
     if not np.all(np.isfinite(p.z)):
         s.failed(label, p.message, p.solves)
         return False
