@@ -72,9 +72,10 @@ def test_smoothed_seed_converges_on_a_long_classical_spiral():
 
 @pytest.mark.slow
 def test_smoothed_path_finds_the_chain_of_final_orbits_extremal():
-    # the same extremal two ways: the smoothed path with the sharp shooting from its end, and the
-    # chain of final orbits that the cold start uses on this spiral (classical, 1 au to 0.3 au
-    # at 1 mm/s^2, about 2 revolutions: below the seed's REVS_MIN, so the path is run directly)
+    # the same extremal two ways: the smoothed path with the sharp shooting from its end (the
+    # cold start's stage on this spiral), and the chain of final orbits (the stage that found it
+    # before, as the Fig. 13 study runs it): classical, 1 au to 0.3 au at 1 mm/s^2, about 2
+    # revolutions
     from esail.transfer.chain import chain_r1
     from esail.transfer.search import Search, consider
     from esail.transfer.shooting import lm_solve
