@@ -72,3 +72,26 @@ def test_parallel_report_gives_the_serial_numbers(tmp_path):
         write_report(report, out)
         rows.append((out / "numbers.csv").read_text())
     assert rows[0] == rows[1] and len(list(csv.reader(rows[0].splitlines()))) > 5
+
+
+def test_the_schedule_sends_the_longest_ready_task_first_and_a_shared_result_with_its_parts(monkeypatch):
+    from concurrent.futures import Future
+
+    from esail.papers.parallel import _Schedule
+
+    p = Paper("XSCH", "t", "c")
+    for title, cost, independent in (("short", 1.0, True), ("long", 10.0, True), ("after", 5.0, False),
+                                     ("tiny", 0.5, True)):
+        p.part(title, independent=independent, cost=cost)(lambda ctx: None)
+    p.shares("s", lambda: 1.0, cost=3.0)          # 3 s, and 5 s of a part waiting for it: 8 s
+    monkeypatch.setitem(PAPERS, "XSCH", p)
+    sch = _Schedule.of(["XSCH"])
+    sent = [sch.next() for _ in range(2)]
+    assert [(k, shared) for _, _, _, k, shared in sent] == [(1, False), (0, True)]   # long, then the shared result
+    assert sch.waiting["XSCH"] == [2]
+    back = Future()
+    back.set_result(2.5)
+    sch.shared_back("XSCH", "s", back)
+    assert sch.shared["XSCH"] == {"s": 2.5} and sch.waiting["XSCH"] == []
+    assert [sch.next()[3] for _ in range(3)] == [2, 0, 3]                           # after, short, tiny
+    assert not sch.ready

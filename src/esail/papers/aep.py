@@ -305,7 +305,7 @@ def random_wind(ctx: PartContext) -> None:
                "(means dashed). Right: leg voltage of the run of Fig. 7.", fig)
 
 
-@AEP.part("Sensitivity to the lower tail of the pressure distribution (not in the paper)")
+@AEP.part("Sensitivity to the lower tail of the pressure distribution (not in the paper)", cost=6.7)
 def tail(ctx: PartContext) -> None:
     from ..equilibria import Feedback, VoltageLaw, aep_at_distance, lognormal_family, pressure_tail, tail_sensitivity
     from ..plotting.equilibria import plot_pressure_tail, plot_sensitivity

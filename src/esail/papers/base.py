@@ -405,6 +405,10 @@ class Paper:
         once, before the paper's parts, which find it in ``ctx.shared``.
     independent_parts : set of str
         The titles of the parts that use none of them (registered with ``independent=True``).
+    costs : dict of str to float
+        The declared cost of a part (by title) or shared result (by key): its CPU seconds on the
+        reference machine, the parallel report's scheduling hint (the longest first; 1 s where
+        none is declared). It changes no number.
     """
 
     key: str
@@ -414,8 +418,9 @@ class Paper:
     parts: list[tuple[str, PartFn]] = field(default_factory=list)
     shared_results: list[tuple[str, Callable[[], Any]]] = field(default_factory=list)
     independent_parts: set[str] = field(default_factory=set)
+    costs: dict[str, float] = field(default_factory=dict)
 
-    def shares(self, key: str, fn: Callable[[], Any]) -> None:
+    def shares(self, key: str, fn: Callable[[], Any], cost: float = 1.0) -> None:
         """Declare a result several of the paper's parts use (see ``shared_results``).
 
         A part still finds it missing when run alone (or in the serial report, where the first
@@ -426,11 +431,14 @@ class Paper:
         key : str
             The key in ``ctx.shared``.
         fn : callable
-            ``fn()`` computes it.
+            ``fn()`` computes it (in a worker of the parallel report: a module-level function).
+        cost : float
+            Its CPU seconds, for the schedule (see ``costs``).
         """
         self.shared_results.append((key, fn))
+        self.costs[key] = float(cost)
 
-    def part(self, title: str, independent: bool = False) -> Callable[[PartFn], PartFn]:
+    def part(self, title: str, independent: bool = False, cost: float = 1.0) -> Callable[[PartFn], PartFn]:
         """Decorator registering a part of this paper's reproduction.
 
         Parameters
@@ -440,6 +448,8 @@ class Paper:
         independent : bool
             The part uses none of the paper's ``shared_results``: the parallel report runs it
             without waiting for them (it is listed in ``independent_parts``).
+        cost : float
+            Its CPU seconds, for the schedule (see ``costs``).
 
         Returns
         -------
@@ -449,6 +459,7 @@ class Paper:
 
         def deco(fn: PartFn) -> PartFn:
             self.parts.append((title, fn))
+            self.costs[title] = float(cost)
             if independent:
                 self.independent_parts.add(title)
             return fn

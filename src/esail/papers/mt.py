@@ -6,8 +6,9 @@ Eq. 49 and the published flight times), computed by :mod:`esail.transfer`; five 
 extremals against direct collocation; the 3-D solver (:mod:`esail.papers.mt_spatial`: the
 coplanar case against the planar solver, an ideal photon sail against the E-sail, Kelley's
 Earth-Mars problem of an ideal sail; then the escapes to 100 au). The Fig. 13 and Fig. 15 studies
-are a shared result of the paper (:meth:`~esail.papers.base.Paper.shares`): computed once when
-the parts run in parallel, by the first part that needs them when they run in order.
+are two shared results of the paper (:meth:`~esail.papers.base.Paper.shares`): computed once
+each, as tasks of their own, when the parts run in parallel; by the first part that needs them
+(in one sweep) when they run in order.
 """
 
 from __future__ import annotations
@@ -153,9 +154,21 @@ def _r1_values() -> np.ndarray:
     return np.linspace(0.3, 1.6, 28) * AU   # 28 radii (r1 = 1 au, no transfer, is not among them)
 
 
-#: The key of ``ctx.shared`` under which the transfers part leaves (st13, st15, ac_vals) of
-#: :func:`fig13_fig15_studies` for the 3-D part.
-STUDIES_KEY = "MT transfer studies"
+#: The keys of ``ctx.shared`` under which the Fig. 13 study and the Fig. 15 study are left for the
+#: parts that use them (:func:`studies`).
+FIG13_KEY = "MT Fig. 13 study"
+FIG15_KEY = "MT Fig. 15 study"
+
+
+def _ac_values() -> np.ndarray:
+    return np.linspace(1.0, 0.1, 19) * MM_S2   # Fig. 15's a_c values
+
+
+def _specs() -> tuple[dict, dict]:
+    from ..constants import AU
+
+    return ({"param": "r1", "values": _r1_values(), "a_c": 1.0 * MM_S2},
+            {"param": "a_c", "values": _ac_values(), "r1": 1.524 * AU})
 
 
 def fig13_fig15_studies():
@@ -168,17 +181,68 @@ def fig13_fig15_studies():
         (st13, st15, ac_vals): the two :class:`~esail.transfer.study.TransferStudy` objects and
         the a_c values of Fig. 15 [m/s^2].
     """
-    from ..constants import AU
     from ..transfer.study import transfer_studies
 
-    ac_vals = np.linspace(1.0, 0.1, 19) * MM_S2
     # one sweep: the six chains of the two studies share one pool of workers
-    st13, st15 = transfer_studies([{"param": "r1", "values": _r1_values(), "a_c": 1.0 * MM_S2},
-                                   {"param": "a_c", "values": ac_vals, "r1": 1.524 * AU}], workers=None)
-    return st13, st15, ac_vals
+    st13, st15 = transfer_studies(list(_specs()), workers=None)
+    return st13, st15, _ac_values()
 
 
-MT.shares(STUDIES_KEY, fig13_fig15_studies)
+def fig13_study():
+    """The Fig. 13 study alone, its chains in order in this process: a task of the parallel report
+    (a chain is its own task of the sweep, so its points are the same alone, in order, or in
+    the sweep of both studies).
+
+    Returns
+    -------
+    TransferStudy
+        The study.
+    """
+    from ..transfer.study import transfer_studies
+
+    return transfer_studies([_specs()[0]], workers=1)[0]
+
+
+def fig15_study():
+    """The Fig. 15 study alone, its chains in order in this process (as :func:`fig13_study`).
+
+    Returns
+    -------
+    TransferStudy
+        The study.
+    """
+    from ..transfer.study import transfer_studies
+
+    return transfer_studies([_specs()[1]], workers=1)[0]
+
+
+def studies(ctx: PartContext) -> tuple:
+    """(st13, st15, ac_vals): the studies from ``ctx.shared``, computed and left there where missing
+    (both in one sweep where both are: the serial report, or a part run alone).
+
+    Parameters
+    ----------
+    ctx : PartContext
+        The part's context.
+
+    Returns
+    -------
+    tuple
+        The Fig. 13 study, the Fig. 15 study and Fig. 15's a_c values [m/s^2].
+    """
+    from ..transfer.study import transfer_studies
+
+    if FIG13_KEY not in ctx.shared and FIG15_KEY not in ctx.shared:
+        ctx.shared[FIG13_KEY], ctx.shared[FIG15_KEY], _ = fig13_fig15_studies()
+    for key, spec in zip((FIG13_KEY, FIG15_KEY), _specs()):
+        if key not in ctx.shared:
+            ctx.shared[key] = transfer_studies([spec], workers=None)[0]
+    return ctx.shared[FIG13_KEY], ctx.shared[FIG15_KEY], _ac_values()
+
+
+# the two studies are tasks of their own in the parallel report, the longest ones
+MT.shares(FIG13_KEY, fig13_study, cost=15.0)
+MT.shares(FIG15_KEY, fig15_study, cost=14.0)
 
 
 @MT.part("Optimal control law (Sec. 3.1 and 4: Figs. 7-9, 12)", independent=True)
@@ -226,7 +290,7 @@ def control_law(ctx: PartContext) -> None:
                "Eq. 42) is never used.", fig)
 
 
-@MT.part("Minimum-time transfers (Sec. 5: Figs. 13-18, Eq. 49)")
+@MT.part("Minimum-time transfers (Sec. 5: Figs. 13-18, Eq. 49)", cost=5.7)
 def transfers(ctx: PartContext) -> None:
     from ..constants import AU
 
@@ -238,24 +302,21 @@ def transfers(ctx: PartContext) -> None:
     _transfer_figures(ctx, st13, st15, ac_vals, em_low, e49)
 
 
-@MT.part("Minimum-time transfers: indirect against direct collocation (Sec. 5)")
+@MT.part("Minimum-time transfers: indirect against direct collocation (Sec. 5)", cost=6.0)
 def collocation(ctx: PartContext) -> None:
     from ..constants import AU
 
-    if STUDIES_KEY not in ctx.shared:
-        ctx.shared[STUDIES_KEY] = fig13_fig15_studies()
-    st13, st15, ac_vals = ctx.shared[STUDIES_KEY]
+    st13, st15, ac_vals = studies(ctx)
     _collocation_check(ctx, st13, st15, ac_vals, 1.524 * AU)
 
 
 def _transfer_studies(ctx: PartContext):
     """The Fig. 13 and Fig. 15 studies (sweep layer, continuation chains both ways) and their invariants;
-    the studies are left in ``ctx.shared`` for the 3-D part."""
-    if STUDIES_KEY not in ctx.shared:
-        ctx.shared[STUDIES_KEY] = fig13_fig15_studies()
-    st13, st15, ac_vals = ctx.shared[STUDIES_KEY]
-    ctx.note(f"Fig. 13: {st13.message}; Fig. 15: {st15.message} (both in one sweep of {st13.seconds:.1f} s, "
-             f"each continuation chain out and back).")
+    the studies are left in ``ctx.shared`` for the later parts."""
+    st13, st15, ac_vals = studies(ctx)
+    took = (f"both in one sweep of {st13.seconds:.1f} s" if st13.seconds == st15.seconds else
+            f"in {st13.seconds:.1f} s and {st15.seconds:.1f} s, each study in one process")
+    ctx.note(f"Fig. 13: {st13.message}; Fig. 15: {st15.message} ({took}, each continuation chain out and back).")
     # Fig. 13 has no published number: its drift is in the invariants table only.
     _study_invariant(ctx, st13, "Fig. 13 study, a_c = 1 mm/s^2, r1 = 0.3-1.6 au")
     inv15 = _study_invariant(ctx, st15, "Fig. 15 study, Earth-Mars, a_c = 0.1-1 mm/s^2")
@@ -355,14 +416,14 @@ def _collocation_check(ctx: PartContext, st13, st15, ac_vals: np.ndarray, r_mars
     if not direct_mod.available():
         ctx.note("Direct-collocation cross-check skipped: CasADi is not installed.")
         return
-    rows = []
+    rows, opts = [], direct_mod.DirectOptions(expand=True)     # the expanded graph: the same optimum, faster
     for model, ac, r1 in (("refined", 1.0, r_mars), ("classical", 1.0, r_mars), ("refined", 0.1, r_mars),
                           ("refined", 1.0, 0.5 * AU), ("classical", 1.0, 0.5 * AU)):
         st, i = (st15, int(np.argmin(np.abs(ac_vals - ac * MM_S2)))) if r1 == r_mars else \
             (st13, int(np.argmin(np.abs(st13.values - r1))))
         r1 = float(st.values[i]) if st is st13 else r1       # the study's own point
         ind = study_point_result(st, model, i, n_output=801)
-        d = direct_mod.direct_transfer(AU, r1, ac * MM_S2, model, segments=120, initial=ind)
+        d = direct_mod.direct_transfer(AU, r1, ac * MM_S2, model, segments=120, initial=ind, options=opts)
         rows.append((model, f"{r1 / AU:.3g}", f"{ac:g}", f"{ind.tof_days:.3f}", f"{d.tof_days:.3f}",
                      f"{(d.tof - ind.tof) / ind.tof:+.1e}"))
     ctx.table("Indirect against direct collocation (CasADi/IPOPT, Hermite-Simpson, 120 segments, initialised "
@@ -413,14 +474,15 @@ def _transfer_figures(ctx: PartContext, st13, st15, ac_vals: np.ndarray, em_low,
                f"(residual {em_low.residual:.1e}, H drift {em_low.h_drift:.1e}).", fig)
 
 
-@MT.part("The 3-D solver: the coplanar case, an ideal photon sail, Kelley's Earth-Mars problem")
+@MT.part("The 3-D solver: the coplanar case, an ideal photon sail, Kelley's Earth-Mars problem", cost=17.8)
 def spatial(ctx: PartContext) -> None:
     from .mt_spatial import spatial_part
 
     spatial_part(ctx)
 
 
-@MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)", independent=True)
+@MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)", independent=True,
+         cost=15.3)
 def spatial_escapes(ctx: PartContext) -> None:
     from .mt_spatial import escape_part
 

@@ -16,8 +16,8 @@ The MT parts "The 3-D solver" (registered in :mod:`esail.papers.mt`) run :func:`
   the indirect method (touch points of the bound) beside the collocation started from each
   extremal (:func:`escape_cases`).
 
-The planar studies of Figs. 13 and 15 are the transfers part's (``ctx.shared``, key
-:data:`esail.papers.mt.STUDIES_KEY`), computed here only when that part did not run.
+The planar studies of Figs. 13 and 15 are shared results of the paper (:func:`esail.papers.mt.studies`),
+computed here only where they are missing.
 """
 
 from __future__ import annotations
@@ -86,11 +86,9 @@ def escape_part(ctx: PartContext) -> None:
 
 
 def _studies(ctx: PartContext):
-    from .mt import STUDIES_KEY, fig13_fig15_studies
+    from .mt import studies
 
-    if STUDIES_KEY not in ctx.shared:
-        ctx.shared[STUDIES_KEY] = fig13_fig15_studies()
-    return ctx.shared[STUDIES_KEY]
+    return studies(ctx)
 
 
 def _spatial_tol() -> float:

@@ -1,13 +1,14 @@
 """The report's parts in parallel: a pool of processes, each paper's shared results computed once.
 
-Every part is a task of a pool of worker processes (``spawn``: each imports esail afresh), sent
-in the report's order, and each part's figures are rendered to PNG in its worker. A paper with
-shared results (:attr:`esail.papers.base.Paper.shared_results`, e.g. MT's Fig. 13 and Fig. 15
-studies) has them computed in this process while the pool runs the other parts (those of the
-other papers, and the paper's own parts registered as ``independent``); its other parts follow,
-each given a copy of them in ``ctx.shared``. The numbers do not depend on the
-number of workers: a part computes the same thing in any process (the report's CSV files are the
-same bytes as a serial run's), and nothing outlives the run.
+Every part and every shared result (:attr:`esail.papers.base.Paper.shared_results`, e.g. MT's
+Fig. 13 and Fig. 15 studies) is a task of a pool of worker processes (``spawn``: each imports
+esail afresh), and each part's figures are rendered to PNG in its worker. A task is sent when a
+worker is free: of the tasks ready, the one of largest declared cost (CPU seconds, a scheduling
+hint only), a shared result counting with the longest part that waits for it. A paper's parts
+registered as ``independent`` are ready at once; its other parts once all its shared results are
+back, each given a copy of them in ``ctx.shared``. The numbers do not depend on the number of
+workers or on the order: a part computes the same thing in any process (the report's CSV files
+are the same bytes as a serial run's), and nothing outlives the run.
 """
 
 from __future__ import annotations
@@ -124,6 +125,11 @@ def _shared_results(key: str, on_part: Callable[[str, str], None] | None) -> dic
     return shared
 
 
+def _share_one(key: str, k: int) -> Any:
+    """Shared result ``k`` of paper ``key``, computed in a worker."""
+    return PAPERS[key].shared_results[k][1]()
+
+
 def _result(future: Any, title: str) -> PartResult:
     """The part's result, or a failed one where its worker died."""
     try:
@@ -135,8 +141,66 @@ def _result(future: Any, title: str) -> PartResult:
         return res
 
 
+@dataclasses.dataclass
+class _Schedule:
+    """The tasks of a parallel report: the parts and shared results ready to run, the parts waiting for
+    their paper's shared results, and what came back."""
+
+    ready: list = dataclasses.field(default_factory=list)       # (priority, order, key, index, shared)
+    waiting: dict = dataclasses.field(default_factory=dict)     # key -> part indices
+    missing: dict = dataclasses.field(default_factory=dict)     # key -> shared results not back yet
+    shared: dict = dataclasses.field(default_factory=dict)      # key -> {name: value}
+    results: dict = dataclasses.field(default_factory=dict)     # (key, index) -> PartResult
+    orders: dict = dataclasses.field(default_factory=dict)      # (key, index) -> place in the report
+
+    @classmethod
+    def of(cls, keys: Sequence[str]) -> "_Schedule":
+        """Every part of the papers ``keys``: the independent ones ready, the others waiting."""
+        sch, order = cls(), 0
+        for key in keys:
+            paper = PAPERS[key]
+            sch.waiting[key], sch.shared[key] = [], {}
+            for k, (title, _) in enumerate(paper.parts):
+                sch.orders[(key, k)] = order
+                if paper.shared_results and title not in paper.independent_parts:
+                    sch.waiting[key].append(k)
+                else:
+                    sch.ready.append((paper.costs.get(title, 1.0), order, key, k, False))
+                order += 1
+            # a shared result first: the parts waiting for it are on the report's longest path
+            tail = max((paper.costs.get(paper.parts[k][0], 1.0) for k in sch.waiting[key]), default=0.0)
+            for k, (name, _) in enumerate(paper.shared_results):
+                sch.ready.append((paper.costs.get(name, 1.0) + tail, order, key, k, True))
+                order += 1
+            sch.missing[key] = len(paper.shared_results)
+        return sch
+
+    def next(self) -> tuple:
+        """The ready task of highest priority (the longest first; ties in the report's order)."""
+        best = min(range(len(self.ready)), key=lambda i: (-self.ready[i][0], self.ready[i][1]))
+        return self.ready.pop(best)
+
+    def shared_back(self, key: str, name: str, future: Any) -> None:
+        """A shared result is back (one that raised is left out: the parts compute it themselves);
+        when it is the paper's last, its waiting parts are ready."""
+        try:
+            self.shared[key][name] = future.result()
+        except Exception:
+            pass
+        self.missing[key] -= 1
+        if self.missing[key] == 0:
+            paper = PAPERS[key]
+            self.ready += [(paper.costs.get(paper.parts[k][0], 1.0), self.orders[(key, k)], key, k, False)
+                           for k in self.waiting[key]]
+            self.waiting[key] = []
+
+
 def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str], None] | None = None) -> list:
     """Run the parts of the papers ``keys`` on a pool of ``workers`` processes.
+
+    The pool is given a task whenever a worker is free, the ready task of largest declared cost
+    first (:meth:`esail.papers.base.Paper.part`'s ``cost``); a shared result counts with the
+    longest part waiting for it, so that the report's longest path starts at once.
 
     Parameters
     ----------
@@ -145,8 +209,8 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
     workers : int
         Worker processes (>= 1).
     on_part : callable, optional
-        ``on_part(paper_key, text)``, called as each part finishes and as each shared result
-        starts (progress display).
+        ``on_part(paper_key, text)``, called as each part and each shared result finishes
+        (progress display).
 
     Returns
     -------
@@ -159,34 +223,41 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
     ``if __name__ == "__main__":`` guard (the ``esail`` command has it).
     """
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    futures: dict[tuple[str, int], Any] = {}
+    sch = _Schedule.of(keys)
+    in_flight: dict[Any, tuple] = {}
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_init_worker)
-    try:
-        def submit(key: str, shared: dict[str, Any] | None, waiting: bool) -> None:
-            paper = PAPERS[key]
-            for k, (title, _) in enumerate(paper.parts):
-                if waiting == (bool(paper.shared_results) and title not in paper.independent_parts):
-                    futures[(key, k)] = pool.submit(_run_one, key, k, shared)
 
-        _without_sigint(lambda: [submit(key, None, False) for key in keys])   # first the parts that wait for nothing
-        for key in keys:
-            if PAPERS[key].shared_results:
-                shared = _shared_results(key, on_part)
-                _without_sigint(lambda: submit(key, shared, True))
-        out = []
-        for key in keys:
-            parts = []
-            for k, (title, _) in enumerate(PAPERS[key].parts):
-                parts.append(_result(futures[(key, k)], title))
+    def fill() -> None:
+        while sch.ready and len(in_flight) < workers:
+            _, _, key, k, is_shared = task = sch.next()
+            if is_shared:
+                in_flight[pool.submit(_share_one, key, k)] = task
+            else:
+                shared = sch.shared[key] if PAPERS[key].shared_results else None
+                in_flight[pool.submit(_run_one, key, k, shared)] = task
+
+    try:
+        _without_sigint(fill)
+        while in_flight:
+            done, _ = wait(list(in_flight), return_when=FIRST_COMPLETED)
+            for future in done:
+                _, _, key, k, is_shared = in_flight.pop(future)
+                paper = PAPERS[key]
+                if is_shared:
+                    name = paper.shared_results[k][0]
+                    sch.shared_back(key, name, future)
+                else:
+                    name = paper.parts[k][0]
+                    sch.results[(key, k)] = _result(future, name)
                 if on_part is not None:
-                    on_part(key, f"{title}: done")
-            out.append((PAPERS[key], parts))
+                    on_part(key, f"{'shared: ' if is_shared else ''}{name}: done")
+            _without_sigint(fill)   # the workers a submission starts inherit the blocked SIGINT
     except BaseException:   # Ctrl-C: the queued parts are cancelled and the workers stopped
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in list((getattr(pool, "_processes", None) or {}).values()):
             proc.terminate()
         raise
     pool.shutdown()
-    return out
+    return [(PAPERS[key], [sch.results[(key, k)] for k in range(len(PAPERS[key].parts))]) for key in keys]

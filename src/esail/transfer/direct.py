@@ -142,6 +142,9 @@ class DirectOptions:
         nodes and midpoints and the NLP exploit it (a flight time about 1% short for the
         fixed-angle Earth-Mars case at +1 rad); interpolated ones remove the ringing, at O(h)
         accuracy at the switches. The fixed-angle search uses them.
+    expand : bool
+        IPOPT evaluates the NLP's expanded scalar graph (CasADi SX) instead of the matrix graph it
+        was written in: the same iterates to rounding, about half the time at 120 segments.
     """
 
     tol: float = 1e-9
@@ -150,6 +153,7 @@ class DirectOptions:
     print_level: int = 0
     max_wall_time: float = 600.0
     interpolate_controls: bool = False
+    expand: bool = False
 
 
 def direct_transfer(r0: float, r1: float, a_c: float, model: Any = "refined", *,
@@ -335,7 +339,7 @@ def _solve(nlp: _Nlp, o: DirectOptions, t_start: float) -> DirectResult:
     """IPOPT minimising t1, and the result with its multiplier estimates."""
     opti, n, scales = nlp.opti, nlp.n, nlp.scales
     opti.minimize(nlp.t1)
-    opti.solver("ipopt", {"print_time": False},
+    opti.solver("ipopt", {"print_time": False, "expand": bool(o.expand)},
                 {"print_level": o.print_level, "tol": o.tol, "max_iter": o.max_iter, "sb": "yes",
                  "mu_strategy": "adaptive", "max_wall_time": float(o.max_wall_time)})
     try:
