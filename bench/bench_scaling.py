@@ -111,6 +111,51 @@ def monte_carlo_rows(client, workers: int, max_runs: int, serial_max: int) -> li
     return rows
 
 
+def _run_loop(n: int, seed: int = 0) -> tuple[float, float]:
+    """``n`` Monte Carlo runs in a plain loop (no sweep, no task) in the calling thread: its CPU and
+    wall time per run [ms] (run in this process, in a plain subprocess and inside a Dask worker)."""
+    from esail.equilibria.montecarlo import random_wind_run
+    from esail.sweep import point_rng
+
+    for i in range(10):
+        random_wind_run(point_rng(seed + 1, i))          # warm
+    t0, c0 = time.perf_counter(), time.thread_time()
+    for i in range(n):
+        random_wind_run(point_rng(seed, i))
+    return (time.thread_time() - c0) / n * 1e3, (time.perf_counter() - t0) / n * 1e3
+
+
+def _loop_in_process(args) -> tuple[float, float]:
+    n, start = args
+    start.wait()
+    return _run_loop(n)
+
+
+def controls(client, workers: int, n: int = 1000) -> None:
+    """Why a run on a worker costs more CPU than a serial one: the same loop of runs (no sweep) in
+    this process, in one plain process alone, in ``workers`` plain processes at once, and inside
+    each Dask worker (``client.run``, the worker's own process), against the runs as tasks."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    rows = [("this process, alone", [_run_loop(n)])]
+    for k in (1, workers):
+        with ctx.Manager() as mgr:
+            start = mgr.Event()
+            with ctx.Pool(k) as pool:
+                res = pool.map_async(_loop_in_process, [(n, start)] * k)
+                time.sleep(3.0)                 # every process started and warm before they run
+                start.set()
+                rows.append((f"{k} plain process(es) at once", res.get()))
+    rows.append((f"inside the {workers} Dask workers at once (client.run)", list(client.run(_run_loop, n).values())))
+    print(f"\n## A run's CPU time by where it runs ({n} runs each, a plain loop; load average "
+          f"{os.getloadavg()[0]:.1f})\n")
+    print("| where | CPU per run [ms] | wall per run [ms] |")
+    print("|---|---|---|")
+    for label, r in rows:
+        print(f"| {label} | {', '.join(f'{c:.3f}' for c, _ in r)} | {', '.join(f'{w:.3f}' for _, w in r)} |")
+
+
 def sweep_rows(client, max_points: int) -> list[dict]:
     """One row per number of points of a trivial sweep: serial and cluster wall times [s]."""
     rows = []
@@ -158,6 +203,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-points", type=int, default=100_000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="out/bench")
+    ap.add_argument("--controls", type=int, default=0, metavar="N",
+                    help="also time N runs in a plain loop here, in plain processes and inside the workers")
     args = ap.parse_args(argv)
     from dask.distributed import Client, LocalCluster
 
@@ -174,6 +221,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\ncluster start: {time.perf_counter() - t0:.2f} s (not in the timings below); load average "
           f"{os.getloadavg()[0]:.2f}")
     try:
+        if args.controls:
+            controls(client, args.workers, args.controls)
         mc = monte_carlo_rows(client, args.workers, args.max_runs, args.serial_max)
         print(f"\nload average after the Monte Carlo rows: {os.getloadavg()[0]:.2f}")
         plot(mc, out / "mc_scaling.png", "Monte Carlo: 10-year runs, 1-day legs", "runs")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from esail.core.propagate import BACKENDS, Event, OdeSystem, PropagationResult, Propagator, Span
-from esail.core.propagate.heyoka_backend import _joined_grid
+from esail.core.propagate.heyoka_backend import TAYLOR_GRID_MIN, _joined_grid
 
 
 def _kepler(t, y, p, ops):
@@ -78,3 +78,26 @@ def test_legs_over_one_joined_grid_equal_leg_by_leg_runs():
         y, steps = r.y_final, steps + r.n_steps
     assert np.array_equal(legs.y, np.vstack(ys)) and legs.n_steps == steps
     assert np.array_equal(legs.t, grid)
+
+
+@pytest.mark.parametrize("events", [(), (FAR,)])
+@pytest.mark.parametrize("n", [40, TAYLOR_GRID_MIN + 10])
+def test_fast_paths_equal_the_general_loop(events, n):
+    """heyoka's single-call paths (a short grid through propagate_grid, a long one from the
+    recorded steps, the legs over slices of the grid) against the general loop, field for field,
+    with and without the grid's ends at t0 and t1 and with a terminal event inside."""
+    fast = Propagator(KEPLER, events=events)
+    general = Propagator(KEPLER, events=events)
+    general._integrator._fast = None                 # every call takes the general loop
+    for grid in (np.linspace(0.0, 4.0, n), np.linspace(0.01, 3.97, n)):
+        assert fast._integrator.advance_grid(Y0, 0.0, 4.0, np.array([1.0]), grid) is not None
+        _same(fast.advance(Y0, 0.0, 4.0, np.array([1.0]), grid), general.advance(Y0, 0.0, 4.0, np.array([1.0]), grid))
+    edges = np.array([0.0, 0.7, 1.5, 2.6, 4.0])
+    gms = np.array([[1.0], [0.9], [1.1], [1.0]])
+    grid = np.union1d(np.linspace(0.0, 4.0, n), edges)
+    legs = fast.advance_legs(Y0, edges, gms, grid)
+    _same(legs, general.advance_legs(Y0, edges, gms, grid))
+    if n < TAYLOR_GRID_MIN:                          # the legs' fast path is taken
+        assert fast._integrator.advance_legs(Y0, edges, gms, grid) is not None
+    if events:
+        assert legs.terminal_event == "x_low" and len(legs.t) < len(grid)

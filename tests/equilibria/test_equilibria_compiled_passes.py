@@ -113,3 +113,20 @@ def test_sample_grid_is_the_uniform_grid_below_the_end_plus_the_end():
         assert np.array_equal(smp.sample_grid(s_end, step), ref)
     extra = np.array([0.25, 0.5, 0.5 + 1e-17])
     assert np.array_equal(smp.sample_grid(1.0, 0.25, extra), np.union1d([0.0, 0.25, 0.5, 0.75, 1.0], extra))
+
+
+def test_voltage_mean_and_std_equal_numpy_to_the_bit():
+    """``random_wind._mean_std`` (numpy's reductions without their Python layers) against
+    ``ndarray.mean`` and ``ndarray.std`` on arrays of many lengths and scales."""
+    from esail.equilibria import random_wind as rw
+
+    rng = np.random.default_rng(7)
+    for _ in range(400):
+        v = rng.lognormal(3.0, 1.2, int(rng.integers(1, 5000))) * 10.0 ** rng.uniform(-3, 3)
+        assert rw._mean_std(v) == (float(v.mean()), float(v.std()))
+
+
+def test_shared_grid_is_the_sample_grid_read_only():
+    g = smp.shared_grid(314.0, 0.0172)
+    assert np.array_equal(g, smp.sample_grid(314.0, 0.0172)) and not g.flags.writeable
+    assert smp.shared_grid(314.0, 0.0172) is g

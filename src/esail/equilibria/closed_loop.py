@@ -37,7 +37,7 @@ from .control import PAPER_PERTURBATION, Feedback, Perturbation
 from .design import Aep
 from .results import STATUS_FAILED, STATUS_LOST, STATUS_OK, ClosedLoopResult, ClosedLoopStatus
 from .hermite import hermite_integral, hermite_max, hermite_sqrt_integral  # noqa: F401  (callers import them from here)
-from .sampling import postprocess, sample_grid, samples, scales
+from .sampling import postprocess, postprocess_legs, samples, scales, shared_grid
 
 __all__ = ["RunOptions", "RunSetup", "simulate", "AnomalyScan", "anomaly_scan", "check_common", "outcome", "MERGE_CAP",
            "MAX_LEGS"]
@@ -152,13 +152,11 @@ def check_common(aep: Any, feedback: Any, duration: Any, perturbation: Any, opti
 
 def _initial_state(aep: Aep, perturbation: Perturbation, spatial: bool) -> np.ndarray:
     """Canonical initial state: the AEP plus the insertion error (in canonical units, as Eq. 28)."""
-    sc = scales(aep.mass_ratio)
-    dp = np.array(perturbation.position) / AU
-    dv = np.array(perturbation.velocity) / sc.velocity
-    pos = np.array([aep.x0 + dp[0], dp[1], dp[2]])
+    vel = scales(aep.mass_ratio).velocity
+    (dx, dy, dz), (dvx, dvy, dvz) = perturbation.position, perturbation.velocity
     if spatial:
-        return np.concatenate([pos, dv])
-    return np.array([pos[0], pos[1], dv[0], dv[1]])
+        return np.array([aep.x0 + dx / AU, dy / AU, dz / AU, dvx / vel, dvy / vel, dvz / vel])
+    return np.array([aep.x0 + dx / AU, dy / AU, dvx / vel, dvy / vel])
 
 
 def outcome(res: Any, s_of: Any, lost_distance: float) -> tuple[ClosedLoopStatus, str, float]:
@@ -244,7 +242,7 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
     y0 = _initial_state(aep, perturbation, run.spatial)
     prop = dyn.propagator(elliptic, run.spatial, opts.rtol, opts.backend, merge_event=False)
     tau_end = run.duration / sc.time
-    tau = sample_grid(tau_end, run.sample_interval / sc.time)
+    tau = shared_grid(tau_end, run.sample_interval / sc.time)     # read-only: the layer copies what it returns
     r_lost2 = (run.lost_distance / AU) ** 2
     if elliptic:
         M0 = float(dyn.true_to_mean_anomaly(f0, ecc))
@@ -274,8 +272,13 @@ def _constant_wind_result(aep: Aep, feedback: Feedback, run: RunSetup, res: Any,
     elliptic, ecc = problem["elliptic"], problem["ecc"]
     status, message, t_lost = outcome(res, t_of, run.lost_distance)
     s, y = samples(res)
-    pars_rows = np.broadcast_to(pars, (len(s), len(pars)))
-    post = postprocess(aep, (elliptic, run.spatial, ecc if elliptic else 0.0), s, y, pars_rows, t_of)
+    if not elliptic and pars[3] == 0.0 and len(s) >= 2:
+        # one leg without a derivative gain: postprocess's own shortcut, taken directly
+        post = postprocess_legs(aep, s, y, t_of, pars[:5], (np.array((s[0], s[-1])), pars[5:7].reshape(2, 1)),
+                                False)[0]
+    else:
+        pars_rows = np.broadcast_to(pars, (len(s), len(pars)))
+        post = postprocess(aep, (elliptic, run.spatial, ecc if elliptic else 0.0), s, y, pars_rows, t_of)
     uncontrolled = not elliptic and feedback.k1 == 0.0 and feedback.k2 == 0.0
     jd = dyn.jacobi_drift(y, aep.beta0, aep.mass_ratio) if uncontrolled else math.nan
     if status == STATUS_OK and uncontrolled:

@@ -285,10 +285,10 @@ def random_wind_point(rng: np.random.Generator, **settings: Any) -> PointResult:
     out = {
         "max_distance": r.max_distance, "mean_distance": r.mean_distance, "final_distance": float(r.distance[-1]),
         "t_max_distance": r.t_max_distance, "max_beta_variation": r.max_beta_variation,
-        "saturated_fraction": r.saturated_fraction, "n_saturated": int(r.saturated.sum()),
+        "saturated_fraction": r.saturated_fraction, "n_saturated": int(np.count_nonzero(r.saturated)),
         "voltage_mean": r.voltage_mean, "voltage_std": r.voltage_std, "voltage_peak": r.voltage_peak,
         "voltage_low": r.voltage_low,
-        "pressure_mean": float(r.pressures.mean()), "t_lost": r.t_lost, "n_legs_integrated": r.n_legs_integrated,
+        "pressure_mean": float(np.add.reduce(r.pressures) / len(r.pressures)), "t_lost": r.t_lost, "n_legs_integrated": r.n_legs_integrated,
     }
     return PointResult(out, success=r.success, status=int(r.status), message=r.message if not r.success else "")
 

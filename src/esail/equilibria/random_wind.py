@@ -135,6 +135,17 @@ def _leg_of_samples(s: np.ndarray, edges: np.ndarray, n: int) -> tuple[np.ndarra
     return leg_of, mid_leg
 
 
+def _mean_std(v: np.ndarray) -> tuple[float, float]:
+    """``(v.mean(), v.std())`` of a 1-D float array, the same operations as numpy's (pairwise sums, then
+    the division; the squared deviations summed the same way) without its layers of Python (~12 us
+    of a Monte Carlo run; equal to the bit, tested)."""
+    n = len(v)
+    mean = np.add.reduce(v) / n
+    d = v - mean
+    np.multiply(d, d, out=d)
+    return float(mean), math.sqrt(np.add.reduce(d) / n)
+
+
 def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressures: Any, leg: float = DAY, *,
                          perturbation: Perturbation = PAPER_PERTURBATION, merge_legs: bool = True,
                          **options: Any) -> RandomWindResult:
@@ -203,7 +214,7 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
     n_done = max(n_done, 1)
     sat_frac = np.count_nonzero(saturated[:n_done]) / n_done      # = saturated[:n_done].mean()
     leg_voltage = np.minimum(v_opt, law.V_max)
-    v_leg = leg_voltage[:n_done]
+    v_mean, v_std = _mean_std(leg_voltage[:n_done])
     if status == STATUS_OK:
         message = (f"held the AEP for {run.duration / YEAR:.6g} years under a random wind: max distance "
                    f"{post['max_distance'] / 1e3:.6g} km, {sat_frac:.3%} of legs saturated")
@@ -212,6 +223,6 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
         eccentricity=0.0, f0=0.0, feedforward=False, spatial=run.spatial, duration=run.duration,
         lost_distance=run.lost_distance, t_lost=t_lost, n_steps=res.n_steps, s_nd=s, y_nd=y, **post,
         law=law, leg=leg, pressures=p, leg_voltage=leg_voltage, saturated=saturated,
-        voltage=voltage, saturated_fraction=sat_frac, voltage_mean=float(v_leg.mean()), voltage_std=float(v_leg.std()),
-        voltage_peak=float(voltage.max()), voltage_low=float(v_leg.min()), n_legs_integrated=n_int,
+        voltage=voltage, saturated_fraction=sat_frac, voltage_mean=v_mean, voltage_std=v_std,
+        voltage_peak=float(voltage.max()), voltage_low=float(leg_voltage[:n_done].min()), n_legs_integrated=n_int,
         merged=n_int < n)

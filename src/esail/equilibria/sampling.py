@@ -20,7 +20,7 @@ from . import kernels as kern
 from .design import Aep
 from .hermite import hermite_max, hermite_sqrt_integral
 
-__all__ = ["sample_grid", "samples", "postprocess", "postprocess_legs", "scales"]
+__all__ = ["sample_grid", "shared_grid", "samples", "postprocess", "postprocess_legs", "scales"]
 
 
 def sample_grid(s_end: float, step: float, extra: np.ndarray | None = None) -> np.ndarray:
@@ -57,6 +57,37 @@ def sample_grid(s_end: float, step: float, extra: np.ndarray | None = None) -> n
         keep[0] = True
         np.not_equal(g[1:], g[:-1], out=keep[1:])
         g = g[keep]
+    return g
+
+
+def shared_grid(s_end: float, step: float) -> np.ndarray:
+    """:func:`sample_grid` without extra points, read-only and kept (the last 16 of up to 200 000
+    points; longer ones are built each time): a scan calls :func:`~esail.equilibria.simulate` again
+    and again with the same grid, and the propagation layer copies the points it returns.
+
+    Parameters
+    ----------
+    s_end : float
+        End of the grid (canonical time).
+    step : float
+        Spacing (canonical time).
+
+    Returns
+    -------
+    numpy.ndarray
+        The grid (read-only).
+    """
+    if s_end / step > 200_000:
+        g = sample_grid(s_end, step)
+        g.flags.writeable = False
+        return g
+    return _kept_grid(s_end, step)
+
+
+@lru_cache(maxsize=16)
+def _kept_grid(s_end: float, step: float) -> np.ndarray:
+    g = sample_grid(s_end, step)
+    g.flags.writeable = False
     return g
 
 

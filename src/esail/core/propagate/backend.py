@@ -259,8 +259,9 @@ class Backend(abc.ABC):
           integration itself.
 
     4. Optionally: set ``threads = True`` and implement :meth:`clone` when copies can run in
-       threads (:meth:`Propagator.ensemble` then uses a pool); implement :meth:`advance` for a
-       fast path of :meth:`Propagator.advance`.
+       threads (:meth:`Propagator.ensemble` then uses a pool); implement :meth:`advance`,
+       :meth:`advance_grid` and :meth:`advance_legs` for fast paths of :meth:`Propagator.advance`
+       (without and with a grid) and :meth:`Propagator.advance_legs`.
     5. Register it: :func:`register_backend` (or add it to the built-ins in
        ``esail.core.propagate.backend``), then ``Propagator(system, backend=name)``.
     6. Test it through :class:`Propagator` against an analytic solution and the other backends
@@ -350,6 +351,52 @@ class Backend(abc.ABC):
             Initial and final time.
         pars : numpy.ndarray
             ``(n_par,)`` parameters.
+
+        Returns
+        -------
+        PropagationResult or None
+            The result, equal field for field to the general loop's; None (the default) to let
+            the general loop run.
+        """
+        return None
+
+    def advance_legs(self, y0: np.ndarray, edges: np.ndarray, pars_per_leg: np.ndarray,
+                     grid: np.ndarray | None) -> PropagationResult | None:
+        """Fast path of :meth:`Propagator.advance_legs`.
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` initial state at ``edges[0]``.
+        edges : numpy.ndarray
+            ``(n_legs + 1,)`` strictly monotonic leg edges.
+        pars_per_leg : numpy.ndarray
+            ``(n_legs, n_par)`` parameters.
+        grid : numpy.ndarray or None
+            Output times within the edges, or None.
+
+        Returns
+        -------
+        PropagationResult or None
+            The result, equal field for field to the general loop's; None (the default) to let
+            the general loop run.
+        """
+        return None
+
+    def advance_grid(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
+                     grid: np.ndarray) -> PropagationResult | None:
+        """Fast path of :meth:`Propagator.advance` with an output grid (``t1 != t0``).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` initial state.
+        t0, t1 : float
+            Initial and final time.
+        pars : numpy.ndarray
+            ``(n_par,)`` parameters.
+        grid : numpy.ndarray
+            ``(m,)`` output times within ``[t0, t1]``, strictly monotonic.
 
         Returns
         -------

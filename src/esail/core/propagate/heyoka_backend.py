@@ -9,7 +9,8 @@ Dense output is the per-step Taylor coefficients (``write_tc=True`` and a step c
 evaluated by Horner's rule (:mod:`.taylor`); so is a long output grid (at least
 :data:`TAYLOR_GRID_MIN` points in a run), while a short one goes through ``propagate_grid``.
 When every event is terminal the legs of a run go through one tight loop (one heyoka call a
-leg); anything unusual there falls back to the general loop, which redoes the run.
+leg); anything unusual there falls back to the general loop, which redoes the run. The
+single-call fast paths of ``Propagator.advance`` and ``advance_legs`` are in :mod:`.heyoka_fast`.
 """
 
 from __future__ import annotations
@@ -29,25 +30,17 @@ from .results import (
     STATUS_SOLVER_FAILED,
     STATUS_STEP_LIMIT,
     STATUS_SUCCESS,
-    STATUS_TERMINAL_EVENT,
-    PropagationResult,
 )
 from .systems import Event, OdeSystem, as_expr
+from .heyoka_fast import TAYLOR_GRID_MIN, FastPaths
 from .taylor import TaylorRecorder, TaylorSegment, evaluate
 
 __all__ = ["HeyokaBackend", "TAYLOR_GRID_MIN"]
-
-TAYLOR_GRID_MIN = 2048
-"""Grid points of a run from which the grid is evaluated from the recorded Taylor polynomials
-instead of ``propagate_grid``: the step callback costs ~1 us a step, ``propagate_grid`` ~0.1 us
-a point more than the compiled evaluation, so the polynomials win above ~10 points a step
-(measured, docs/propagation.md). The choice depends on the input only (same input, same path)."""
 
 _DIR = {1: "positive", -1: "negative", 0: "any"}
 _HY_OK: tuple = ()
 _NF_STATE: Any = None       # heyoka.taylor_outcome.err_nf_state, looked up once
 _STEP_LIMIT: Any = None     # heyoka.taylor_outcome.step_limit
-_NEW_RESULT = object.__new__
 _NO_POINTS = np.zeros(0)
 _NO_POINTS.flags.writeable = False
 
@@ -148,7 +141,7 @@ def _joined_grid(t0: float, spans: list[Span]) -> np.ndarray | None:
     return np.concatenate([np.array((t0,))] + [sp.grid for sp in spans])
 
 
-class HeyokaBackend(Backend):
+class HeyokaBackend(FastPaths, Backend):
     """heyoka's adaptive Taylor integrator (compiled; the default backend).
 
     ``options``: ``compact_mode`` (compiles large systems faster) and ``high_accuracy``
@@ -193,6 +186,7 @@ class HeyokaBackend(Backend):
                 _hy_ok_outcomes(hy())
             self._fast = {-(i + 1): tuple(self.events[k].name for k in m)
                           for i, m in enumerate(self._members)}
+            self._ok = _HY_OK
 
     def clone(self) -> "HeyokaBackend":
         """A copy with its own deep copy of the integrator, for another thread.
@@ -407,86 +401,3 @@ class HeyokaBackend(Backend):
                             f"reached at t = {float(ta.time)!r}{stalled}")
         return run.fail(STATUS_SOLVER_FAILED, f"heyoka stopped with outcome {outcome!r} "
                         f"at t = {float(ta.time)!r}")
-
-    def advance(self, y0: np.ndarray, t0: float, t1: float,
-                pars: np.ndarray) -> PropagationResult | None:
-        """One ``propagate_until`` call and a directly assembled result, for the usual outcomes.
-
-        Taken when every event is terminal: t1 reached, or a stop at an event (the first stop
-        ends the run unless its zero lies in the start window). Anything else (a zero in that
-        window, a failure, a non-finite state, an exception) gives None: the general loop then
-        redoes the run from the same inputs with its full handling (heyoka is deterministic:
-        the same steps). The result equals the general loop's field for field; the layer's
-        cost per call drops from ~12 us to ~3 us (a shooting residual makes one call per arc).
-
-        Parameters
-        ----------
-        y0 : numpy.ndarray
-            ``(n_state,)`` initial state.
-        t0, t1 : float
-            Initial and final time (different).
-        pars : numpy.ndarray
-            ``(n_par,)`` parameters.
-
-        Returns
-        -------
-        PropagationResult or None
-            The result, or None for the general loop.
-        """
-        fast = self._fast
-        if fast is None:
-            return None
-        ta = self.ta
-        ta.time = t0
-        ta.state[:] = y0
-        ta.pars[:] = pars
-        if fast:
-            ta.reset_cooldowns()
-        try:
-            out = ta.propagate_until(t1, self.max_steps)     # (t, max_steps)
-        except (ValueError, RuntimeError):
-            return None
-        t_fin = ta.time
-        y_fin = ta.state.copy()
-        # finite sum => all finite (a NaN or inf propagates); a sum that overflows takes the
-        # general loop
-        if not (math.isfinite(t_fin) and math.isfinite(sum(y_fin.tolist()))):
-            return None
-        outcome = out[0]
-        if outcome in _HY_OK:
-            status, terminal, hit = STATUS_SUCCESS, None, ()
-            message = f"reached t1 = {t_fin!r}"
-        else:
-            hit = fast.get(int(outcome))
-            if hit is None or abs(t_fin - t0) <= 10.0 * self.rtol * max(1.0, abs(t0)):
-                return None
-            status, terminal = STATUS_TERMINAL_EVENT, hit[0]
-            message = f"terminal event '{terminal}' at t = {t_fin!r}"
-        return self._fast_result(y0, t0, t_fin, y_fin, (status, message, terminal, hit),
-                                 int(out[3]))
-
-    def _fast_result(self, y0: np.ndarray, t0: float, t_fin: float, y_fin: np.ndarray,
-                     stop: tuple, n_steps: int) -> PropagationResult:
-        """The result of :meth:`advance`, its fields filled directly."""
-        status, message, terminal, hit = stop
-        n = len(y_fin)
-        t_events: dict[str, np.ndarray] = {}
-        y_events: dict[str, np.ndarray] = {}
-        for name in self._ev_names:     # every event, in order; those of the stop hold it
-            if name in hit:
-                t_events[name] = np.array((t_fin,))
-                y_events[name] = y_fin.reshape(1, n).copy()
-            else:
-                t_events[name] = np.empty(0)
-                y_events[name] = np.empty((0, n))
-        # the frozen dataclass's __init__ (object.__setattr__ per field) costs ~1.5 us: fill the
-        # instance's fields directly, in field order
-        res = _NEW_RESULT(PropagationResult)
-        res.__dict__.update(
-            success=True, status=status, message=message,
-            t=np.array((t0, t_fin)), y=np.array((y0, y_fin), dtype=float),
-            t_final=t_fin, y_final=y_fin, terminal_event=terminal,
-            t_events=t_events, y_events=y_events, dense=None, n_steps=n_steps,
-            backend="heyoka",
-        )
-        return res

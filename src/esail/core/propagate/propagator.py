@@ -222,13 +222,12 @@ class Propagator:
             The run, as :meth:`propagate` gives it.
         """
         t0, t1 = float(t0), float(t1)
-        if t_eval is not None:
-            return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, False)
         if t1 != t0:
-            res = self._integrator.advance(y0, t0, t1, pars)
+            res = (self._integrator.advance(y0, t0, t1, pars) if t_eval is None
+                   else self._integrator.advance_grid(y0, t0, t1, pars, t_eval))
             if res is not None:
                 return res
-        return self._run(self._integrator, y0, t0, [Span(t1, None, pars)], None, False)
+        return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, False)
 
     def advance_legs(self, y0: np.ndarray, t_edges: np.ndarray, pars_per_leg: np.ndarray,
                      t_eval: np.ndarray | None = None) -> PropagationResult:
@@ -254,7 +253,8 @@ class Propagator:
         PropagationResult
             The run, as :meth:`propagate_legs` gives it.
         """
-        return self._legs(y0, t_edges, pars_per_leg, t_eval)
+        res = self._integrator.advance_legs(y0, t_edges, pars_per_leg, t_eval)
+        return res if res is not None else self._legs(y0, t_edges, pars_per_leg, t_eval)
 
     def propagate_legs(self, y0: Any, t_edges: Any, pars_per_leg: Any, t_eval: Any = None,
                        dense: bool = False) -> PropagationResult:
