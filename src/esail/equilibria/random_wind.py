@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -60,6 +61,14 @@ class _Legs:
         return r
 
 
+@lru_cache(maxsize=16)
+def _leg_edges(n: int, step: float) -> np.ndarray:
+    """``np.arange(n + 1) * step``, read-only and kept: every run of a Monte Carlo has the same legs."""
+    edges = np.arange(n + 1) * step
+    edges.flags.writeable = False
+    return edges
+
+
 def _legs_of(aep: Aep, feedback: Feedback, law: VoltageLaw, v_opt: np.ndarray, edges: np.ndarray,
              lost_distance: float) -> _Legs:
     """The legs' feedforward factors and caps for the leg-wise optimal voltages ``v_opt`` [V]."""
@@ -77,6 +86,16 @@ def _legs_of(aep: Aep, feedback: Feedback, law: VoltageLaw, v_opt: np.ndarray, e
 def _check_pressures(law: Any, pressures: Any, leg: Any) -> tuple[np.ndarray, float]:
     if not isinstance(law, VoltageLaw):
         raise InputError(f"law = {law!r}: must be a VoltageLaw")
+    p = pressures
+    if not (type(p) is np.ndarray and p.dtype == np.float64 and p.ndim == 1 and 1 <= p.size <= MAX_LEGS
+            and np.minimum.reduce(p) > 0.0 and np.maximum.reduce(p) < math.inf):   # else the checks below
+        p = _checked_pressures(pressures)
+    leg = float(check_range("leg", leg, 0.0, MAX_DURATION / p.size, lo_open=True, unit="s"))
+    return p, leg
+
+
+def _checked_pressures(pressures: Any) -> np.ndarray:
+    """The pressures as a float array, or the InputError that says what is wrong with them."""
     p = np.atleast_1d(np.asarray(check_finite("pressures", pressures), dtype=float))
     if p.ndim != 1 or p.size < 1:
         raise InputError(f"pressures has shape {p.shape}: give one pressure per leg (1-D, at least one)")
@@ -84,8 +103,7 @@ def _check_pressures(law: Any, pressures: Any, leg: Any) -> tuple[np.ndarray, fl
         raise InputError(f"pressures = {float(p[p <= 0][0])!r} Pa: every pressure must be > 0")
     if p.size > MAX_LEGS:
         raise InputError(f"pressures: {p.size} legs; at most {MAX_LEGS:g} in one run")
-    leg = float(check_range("leg", leg, 0.0, MAX_DURATION / p.size, lo_open=True, unit="s"))
-    return p, leg
+    return p
 
 
 def _integrate(prop: Any, y0: np.ndarray, legs: _Legs, shared: float | None, law: VoltageLaw,
@@ -99,7 +117,7 @@ def _integrate(prop: Any, y0: np.ndarray, legs: _Legs, shared: float | None, law
     if shared is not None:
         keep[1:] = (legs.q[1:] != legs.q[:-1]) | (sc_[1:] != sc_[:-1])
     idx = np.nonzero(keep)[0]
-    m_edges = np.append(legs.edges[idx], legs.edges[-1])
+    m_edges = np.concatenate((legs.edges[idx], legs.edges[-1:]))
     grid = sample_grid(legs.edges[-1], step, m_edges)
     return prop.advance_legs(y0, m_edges, legs.rows(idx, sc_, se), grid), len(idx)   # inputs valid by construction
 
@@ -191,9 +209,11 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
     sc = scales(aep.mass_ratio)
     y0 = _initial_state(aep, perturbation, run.spatial)
     prop = dyn.propagator(False, run.spatial, opts.rtol, opts.backend)
-    v_opt = law.V0 * np.sqrt(law.p_mean / p)          # Eq. (24); p checked above
+    v_opt = law.p_mean / p                            # Eq. (24), V0 sqrt(p_mean / p); p checked above
+    np.sqrt(v_opt, out=v_opt)
+    v_opt *= law.V0
     n = p.size
-    legs = _legs_of(aep, feedback, law, v_opt, np.arange(n + 1) * (leg / sc.time), run.lost_distance)
+    legs = _legs_of(aep, feedback, law, v_opt, _leg_edges(n, leg / sc.time), run.lost_distance)
     s_cap = legs.s_cap
     res, n_int = _merged_run(prop, y0, legs, run, aep, feedback, law, merge_legs)
 

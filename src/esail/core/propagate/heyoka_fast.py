@@ -171,7 +171,7 @@ class FastPaths:
                 or grid[0] != edges[0] or len(grid) - 1 >= TAYLOR_GRID_MIN:
             return None
         at = np.searchsorted(grid, edges)
-        if at[-1] >= len(grid) or not np.array_equal(grid[at], edges):
+        if at[-1] >= len(grid) or not (grid[at] == edges).all():
             return None                     # an edge off the grid
         ta = self._start(y0, float(edges[0]), pars_per_leg[0])
         pars = ta.pars
