@@ -61,6 +61,14 @@ class _Legs:
         return r
 
 
+def _optimal_voltages(law: VoltageLaw, p: np.ndarray) -> np.ndarray:
+    """V_opt = V0 sqrt(p_mean / p) of each leg (Eq. 24), in place (p checked > 0)."""
+    v = law.p_mean / p
+    np.sqrt(v, out=v)
+    v *= law.V0
+    return v
+
+
 @lru_cache(maxsize=16)
 def _leg_edges(n: int, step: float) -> np.ndarray:
     """``np.arange(n + 1) * step``, read-only and kept: every run of a Monte Carlo has the same legs."""
@@ -209,9 +217,7 @@ def simulate_random_wind(aep: Aep, feedback: Feedback, law: VoltageLaw, pressure
     sc = scales(aep.mass_ratio)
     y0 = _initial_state(aep, perturbation, run.spatial)
     prop = dyn.propagator(False, run.spatial, opts.rtol, opts.backend)
-    v_opt = law.p_mean / p                            # Eq. (24), V0 sqrt(p_mean / p); p checked above
-    np.sqrt(v_opt, out=v_opt)
-    v_opt *= law.V0
+    v_opt = _optimal_voltages(law, p)
     n = p.size
     legs = _legs_of(aep, feedback, law, v_opt, _leg_edges(n, leg / sc.time), run.lost_distance)
     s_cap = legs.s_cap
