@@ -108,6 +108,8 @@ class FastPaths:
             if long:
                 rec = TaylorRecorder(ta)
                 out = ta.propagate_until(t1, max_steps=self.max_steps, write_tc=True, callback=rec)
+            elif at_t0 and rest[-1] == t1:   # the grid from t0 to t1 itself
+                out = ta.propagate_grid(grid, max_steps=self.max_steps)
             else:
                 m = len(rest)
                 g = np.empty(m + 2)
