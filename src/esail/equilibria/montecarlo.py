@@ -287,8 +287,8 @@ def random_wind_point(rng: np.random.Generator, **settings: Any) -> PointResult:
         "t_max_distance": r.t_max_distance, "max_beta_variation": r.max_beta_variation,
         "saturated_fraction": r.saturated_fraction, "n_saturated": int(np.count_nonzero(r.saturated)),
         "voltage_mean": r.voltage_mean, "voltage_std": r.voltage_std, "voltage_peak": r.voltage_peak,
-        "voltage_low": r.voltage_low,
-        "pressure_mean": float(np.add.reduce(r.pressures) / len(r.pressures)), "t_lost": r.t_lost, "n_legs_integrated": r.n_legs_integrated,
+        "voltage_low": r.voltage_low, "pressure_mean": float(np.add.reduce(r.pressures) / len(r.pressures)),
+        "t_lost": r.t_lost, "n_legs_integrated": r.n_legs_integrated,
     }
     return PointResult(out, success=r.success, status=int(r.status), message=r.message if not r.success else "")
 
@@ -482,7 +482,7 @@ def _statistics(tab: Any, runs: int, n_leg: int) -> dict[str, Any]:
     return dict(
         success=n_failed == 0, status=status, message=msg, mean_distance=float(np.mean(mean_d)),
         mean_max_distance=float(np.mean(mx)), global_max_distance=float(np.max(mx)),
-        max_distance_percentiles={q: float(np.percentile(mx, q)) for q in (50, 90, 99)}, saturated_fraction=sat,
+        max_distance_percentiles=dict(zip((50, 90, 99), np.percentile(mx, (50, 90, 99)).tolist())), saturated_fraction=sat,
         n_lost=n_lost, max_beta_variation=skipna("max_beta_variation", False) if ok_n else math.nan,
         voltage_mean=skipna("voltage_mean", True) if ok_n else math.nan,
         voltage_peak=skipna("voltage_peak", False) if ok_n else math.nan)
