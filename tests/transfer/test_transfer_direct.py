@@ -43,3 +43,14 @@ def test_direct_multipliers_estimate_the_costates():
 
     lam = d.lam0_nd
     assert math.atan2(lam[3], lam[2]) == pytest.approx(ind.delta0, abs=0.03)
+
+
+@pytest.mark.parametrize("model", ["refined", "classical"])
+def test_the_expanded_graph_gives_the_same_optimum(model):
+    # DirectOptions(expand=True): IPOPT on CasADi's scalar graph, the same iterates to rounding
+    ind = min_time_transfer(AU, MARS, 1.0 * MM_S2, model, settings=SearchSettings(n_output=201))
+    runs = [direct.direct_transfer(AU, MARS, 1.0 * MM_S2, model, segments=40, initial=ind,
+                                   options=direct.DirectOptions(expand=expand)) for expand in (False, True)]
+    assert all(d.success for d in runs), [d.message for d in runs]
+    assert runs[0].iterations == runs[1].iterations
+    assert runs[1].tof == pytest.approx(runs[0].tof, rel=1e-12)
