@@ -70,6 +70,11 @@ FIRST_STARTS = {
 T49_FIRST = (40.0, 18.0)
 #: the first step of ln a_c of the continuation in a_c
 A_STEP = math.log(1.5)
+#: where the first solve at a_c only fails, it is made at the farther final orbit
+#: r0 (r1/r0)^R1_BEYOND and followed back in ln r1 (first step R1_STEP): measured on the
+#: classical law at 1 mm/s^2, 1 au to 0.3481 au (a fold of the sharp family lies next to it)
+#: fails at r1 and converges from 0.297 au in 5 steps (3.7e4 work units in all)
+R1_BEYOND, R1_STEP = 1.15, 0.05
 #: the seed runs on the long spirals: REVS_MIN revolutions or more (spiral_revolutions)
 REVS_MIN = 5.0
 #: and on the shorter inward transfers of these laws, with its first solve at a_c only (no
@@ -344,6 +349,26 @@ def _first_solve(law: ControlLaw, a_c_nd: float, r0: float, r1: float, rtol: flo
     return None, math.nan, math.nan, n
 
 
+def _beyond(law: ControlLaw, a_c_nd: float, r0: float, r1: float, rtol: float, meter: WorkMeter | None,
+            work_limit: float, n: int) -> tuple[Any, float, int, str]:
+    """The first solve at the farther final orbit r0 (r1/r0)^R1_BEYOND, walked back in ln r1 to r1:
+    (a result with the unknowns at r1 or None, its eps, the solves so far, why it failed or "")."""
+    r_far = r0 * (r1 / r0) ** R1_BEYOND
+    res, _, eps0, m = _first_solve(law, a_c_nd, r0, r_far, rtol, meter, work_limit, False)
+    if res is None:
+        return None, math.nan, n + m, "no start of the smoothed problem converged"
+    w = _Walk(res.z, math.log(r_far), solves=n + m)
+    dv = law.transverse_max * a_c_nd
+
+    def ln_t49(x: float) -> float:
+        return math.log(abs(math.sqrt(math.exp(x)) - math.sqrt(r0)) / dv)
+
+    ok = _walk(w, math.log(r1), math.copysign(R1_STEP, r1 - r_far), lambda x: SmoothedProblem(
+        law, a_c_nd, r0, math.exp(x), eps0, rtol, meter), ln_t49, meter, work_limit)
+    res.z = w.z
+    return res, eps0, w.solves, "" if ok else f"the continuation in r1 stalled at r1 = {math.exp(w.x):.4g}"
+
+
 def smoothed_path(law: ControlLaw, a_c_nd: float, r0: float, r1: float, *, rtol: float = 1e-12,
                   meter: WorkMeter | None = None, work_limit: float = math.inf, anchors: bool = True) -> SmoothedPath:
     """From a spiral start along the smoothing homotopy to the start of the sharp shooting.
@@ -376,6 +401,11 @@ def smoothed_path(law: ControlLaw, a_c_nd: float, r0: float, r1: float, *, rtol:
         Where the path ended.
     """
     res, a0, eps0, n = _first_solve(law, a_c_nd, r0, r1, rtol, meter, work_limit, anchors)
+    if res is None and not anchors:
+        a0 = a_c_nd
+        res, eps0, n, why = _beyond(law, a_c_nd, r0, r1, rtol, meter, work_limit, n)
+        if why:
+            return SmoothedPath(False, np.full(3, math.nan) if res is None else res.z, n, why)
     if res is None:
         return SmoothedPath(False, np.full(3, math.nan), n, "no start of the smoothed problem converged")
     w = _Walk(res.z, math.log(a0), solves=n)
