@@ -272,10 +272,12 @@ def test_ctrl_c_during_reproduce(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_during_reproduce_while_its_cluster_runs(tmp_path):
-    """The transfer study of MT runs on a LocalCluster: interrupt it there; no worker stays, and
-    the exit is prompt (the workers, busy in a point function, are killed, not waited for)."""
+    """The transfer studies of MT run on a LocalCluster in the serial report (the parallel one runs
+    them as tasks of its pool, as test_ctrl_c_during_reproduce): interrupt it there; no worker
+    stays, and the exit is prompt (the workers, busy in a point function, are killed, not waited for)."""
     out = tmp_path / "report"
-    proc = subprocess.Popen(fault_sweep.esail_command() + ["reproduce", "--paper", "MT", "--out", str(out)],
+    proc = subprocess.Popen(fault_sweep.esail_command() + ["reproduce", "--paper", "MT", "--workers", "1",
+                                                           "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     _wait_for(proc, lambda: len(fault_sweep.worker_pids(proc.pid)) >= 2)
     time.sleep(2.0)
