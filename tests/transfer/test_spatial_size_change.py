@@ -23,18 +23,14 @@ pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not in
 
 EARTH = planet_orbit("earth", circular=True)
 EARTH_CIRCLE = circular_orbit(AU)
-# arrival, circular?, the flight time of docs/transfer.md [days]
-# The Mercury row's 201-node collocation from the extremal does not converge: the cold start's
-# extremal (591.21263 d), pickled and given to the collocation in three fresh processes (one with a
-# single BLAS/OpenMP thread), exceeded the iteration cap in each, identically (session 4). So the
-# collocation is deterministic for the same input; the 35-iteration agreement of an earlier session
-# came from another input (an earlier version's extremal). An expected failure, strict: if it passes,
-# the mark must go.
-MERCURY_FLAKY = pytest.mark.xfail(strict=True, reason="the 201-node collocation from the extremal exceeds IPOPT's "
-                                  "iteration cap on this row (deterministically; docs/transfer.md)")
-ROWS = {"venus-circle": ("venus", True, 294.84613), "mercury-circle": ("mercury", True, 591.21263),
-        "venus": ("venus", False, 294.73055), "mars-circle": ("mars", True, 520.78159),
-        "mars": ("mars", False, 462.02292)}
+# arrival, circular?, the flight time of docs/transfer.md [days], the cross-check's nodes.
+# The Mercury row spirals in over some three revolutions of a shrinking orbit: from its extremal
+# the collocation on 201 nodes exceeds IPOPT's iteration cap (deterministically, session 4) and
+# on 101 nodes too; on 301 nodes it converges in 21 iterations (session 6), so that row's mesh is
+# 301 nodes (docs/transfer.md).
+ROWS = {"venus-circle": ("venus", True, 294.84613, 201), "mercury-circle": ("mercury", True, 591.21263, 301),
+        "venus": ("venus", False, 294.73055, 201), "mars-circle": ("mars", True, 520.78159, 201),
+        "mars": ("mars", False, 462.02292, 201)}
 
 
 def test_which_transfers_get_the_second_opinion():
@@ -65,15 +61,14 @@ def test_the_collocation_s_multipliers_seed_the_shorter_extremal():
 
 
 @pytest.mark.slow  # each row's cold start with its two collocations, then the 201-node cross-check: minutes
-@pytest.mark.parametrize("row", [pytest.param(r, marks=MERCURY_FLAKY) if r.startswith("mercury") else r
-                                 for r in ROWS])
+@pytest.mark.parametrize("row", list(ROWS))
 def test_size_and_plane_changes_indirect_equals_direct(row):
-    name, circ, tof = ROWS[row]
+    name, circ, tof, nodes = ROWS[row]
     arr = planet_orbit(name, circular=circ)
     ind = min_time_transfer_3d(EARTH, arr, MM_S2)
     assert ind.success, ind.message
     assert ind.tof_days == pytest.approx(tof, abs=0.005)
-    d = direct_transfer_3d(EARTH, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=201))
+    d = direct_transfer_3d(EARTH, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=nodes))
     assert d.success, d.message
     assert d.tof == pytest.approx(ind.tof, rel=1e-4)
 
