@@ -28,9 +28,7 @@ def test_plane_change_example_writes_outputs(tmp_path, capsys):
         assert (out / name).stat().st_size > 1000
 
 
-@pytest.mark.slow  # 17 starts, minutes, before it gives up
-@pytest.mark.xfail(strict=False, reason="the 3-D cold start does not yet carry the coplanar seed to Venus's "
-                                        "plane (the phase-released continuation stalls near |F| = 6e-4)")
+@pytest.mark.slow  # the size-and-plane change's cold start and its collocations: 10 s at load 1
 def test_venus_example_converges(tmp_path, capsys):
     out = tmp_path / "v"
     assert main(["transfer", str(EXAMPLES / "transfer_venus_3d.toml"), "--out", str(out)]) == 0
