@@ -64,27 +64,13 @@ FIGURE_DPI = 110
 
 
 def _without_sigint(fn: Callable[[], Any]) -> None:
-    """Call ``fn`` in a helper thread with SIGINT blocked, so that the worker processes it starts
-    inherit the blocked signal: a Ctrl-C at the terminal reaches the whole process group, and
-    this process, not each worker (still importing, or in a part), ends the report."""
-    import signal
-    import threading
+    """Call ``fn`` with SIGINT blocked (:func:`esail.sweep.cluster.without_sigint`), so that the
+    worker processes it starts inherit the blocked signal: a Ctrl-C at the terminal reaches the
+    whole process group, and this process, not each worker (still importing, or in a part),
+    ends the report."""
+    from ..sweep.cluster import without_sigint
 
-    errors: list[BaseException] = []
-
-    def run() -> None:
-        if hasattr(signal, "pthread_sigmask"):
-            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        try:
-            fn()
-        except BaseException as exc:  # handed to the caller's thread
-            errors.append(exc)
-
-    t = threading.Thread(target=run, name="esail-report-submit", daemon=True)
-    t.start()
-    t.join()
-    if errors:
-        raise errors[0]
+    without_sigint(fn, "esail-report-submit")
 
 
 def _init_worker() -> None:

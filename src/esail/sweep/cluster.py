@@ -14,7 +14,7 @@ from typing import Any, Iterable
 
 from ..errors import EsailError, InputError
 
-__all__ = ["SCHEDULER_ENV", "CONNECT_TIMEOUT_S", "dask_setup"]
+__all__ = ["SCHEDULER_ENV", "CONNECT_TIMEOUT_S", "dask_setup", "without_sigint"]
 
 SCHEDULER_ENV = "ESAIL_SCHEDULER"
 WORKER_CONFIG = {"distributed": {"worker": {"profile": {"enabled": False}}}}
@@ -92,7 +92,6 @@ def _loop_without_sigint() -> Any:
     Ctrl-C again.
     """
     import signal
-    import threading
 
     from distributed.utils import LoopRunner
 
@@ -101,22 +100,41 @@ def _loop_without_sigint() -> Any:
 
         resource_tracker.ensure_running()
     runner = LoopRunner(asynchronous=False)
+    without_sigint(runner.start, "esail-start-loop")    # the loop thread inherits the mask
+    return runner
+
+
+def without_sigint(fn: Any, name: str = "esail-without-sigint") -> None:
+    """Call ``fn()`` in a helper thread that blocks SIGINT for itself, and wait for it; an
+    exception of ``fn`` is raised again in the caller's thread. Threads and processes that ``fn``
+    starts inherit the blocked signal, so a Ctrl-C at the terminal reaches the caller's (main)
+    thread only, never blocked itself.
+
+    Parameters
+    ----------
+    fn : callable
+        Called without arguments.
+    name : str
+        The helper thread's name.
+    """
+    import signal
+    import threading
+
     failed: list[BaseException] = []
 
-    def start() -> None:
+    def run() -> None:
         try:
             if hasattr(signal, "pthread_sigmask"):
                 signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-            runner.start()  # the loop thread inherits this thread's signal mask
-        except BaseException as exc:  # handed to the main thread
+            fn()
+        except BaseException as exc:  # handed to the caller's thread
             failed.append(exc)
 
-    helper = threading.Thread(target=start, name="esail-start-loop", daemon=True)
+    helper = threading.Thread(target=run, name=name, daemon=True)
     helper.start()
     helper.join()
     if failed:
         raise failed[0]
-    return runner
 
 
 def _quiet_asyncio() -> None:
