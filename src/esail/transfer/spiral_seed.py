@@ -358,10 +358,10 @@ def _beyond(law: ControlLaw, a_c_nd: float, r0: float, r1: float, rtol: float, m
     if res is None:
         return None, math.nan, n + m, "no start of the smoothed problem converged"
     w = _Walk(res.z, math.log(r_far), solves=n + m)
-    dv = law.transverse_max * a_c_nd
+    acc = law.transverse_max * a_c_nd       # the rate of h = sqrt(r) in Eq. (49)
 
-    def ln_t49(x: float) -> float:
-        return math.log(abs(math.sqrt(math.exp(x)) - math.sqrt(r0)) / dv)
+    def ln_t49(x: float) -> float:         # ln of the Eq. (49) time to r1 = exp(x)
+        return math.log(abs(math.sqrt(math.exp(x)) - math.sqrt(r0)) / acc)
 
     ok = _walk(w, math.log(r1), math.copysign(R1_STEP, r1 - r_far), lambda x: SmoothedProblem(
         law, a_c_nd, r0, math.exp(x), eps0, rtol, meter), ln_t49, meter, work_limit)
