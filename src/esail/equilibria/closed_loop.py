@@ -30,6 +30,8 @@ from typing import Any
 import numpy as np
 
 from ..constants import AU, DAY, ECC_EARTH_MOON_BARYCENTRE, YEAR
+from ..core.propagate.heyoka_fast import TAYLOR_GRID_MIN
+from ..core.propagate.taylor import TaylorSegment
 from ..errors import InputError, check_finite, check_range
 from . import dynamics as dyn
 from . import kernels as kern
@@ -257,12 +259,47 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
     else:
         pars = np.array([aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0, 1.0, kern.NO_CAP,
                          kern.NO_EVENT, r_lost2])
-        res = prop.advance(y0, 0.0, tau_end, pars, tau)     # the grid is valid by construction
+        res = _circular_run(prop, y0, tau_end, pars, tau, run.spatial, opts)
 
         def t_of(s: Any) -> Any:
             return np.asarray(s) * sc.time
     return _constant_wind_result(aep, feedback, run, res, pars, t_of, elliptic=elliptic, ecc=ecc, f0=f0,
                                  feedforward=feedforward)
+
+
+LOST_MARGIN = 1e-9
+"""Relative margin between the bound of :func:`~esail.equilibria.kernels.lost_reach` and
+r_lost^2 under which a run without the ``lost`` event is accepted (the rounding of heyoka's event
+polynomial and of the bound are ~1e-14 relative)."""
+
+
+def _circular_run(prop: Any, y0: np.ndarray, tau_end: float, pars: np.ndarray, tau: np.ndarray, spatial: bool,
+                  opts: RunOptions) -> Any:
+    """The propagation of a circular constant-wind run: ``prop.advance`` with the ``lost`` event,
+    or, for a long grid on heyoka, the same run without the event when its steps prove that the
+    event could not have fired.
+
+    Locating the event costs ~13 % of the integration on every step, and it never fires on a
+    held run. Without events heyoka takes the same steps and gives the same states (events do
+    not enter its step-size control; tested bit for bit). A long grid is evaluated from the
+    recorded steps anyway, so their Taylor polynomials come at no extra cost: when the bound of
+    :func:`~esail.equilibria.kernels.lost_reach` on every step stays below r_lost^2 by
+    :data:`LOST_MARGIN`, heyoka's event polynomial is negative on every step, so the run with
+    the event would have found no zero and ends with the same result. Otherwise (the bound
+    reaches the neighbourhood's edge, the run failed or met the step limit) the run is redone
+    with the event: the result is the event run's in every case; a lost run costs one event-free
+    run more.
+    """
+    if opts.backend == "heyoka" and len(tau) - 1 >= TAYLOR_GRID_MIN:
+        free = dyn.propagator(False, spatial, opts.rtol, opts.backend, lost_event=False)
+        res = free.advance(y0, 0.0, tau_end, pars[:7], tau, dense=True)
+        pieces = res.dense.pieces if res.success and res.dense is not None else ()
+        if len(pieces) == 1 and isinstance(pieces[0], TaylorSegment):
+            seg = pieces[0]
+            reach = kern.lost_reach(seg.times, seg.tcs, pars[4], 3 if spatial else 2)
+            if reach * (1.0 + LOST_MARGIN) < pars[8]:
+                return res
+    return prop.advance(y0, 0.0, tau_end, pars, tau)     # the grid is valid by construction
 
 
 def _constant_wind_result(aep: Aep, feedback: Feedback, run: RunSetup, res: Any, pars: np.ndarray, t_of: Any,

@@ -46,8 +46,13 @@ def synodic_scales(mass_ratio: float) -> Scales:
 _LOCAL = threading.local()
 
 
+LOST_FREE_MAX_STEPS = 50_000
+"""Step limit of a run without the ``lost`` event: a held run of 1000 years takes ~10 000 steps
+at k1 = 5; beyond the limit the run is redone with the event (its steps recorded: ~1 kB a step)."""
+
+
 def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str = "heyoka",
-               merge_event: bool = True) -> Propagator:
+               merge_event: bool = True, lost_event: bool = True) -> Propagator:
     """A Propagator for the system, kept per thread and reused.
 
     Building one costs ~2 ms from the compiled-code cache; a Monte Carlo run costs less than that.
@@ -67,6 +72,10 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
         ``"heyoka"`` or ``"scipy"``.
     merge_event : bool
         Circular problem: compile the ``merge`` event (the guard of merged legs) with ``lost``.
+    lost_event : bool
+        Circular problem: False for no events at all (the equations' seven parameters, at most
+        :data:`LOST_FREE_MAX_STEPS` steps), for a run whose ``lost`` check is done afterwards
+        from its steps (:func:`esail.equilibria.kernels.lost_reach`).
 
     Returns
     -------
@@ -77,9 +86,14 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
     if cache is None:
         cache = _LOCAL.cache = {}
     merge_event = bool(merge_event) and not elliptic
-    key = (elliptic, spatial, float(rtol), backend, merge_event)
+    lost_event = bool(lost_event) or elliptic
+    key = (elliptic, spatial, float(rtol), backend, merge_event and lost_event, lost_event)
     prop = cache.get(key)
     if prop is None:
+        if not lost_event:
+            prop = cache[key] = Propagator(circular_system(spatial, event_pars=False), rtol=rtol, backend=backend,
+                                           max_steps=LOST_FREE_MAX_STEPS)
+            return prop
         system = elliptic_system(spatial) if elliptic else circular_system(spatial)
         events = [ev for ev in events_for(elliptic, spatial) if merge_event or ev.name != "merge"]
         prop = cache[key] = Propagator(system, rtol=rtol, events=events, backend=backend)

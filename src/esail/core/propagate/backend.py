@@ -384,7 +384,7 @@ class Backend(abc.ABC):
         return None
 
     def advance_grid(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
-                     grid: np.ndarray) -> PropagationResult | None:
+                     grid: np.ndarray, dense: bool = False) -> PropagationResult | None:
         """Fast path of :meth:`Propagator.advance` with an output grid (``t1 != t0``).
 
         Parameters
@@ -397,6 +397,8 @@ class Backend(abc.ABC):
             ``(n_par,)`` parameters.
         grid : numpy.ndarray
             ``(m,)`` output times within ``[t0, t1]``, strictly monotonic.
+        dense : bool
+            Also the continuous output (return None when the fast path cannot give it).
 
         Returns
         -------

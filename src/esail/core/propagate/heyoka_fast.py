@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .results import STATUS_SUCCESS, STATUS_TERMINAL_EVENT, PropagationResult
+from .results import STATUS_SUCCESS, STATUS_TERMINAL_EVENT, DenseOutput, PropagationResult
 from .taylor import TaylorRecorder, evaluate
 
 __all__ = ["FastPaths", "TAYLOR_GRID_MIN"]
@@ -74,7 +74,7 @@ class FastPaths:
         return self._fast_result(y0, t0, stop, int(out[3]))
 
     def advance_grid(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
-                     grid: np.ndarray) -> PropagationResult | None:
+                     grid: np.ndarray, dense: bool = False) -> PropagationResult | None:
         """:meth:`advance` with an output grid: one heyoka call (``propagate_grid``, or the steps
         recorded for a long grid and evaluated in one pass) and a directly assembled result.
 
@@ -92,6 +92,8 @@ class FastPaths:
             ``(n_par,)`` parameters.
         grid : numpy.ndarray
             ``(m,)`` output times within ``[t0, t1]``, strictly monotonic from ``t0`` to ``t1``.
+        dense : bool
+            Also the dense output: the recorded steps of a long grid (None for a short one).
 
         Returns
         -------
@@ -100,10 +102,10 @@ class FastPaths:
         """
         at_t0 = int(len(grid) > 0 and grid[0] == t0)
         rest = grid[1:] if at_t0 else grid      # the points the integration gives (t0's is y0)
-        if self._fast is None or not len(rest):
+        long = len(rest) >= TAYLOR_GRID_MIN
+        if self._fast is None or not len(rest) or (dense and not long):
             return None
         ta = self._start(y0, t0, pars)
-        long = len(rest) >= TAYLOR_GRID_MIN
         try:
             if long:
                 rec = TaylorRecorder(ta)
@@ -141,7 +143,10 @@ class FastPaths:
             ys[0] = y0
         if not math.isfinite(ys.sum()):      # a non-finite grid state: the general loop cuts there
             return None
-        return self._fast_result(y0, t0, stop, int(out[3]), (np.array(grid[:k + at_t0]), ys))
+        res = self._fast_result(y0, t0, stop, int(out[3]), (np.array(grid[:k + at_t0]), ys))
+        if dense:
+            res.__dict__["dense"] = DenseOutput([(t0, seg.times[-1], seg)], len(y0))
+        return res
 
     def advance_legs(self, y0: np.ndarray, edges: np.ndarray, pars_per_leg: np.ndarray,
                      grid: np.ndarray | None) -> PropagationResult | None:

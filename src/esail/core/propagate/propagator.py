@@ -196,13 +196,16 @@ class Propagator:
         return self._run(self._integrator, y0, t0, [Span(t1, grid, p)], grid, bool(dense))
 
     def advance(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
-                t_eval: np.ndarray | None = None) -> PropagationResult:
-        """:meth:`propagate` without the input checks and the dense output.
+                t_eval: np.ndarray | None = None, dense: bool = False) -> PropagationResult:
+        """:meth:`propagate` without the input checks.
 
         For inner loops (a shooting residual integrates one arc per call) and analyses whose
         inputs are float arrays of the right shapes by construction (a sample grid they built).
         Same integration, events, statuses and result; a non-finite ``y0`` comes back as a
-        failure result.
+        failure result. With ``dense`` the result is :meth:`propagate`'s with ``dense=True`` (the
+        grid from the dense output); for a long grid (at least ``TAYLOR_GRID_MIN`` points after
+        ``t0``) that is also the result without it, and the heyoka backend's single call gives the
+        steps it recorded for the grid as the dense output, at no extra cost.
 
         Parameters
         ----------
@@ -215,6 +218,8 @@ class Propagator:
         t_eval : numpy.ndarray, optional
             Float output times within ``[t0, t1]``, strictly monotonic in the direction of
             integration (not checked; not modified).
+        dense : bool, optional
+            Also return a continuous output (default False).
 
         Returns
         -------
@@ -223,11 +228,15 @@ class Propagator:
         """
         t0, t1 = float(t0), float(t1)
         if t1 != t0:
-            res = (self._integrator.advance(y0, t0, t1, pars) if t_eval is None
-                   else self._integrator.advance_grid(y0, t0, t1, pars, t_eval))
+            if t_eval is None:
+                res = None if dense else self._integrator.advance(y0, t0, t1, pars)
+            elif dense:
+                res = self._integrator.advance_grid(y0, t0, t1, pars, t_eval, dense=True)
+            else:
+                res = self._integrator.advance_grid(y0, t0, t1, pars, t_eval)
             if res is not None:
                 return res
-        return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, False)
+        return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, bool(dense))
 
     def advance_legs(self, y0: np.ndarray, t_edges: np.ndarray, pars_per_leg: np.ndarray,
                      t_eval: np.ndarray | None = None) -> PropagationResult:

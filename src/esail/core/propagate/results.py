@@ -87,6 +87,12 @@ class DenseOutput:
         self.n_state = n_state
 
     @property
+    def pieces(self) -> tuple:
+        """The pieces' evaluators ``f``, in time order (the heyoka backend's are
+        :class:`~esail.core.propagate.taylor.TaylorSegment` objects: the steps' polynomials)."""
+        return tuple(self._fns)
+
+    @property
     def t_min(self) -> float:
         """The earliest time covered (NaN when empty)."""
         return float(self._lo[0]) if len(self._lo) else math.nan

@@ -1,0 +1,59 @@
+"""``Propagator.advance(..., dense=True)``: the checked call's run with dense output, field for
+field (a long grid: also ``advance``'s own without it); on heyoka a long grid's single call gives
+the steps it recorded for the grid (one :class:`~esail.core.propagate.taylor.TaylorSegment`
+piece)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from esail.core.propagate import BACKENDS, Event, OdeSystem, PropagationResult, Propagator
+from esail.core.propagate.heyoka_backend import TAYLOR_GRID_MIN
+from esail.core.propagate.taylor import TaylorSegment
+
+
+def _kepler(t, y, p, ops):
+    x, yy, vx, vy = y
+    r3 = ops.sqrt(x * x + yy * yy) ** 3
+    return [vx, vy, -p[0] * x / r3, -p[0] * yy / r3]
+
+
+KEPLER = OdeSystem("kepler_advance_dense", ("x", "y", "vx", "vy"), ("gm",), _kepler)
+Y0 = np.array([0.8, 0.0, 0.0, 1.3])
+LOW = Event("x_low", lambda t, y, p, ops: y[0] + 0.5, terminal=True, direction=-1)
+
+
+def _same_but_dense(a: PropagationResult, b: PropagationResult) -> None:
+    for f in dataclasses.fields(PropagationResult):
+        va, vb = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(va, np.ndarray):
+            assert va.shape == vb.shape and np.array_equal(va, vb), f.name
+        elif isinstance(va, dict):
+            assert list(va) == list(vb) and all(np.array_equal(va[k], vb[k]) for k in va), f.name
+        elif f.name != "dense":
+            assert va == vb, (f.name, va, vb)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("events", [(), (LOW,)])
+@pytest.mark.parametrize("n_grid", [40, TAYLOR_GRID_MIN + 10])
+def test_advance_with_dense_is_advance_plus_the_continuous_output(backend, events, n_grid):
+    prop = Propagator(KEPLER, events=events, backend=backend)
+    grid = np.linspace(0.0, 6.0, n_grid)
+    pars = np.array([1.0])
+    got = prop.advance(Y0, 0.0, 6.0, pars, grid, dense=True)
+    ref = prop.propagate(Y0, 0.0, 6.0, pars, t_eval=grid, dense=True)
+    _same_but_dense(got, ref)
+    if n_grid > TAYLOR_GRID_MIN:        # the grid from the recorded steps either way
+        _same_but_dense(got, prop.advance(Y0, 0.0, 6.0, pars, grid))
+    assert got.dense is not None and got.dense.t_max == ref.dense.t_max == got.t_final
+    ts = np.linspace(0.0, got.t_final, 301)
+    assert np.array_equal(got.dense(ts), ref.dense(ts))
+    if backend == "heyoka" and n_grid > TAYLOR_GRID_MIN:
+        (piece,) = got.dense.pieces
+        assert isinstance(piece, TaylorSegment) and len(piece.tcs) == got.n_steps
+    no_grid = prop.advance(Y0, 0.0, 6.0, pars, dense=True)
+    assert no_grid.dense is not None and no_grid.t_final == got.t_final
