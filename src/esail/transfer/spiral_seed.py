@@ -27,9 +27,11 @@ a_c itself, or where none converges, at the a_c' whose Eq. (49) time is an ancho
 T49_FIRST; a continuation in ln a_c from a_c' to a_c; a continuation in ln eps down to
 EPS_END; then the sharp shooting (:func:`smoothed_start`, a stage of the cold start). The
 stage runs on spirals of REVS_MIN revolutions or more, and on the shorter inward transfers of
-the classical law (SHORT_LAWS) with the first solve at a_c only: those have the same clipped,
-one-direction thrust and the same kinks, and a start at a_c either converges at once or fails
-cheaply.
+the laws of SHORT_LAWS with the first solve at a_c only. The classical law's have the same
+clipped, one-direction thrust and the same kinks. The refined law's end on coast arcs being
+born: a switching function that just dips below zero in the last revolutions (Earth to 0.3 au
+at 1 mm/s^2: to -0.007 |lam|), where the sharp shooting converges only from within 1-2 deg of
+delta0. A start at a_c either converges at once or fails cheaply.
 """
 
 from __future__ import annotations
@@ -59,11 +61,15 @@ EPS_END, EPS_STEP = 1e-4, math.log(3.0)
 #: the first solve's starts per law: (|delta0| [rad], |lam_r0| [n0], t1 over Eq. 49, eps). The
 #: classical's first two are near the extremals measured on its inward spirals to 0.3 au (0.2 to
 #: 1 mm/s^2: delta0 -101 to -105 deg, lam_r0 -0.835 to -0.846); the tangential spiral is the
-#: refined law's first (its own spiral start, Quarta & Mengali 2016 Sec. 5) and the classical's last
+#: refined law's first (its own spiral start, Quarta & Mengali 2016 Sec. 5) and the classical's last.
+#: The refined law's third has the flight time of its shorter inward spirals, 2-16 % above
+#: Eq. (49) (1 au to 0.3-0.5 au at 0.5-1 mm/s^2): at 0.3 au, 1 mm/s^2 no start at 1.0 x Eq. (49)
+#: converges, while at 1.05-1.1 the smoothed problem converges from delta0 = 94-100 deg (measured)
 FIRST_STARTS = {
     "classical": ((math.radians(104.0), 0.835, 1.05, 0.01), (math.radians(101.0), 0.84, 1.05, 0.01),
                   (math.radians(104.0), 0.835, 1.05, 0.03), (0.5 * math.pi, 1.0, 1.0, 0.03)),
-    "refined": ((0.5 * math.pi, 1.0, 1.0, 0.03), (math.radians(97.0), 0.87, 1.0, 0.01)),
+    "refined": ((0.5 * math.pi, 1.0, 1.0, 0.03), (math.radians(97.0), 0.87, 1.0, 0.01),
+                (math.radians(97.0), 0.87, 1.07, 0.03)),
 }
 #: the first solve at a_c itself, else at the a_c whose Eq. (49) time is one of these (canonical;
 #: 40 is about 6 years), from where the continuation in a_c goes to a_c
@@ -77,12 +83,16 @@ A_STEP = math.log(1.5)
 R1_BEYOND, R1_STEP = 1.15, 0.05
 #: the seed runs on the long spirals: REVS_MIN revolutions or more (spiral_revolutions)
 REVS_MIN = 5.0
-#: and on the shorter inward transfers of these laws, with its first solve at a_c only (no
-#: anchors, no continuation in a_c) and at most SHORT_MAX_WORK: on the classical law's inward
-#: transfers of the 48-point grid it reaches the extremal of the later stages (continuation in
-#: r1, time reversal, chain of final orbits) with 8e3-3e4 work units, and where its first solve
-#: fails that costs 2e3-4e4 (docs/design.md); the refined law's shorter spirals stall in a_c
-SHORT_LAWS = ("classical",)
+#: and on the shorter inward transfers of these laws from the revolutions given, with its first
+#: solve at a_c only (no anchors, no continuation in a_c) and at most SHORT_MAX_WORK. On the
+#: classical law's inward transfers of the 48-point grid it reaches the extremal of the later
+#: stages (continuation in r1, time reversal, chain of final orbits) with 8e3-3e4 work units,
+#: and where its first solve fails that costs 2e3-4e4 (docs/design.md). On the refined law's
+#: (1 au to 0.3-0.5 au at 0.5-1 mm/s^2) it reaches the extremal of the later stages with
+#: 6.9e4-1.3e5 units instead of 1.2e5-4.5e6 (at 0.3 au, 1 mm/s^2 the chain of 24 final orbits);
+#: under one revolution the refined law's later stages take 1e4-1.5e4 units and the seed only
+#: added to them
+SHORT_LAWS = {"classical": 0.0, "refined": 1.0}
 SHORT_MAX_WORK = 2.0e5
 #: the seed's work at most (work units, integration steps), within its share of the search
 SEED_MAX_WORK = 3.0e6
@@ -456,15 +466,16 @@ def smoothed_start(s: Any, limit: float) -> bool:
     bool
         Whether a verified extremal was found (False at once for a spiral of fewer than
         REVS_MIN revolutions by :func:`spiral_revolutions` unless it is an inward transfer of a
-        law of SHORT_LAWS, or a law without FIRST_STARTS).
+        law of SHORT_LAWS with at least its revolutions, or a law without FIRST_STARTS).
     """
     from .search import consider, lm_both
 
     label = "smoothed spiral seed"
     if s.law.name not in FIRST_STARTS or s.law.exponent != 1.0:   # H' ~ 1/r only
         return False
-    short = spiral_revolutions(s.r0, s.r1, s.a_c_nd, s.law.transverse_max) < REVS_MIN
-    if short and not (s.law.name in SHORT_LAWS and s.r1 < s.r0):
+    revs = spiral_revolutions(s.r0, s.r1, s.a_c_nd, s.law.transverse_max)
+    short = revs < REVS_MIN
+    if short and not (s.r1 < s.r0 and revs >= SHORT_LAWS.get(s.law.name, math.inf)):
         return False
     d_seed = min(s.share(limit, s.settings.stage_shares[0]), s.spent + (SHORT_MAX_WORK if short else SEED_MAX_WORK))
     p = smoothed_path(s.law, s.a_c_nd, s.r0, s.r1, rtol=s.rtol, meter=s.meter, work_limit=d_seed,

@@ -7,8 +7,9 @@ transformation). The cold start (:func:`cold_start`) tries, in order, until its
 1. **spiral starts**: delta0 = +-90 deg (largest transverse thrust, Quarta & Mengali 2016
    Sec. 5), d(delta)/dt = 0 at t0 and t1 from Eq. (49), and a fixed list of variations of it;
 2. on a long spiral (5 revolutions or more), and on a shorter inward transfer of the
-   classical law, the **smoothed spiral seed** (:mod:`esail.transfer.spiral_seed`): the switch
-   to the coast smoothed, followed from a spiral start to the sharp law;
+   classical law (of the refined law from one revolution), the **smoothed spiral seed**
+   (:mod:`esail.transfer.spiral_seed`): the switch to the coast smoothed, followed from a
+   spiral start to the sharp law;
 3. **continuation in a_c** from a_c x 2^k, where a spiral start converges, back to a_c;
 4. **continuation in r1** from a closer final orbit;
 5. for an inward transfer, the **time-reversed** extremal of the outward problem (its spiral
