@@ -261,9 +261,15 @@ def test_ctrl_c_during_reproduce(tmp_path):
     out = tmp_path / "report"
     proc = subprocess.Popen(fault_sweep.esail_command() + ["reproduce", "--out", str(out)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
-    time.sleep(4.0)  # past the imports, into the first paper's computing
+    # the pool's workers busy in their first parts (SIGINT blocked in them): they must be stopped,
+    # not waited for (a busy machine once hung here 60 s: the pool forgot its workers at shutdown)
+    _wait_for(proc, lambda: len(fault_sweep.worker_pids(proc.pid)) >= 2)
+    time.sleep(3.0)
     assert proc.poll() is None, proc.communicate()
-    fig = fault_sweep.interrupt(proc)
+    # a hang guard, not a timing: the exit takes 0.3-1 s (measured at load 5); waiting for the parts
+    # to finish took ~50 s, and the report's longest parts take longer than this guard
+    fig = fault_sweep.interrupt(proc, hang_s=10.0)
+    print(fig)
     assert fig["exit_status"] == 130
     assert fig["lines"] == ["esail: interrupted"]
     assert fig["processes_left"] == 0

@@ -241,8 +241,12 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
                     on_part(key, f"{'shared: ' if is_shared else ''}{name}: done")
             _without_sigint(fill)   # the workers a submission starts inherit the blocked SIGINT
     except BaseException:   # Ctrl-C: the queued parts are cancelled and the workers stopped
+        # the workers are taken before shutdown(), which forgets them (Python 3.11 sets _processes to
+        # None): busy in a part with SIGINT blocked, they would otherwise run on, and the interpreter's
+        # exit would wait for them
+        procs = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        for proc in procs:
             proc.terminate()
         raise
     pool.shutdown()
