@@ -75,8 +75,6 @@ def test_parallel_report_gives_the_serial_numbers(tmp_path):
 
 
 def test_the_schedule_sends_the_longest_ready_task_first_and_a_shared_result_with_its_parts(monkeypatch):
-    from concurrent.futures import Future
-
     from esail.papers.parallel import _Schedule
 
     p = Paper("XSCH", "t", "c")
@@ -89,9 +87,7 @@ def test_the_schedule_sends_the_longest_ready_task_first_and_a_shared_result_wit
     sent = [sch.next() for _ in range(2)]
     assert [(k, shared) for _, _, _, k, shared in sent] == [(1, False), (0, True)]   # long, then the shared result
     assert sch.waiting["XSCH"] == [2]
-    back = Future()
-    back.set_result(2.5)
-    sch.shared_back("XSCH", "s", back)
+    sch.shared_back("XSCH", "s", 2.5)
     assert sch.shared["XSCH"] == {"s": 2.5} and sch.waiting["XSCH"] == []
     assert [sch.next()[3] for _ in range(3)] == [2, 0, 3]                           # after, short, tiny
     assert not sch.ready

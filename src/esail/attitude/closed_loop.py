@@ -252,8 +252,9 @@ def _switching_run(sail: SpinningSail, setup: _Removal, y: np.ndarray, grid: np.
     while t_cur < tau_end:
         t_stop = min(tau_end, t_cur + 2.0 * leg)
         j = int(np.searchsorted(grid, t_stop, side="right"))
-        pars = [h_s, sail.lam, a_c, a_z, math.sin(K), math.cos(K), K, 0.5 * N]
-        res = prop.propagate(y, t_cur, t_stop, pars, t_eval=grid[ptr:j] if j > ptr else None)
+        pars = np.array([h_s, sail.lam, a_c, a_z, math.sin(K), math.cos(K), K, 0.5 * N])
+        # advance: propagate without its input checks (float arrays of the right shapes here), the same run
+        res = prop.advance(y, t_cur, t_stop, pars, t_eval=grid[ptr:j] if j > ptr else None)
         if j > ptr:
             ts.append(res.t)
             ys.append(res.y)

@@ -337,7 +337,8 @@ def _run_full(sail: SpinningSail, avg: AveragedSail, law: SteeringLaw, grid_s: n
         pars, m, K = _leg_pars(sail, avg, law, y, nc, ints, K_left)
         t_stop = min(grid[-1], t_cur + 2.0 * leg)
         j = int(np.searchsorted(grid, t_stop, side="right"))
-        res = prop.propagate(y, t_cur, t_stop, pars, t_eval=grid[ptr:j] if j > ptr else None)
+        # advance: propagate without its input checks (float arrays of the right shapes here), the same run
+        res = prop.advance(y, t_cur, t_stop, np.array(pars, dtype=float), t_eval=grid[ptr:j] if j > ptr else None)
         if j > ptr:
             ts.append(res.t)
             ys.append(res.y)

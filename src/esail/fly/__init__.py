@@ -7,7 +7,8 @@ propagated with the thrust of the sail's actual spin axis, the axis with the spi
 command is the transfer's optimal pitch. SI units.
 
 * :mod:`.schedule` -- :func:`attitude_schedule`: the optimal pitch of a TransferResult per arc.
-* :mod:`.coupled` -- :func:`fly_transfer`, :class:`FlightOptions` (coast mode, tolerance, samples).
+* :mod:`.coupled` -- :func:`fly_transfer`, :class:`FlightOptions` (coast mode, tolerance, samples);
+  :func:`fly_transfers`: several laws on one transfer, a flight shared where it is provably the same.
 * :mod:`.guidance` -- :func:`guided_flight`: re-plans of the rest of the schedule that still reach the
   target orbit (point 4 of the issue), with the extra flight time they cost.
 * :mod:`.resolve` -- :func:`resolved_flight`: the remaining minimum-time transfer re-solved from the
@@ -30,7 +31,7 @@ Example::
 import lazy_loader
 
 __getattr__, __dir__, __all__ = lazy_loader.attach(__name__, submod_attrs={
-    "coupled": ["COAST_MODES", "SPIN_MODES", "FlightOptions", "fly_transfer"],
+    "coupled": ["COAST_MODES", "SPIN_MODES", "FlightOptions", "fly_transfer", "fly_transfers"],
     "guidance": ["GuidanceOptions", "GuidanceStatus", "GuidedFlight", "guided_flight"],
     "resolve": ["ResolveOptions", "ResolveStatus", "ResolvedFlight", "resolved_flight", "carried_guess",
                 "planar_arcs"],

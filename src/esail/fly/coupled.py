@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -43,12 +43,12 @@ from ..attitude.sail import SpinningSail
 from ..attitude.steering import SteeringLaw, steer
 from ..constants import AU, GM_SUN
 from ..errors import InputError, check_choice, check_range
-from .kernels import circle_thrust, compiled_flight
+from .kernels import PARAMS, circle_thrust, compiled_flight
 from .quantities import COAST_MODES, SPIN_MODES
 from .results import FlightHistory, FlightResult, flight_outcome
 from .schedule import Arc, AttitudeSchedule, VectorArc, attitude_schedule
 
-__all__ = ["FlightOptions", "fly_transfer", "COAST_MODES", "SPIN_MODES"]
+__all__ = ["FlightOptions", "fly_transfer", "fly_transfers", "COAST_MODES", "SPIN_MODES"]
 
 
 @dataclass(frozen=True)
@@ -102,6 +102,9 @@ class _Flight:
         self.k_thrust = sched.a_c * AU ** sched.exponent
         planar = all(type(a) is Arc for a in sched.arcs)
         self.kernels = compiled_flight() if planar else None
+        # the largest modulation requested over every evaluation of the compiled right-hand side
+        # (unknown, inf, on the Python one): fly_transfers shares a flight with a lower bound by it
+        self.track = np.full(1, -math.inf if self.kernels is not None else math.inf)
 
     def arc_kernels(self, arc: Arc) -> tuple:
         """The compiled kernels' arguments for ``arc``: its spline and the floats of
@@ -118,8 +121,8 @@ class _Flight:
         self.arc = arc
         if self.kernels is None:
             return self.rhs
-        rhs, args = self.kernels[0], self.arc_kernels(arc)
-        return lambda t, y: rhs(t, y, *args)
+        rhs, (x, c, p), track = self.kernels[0], self.arc_kernels(arc), self.track
+        return lambda t, y: rhs(t, y, x, c, p, track)
 
     def command(self, t: float, y: Any) -> tuple:
         """(r_hat, r_E/r, n_c, n_c', r) of the schedule in the sail's actual local frame."""
@@ -300,15 +303,85 @@ def fly_transfer(transfer: Any, sail: SpinningSail, law: SteeringLaw | None = No
         When the transfer did not converge (or is not of the refined model, has a fixed final angle),
         the spin is too slow for the averaging, or the modulation bound is outside (0, 1).
     """
+    return fly_transfers(transfer, sail, [(law, options)])[0]
+
+
+def fly_transfers(transfer: Any, sail: SpinningSail,
+                  cases: Sequence[tuple[SteeringLaw | None, FlightOptions | None]]) -> tuple[FlightResult, ...]:
+    """:func:`fly_transfer` for each (law, options) of ``cases``, a flight shared where it is provably the same.
+
+    A case is flown only when no earlier case's flight is its own: that is, when the right-hand
+    side differed at some evaluation. Two cases of a planar flight (the compiled right-hand side)
+    are the same flight when their parameters agree on every arc except the modulation bound,
+    and the coast flag where no arc coasts, and the earlier flight never asked for more
+    modulation than the smaller bound (``min(m, m_max)`` then takes m in both). The shared
+    case's samples are evaluated with its own law, so every result is what its own flight gives,
+    bit for bit (tests/fly/test_fly_shared.py). At 0.1 mm/s^2 (no coast, a need under 5%) the
+    ideal path and the 5% flight of a sail are one flight.
+
+    Parameters
+    ----------
+    transfer : TransferResult or SpatialTransferResult
+        As :func:`fly_transfer`.
+    sail : SpinningSail
+        As :func:`fly_transfer`.
+    cases : sequence of (SteeringLaw or None, FlightOptions or None)
+        The flights; None as in :func:`fly_transfer`.
+
+    Returns
+    -------
+    tuple of FlightResult
+        One per case, in order.
+
+    Raises
+    ------
+    InputError
+        As :func:`fly_transfer`, for any case.
+    """
+    flights = [_case(transfer, sail, law, options) for law, options in cases]
+    flown: list[tuple[_Flight, FlightOptions, dict]] = []
+    out = []
+    for fl, opts in flights:
+        run = next((r for f, o, r in flown if _same_flight(f, o, fl, opts, r)), None)
+        if run is None:
+            run = _propagate(fl, initial_state(fl), np.linspace(0.0, fl.sched.tof, int(opts.num)),
+                             fl.sched.tof * (1.0 + opts.window), opts.rtol)
+            flown.append((fl, opts, run))
+        out.append(_outcome(fl, opts, run))
+    return tuple(out)
+
+
+def _case(transfer: Any, sail: SpinningSail, law: Any, options: Any) -> tuple[_Flight, FlightOptions]:
+    """The checked flight of one case (its own schedule: the schedules of a transfer are equal)."""
     opts = FlightOptions() if options is None else options
     if not isinstance(opts, FlightOptions):
         raise InputError(f"options = {options!r}: must be a FlightOptions")
     sched, avg, law = _check(transfer, sail, law)
-    fl = _Flight(sched, avg, law, opts)
-    y0 = initial_state(fl)
-    tof = sched.tof
-    grid = np.linspace(0.0, tof, int(opts.num))
-    run = _propagate(fl, y0, grid, tof * (1.0 + opts.window), opts.rtol)
+    return _Flight(sched, avg, law, opts), opts
+
+
+def _same_flight(a: _Flight, oa: FlightOptions, b: _Flight, ob: FlightOptions, run: dict) -> bool:
+    """Whether ``b``'s flight is ``a``'s, flown (``run``): the same right-hand side at every evaluation."""
+    if a.kernels is None or b.kernels is None or not run["ok"] or (oa.rtol, oa.num, oa.window) != (ob.rtol, ob.num, ob.window):
+        return False
+    if a.avg.H0 != b.avg.H0 or not a.track[0] <= min(a.law.m_max, b.law.m_max):
+        return False
+    if len(a.sched.arcs) != len(b.sched.arcs) or a.sched.tof != b.sched.tof:
+        return False
+    for arc_a, arc_b in zip(a.sched.arcs, b.sched.arcs):
+        (xa, ca, pa), (xb, cb, pb) = a.arc_kernels(arc_a), b.arc_kernels(arc_b)
+        used = np.ones(len(pa), bool)
+        used[PARAMS.index("m_max")] = False                  # no evaluation asked for more than either bound
+        used[PARAMS.index("actuator")] = pa[PARAMS.index("level")] == 0.0     # read on a coast only
+        if (arc_a.t0, arc_a.on) != (arc_b.t0, arc_b.on) or not (
+                np.array_equal(xa, xb) and np.array_equal(ca, cb) and np.array_equal(pa[used], pb[used])):
+            return False
+    return True
+
+
+def _outcome(fl: _Flight, opts: FlightOptions, run: dict) -> FlightResult:
+    """The result of a flight from its propagation: the samples' diagnostics under ``fl``'s law."""
+    sched, avg, law = fl.sched, fl.avg, fl.law
     diag = _diagnostics(fl, run["t"], run["y"])
     v_lo, v_hi = avg.voltages(diag[:, 1], diag[:, 5]) if len(diag) else (np.zeros(0), np.zeros(0))
     off = diag[:, 5] == 0.0 if len(diag) else np.zeros(0, bool)

@@ -162,8 +162,10 @@ def _steer(H, r_hat, s, n_c, nd_c, p):
     return bx + ta * ux + ax * kx, by + ta * uy + ax * ky, bz + ta * uz + ax * kz, m, m_req
 
 
-def _rhs(t, y, x, c, p):
-    """d/dt of (position, velocity, angular momentum) on one arc (esail.fly.coupled._Flight.rhs)."""
+def _rhs(t, y, x, c, p, track):
+    """d/dt of (position, velocity, angular momentum) on one arc (esail.fly.coupled._Flight.rhs);
+    ``track[0]`` is raised to the modulation requested (inf for a nan), so that it ends as the
+    largest request over every evaluation of a flight (esail.fly.coupled.fly_transfers)."""
     rx, ry, rz, s, n0, n1, n2, d0, d1, d2, r = _command(t, y, x, c, p)
     H0, H1, H2 = y[6], y[7], y[8]
     g = -p[16] / r ** p[17]
@@ -171,7 +173,11 @@ def _rhs(t, y, x, c, p):
     out = np.empty(9)
     out[0], out[1], out[2] = y[3], y[4], y[5]
     if level > 0.0:
-        h0, h1, h2, _, _ = _steer((H0, H1, H2), (rx, ry, rz), s * level, (n0, n1, n2), (d0, d1, d2), p)
+        h0, h1, h2, _, m_req = _steer((H0, H1, H2), (rx, ry, rz), s * level, (n0, n1, n2), (d0, d1, d2), p)
+        if m_req != m_req:
+            track[0] = math.inf
+        elif m_req > track[0]:
+            track[0] = m_req
         h = math.sqrt(H0 ** p[17] + H1 ** p[17] + H2 ** p[17])
         kx, ky, kz = H0 / h, H1 / h, H2 / h
         if p[6] > 0.0:
@@ -226,7 +232,8 @@ _COMPILED: list = []
 def compiled_flight():
     """The compiled (right-hand side, diagnostics) of a planar flight's arc, or None without numba.
 
-    ``rhs(t, y, x, c, p)`` returns d/dt of the state (9,) [m, m/s, N m s]; ``diagnostics(ts, ys, x,
+    ``rhs(t, y, x, c, p, track)`` returns d/dt of the state (9,) [m, m/s, N m s] and raises
+    ``track[0]`` (a (1,) float array) to the modulation it requested; ``diagnostics(ts, ys, x,
     c, p, out)`` fills ``out`` (n, 6) with the pointing error [rad], m, m requested, m needed on the
     command [-], alpha_n [rad] and the sigma level [-] at the samples ``ts`` (n,), ``ys`` (n, 9).
     ``x`` (k + 1,) and ``c`` (k, 4) are the arc's pitch spline, ``p`` the floats of :data:`PARAMS`.

@@ -17,8 +17,7 @@ import numpy as np
 from ..attitude.sail import SpinningSail
 from ..attitude.steering import SteeringLaw
 from ..errors import InputError
-from .coupled import FlightOptions, fly_transfer
-from .results import FlightResult
+from .coupled import FlightOptions, fly_transfer, fly_transfers
 
 __all__ = ["FlyabilityRow", "flyability", "UNCONSTRAINED"]
 
@@ -104,13 +103,13 @@ def flyability(transfer: Any, sail: SpinningSail, bounds: Sequence[float] = (0.0
     if not len(bounds):
         raise InputError("bounds: give at least one modulation bound in (0, 1)")
     ref_law = SteeringLaw(m_max=UNCONSTRAINED, time_constant=time_constant)
-    ref = fly_transfer(transfer, sail, ref_law, FlightOptions(coast="actuator", spin=spin))
+    # the reference first: a bound's flight that is provably the reference's is not flown again
+    ref, *flights = fly_transfers(transfer, sail, [(ref_law, FlightOptions(coast="actuator", spin=spin))] + [
+        (SteeringLaw(m_max=b, time_constant=time_constant), FlightOptions(spin=spin)) for b in bounds])
     free = ref if spin == "free" else fly_transfer(transfer, sail, ref_law, FlightOptions(coast="actuator", spin="free"))
     h = ref.history
     on = h.thrust_on & (h.t <= transfer.tof)
     i = int(np.argmax(np.where(on, h.modulation_needed, -1.0)))
-    flights: list[FlightResult] = [fly_transfer(transfer, sail, SteeringLaw(m_max=b, time_constant=time_constant),
-                                                FlightOptions(spin=spin)) for b in bounds]
     return FlyabilityRow(label=label, modulation_needed=float(h.modulation_needed[i]), t_needed=float(h.t[i]),
                          r_needed=float(np.linalg.norm(h.position[i])), flights=tuple(flights),
                          modulation_needed_free=free.modulation_needed, spin_ratio_free=free.spin_ratio)

@@ -52,7 +52,7 @@ def fly_part(ctx: PartContext, transfers: Sequence[float] = TRANSFERS) -> None:
         run in parallel).
     """
     from ..attitude import SteeringLaw, from_case, with_tether_inertia
-    from ..fly import FlightOptions, fly_transfer
+    from ..fly import FlightOptions, fly_transfers
     from ..fly.study import UNCONSTRAINED
     from ..transfer import min_time_transfer
 
@@ -64,14 +64,15 @@ def fly_part(ctx: PartContext, transfers: Sequence[float] = TRANSFERS) -> None:
             continue
         for k in range(1, 6):
             sail = with_tether_inertia(from_case(f"att-sail-{k}"))
-            f = fly_transfer(tr, sail, SteeringLaw(m_max=UNCONSTRAINED, time_constant=DAY),
-                             FlightOptions(coast="actuator", spin="held"))
+            # one flight where the 5% flight is provably the ideal path's (no coast, the need under 5%)
+            f, bound = fly_transfers(tr, sail, [
+                (SteeringLaw(m_max=UNCONSTRAINED, time_constant=DAY), FlightOptions(coast="actuator", spin="held")),
+                (SteeringLaw(m_max=FLOWN, time_constant=DAY), FlightOptions(spin="held"))])
             h = f.history
             on = h.thrust_on & (h.t <= tr.tof)
             i = int(np.argmax(np.where(on, h.modulation_needed, -1.0)))
             need = float(h.modulation_needed[i])
             worst[a_mm] = max(worst.get(a_mm, 0.0), need)
-            bound = fly_transfer(tr, sail, SteeringLaw(m_max=FLOWN, time_constant=DAY), FlightOptions(spin="held"))
             pointing[a_mm] = max(pointing.get(a_mm, 0.0), bound.max_pointing_error / DEG)
             rows.append([f"{a_mm:g}", f"{tr.tof_days:.2f}", str(k), f"{100.0 * need:.2f}", f"{h.t[i] / DAY:.0f}",
                          f"{np.linalg.norm(h.position[i]) / AU:.3f}",

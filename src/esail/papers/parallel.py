@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import os
+import time
 import traceback
 from typing import Any, Callable, Sequence
 
 from .base import PAPERS, PartResult
 
-__all__ = ["run_parallel", "PngFigure"]
+__all__ = ["run_parallel", "PngFigure", "TaskSpan"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,11 +75,52 @@ def _without_sigint(fn: Callable[[], Any]) -> None:
     without_sigint(fn, "esail-report-submit")
 
 
+@dataclasses.dataclass(frozen=True)
+class TaskSpan:
+    """When and where one task of the pool ran (``run_parallel``'s ``trace``).
+
+    Times are ``time.perf_counter()`` of the worker, which on Linux is the system-wide monotonic
+    clock, so that the spans of all workers and of the report's process share one time line.
+
+    Parameters
+    ----------
+    task : str
+        "paper: part title" or "paper: shared: key".
+    pid : int
+        The worker's process id.
+    ready : float
+        When the worker had imported esail (its initializer's end) [s].
+    start, end : float
+        The task's start and end in the worker [s].
+    cpu : float
+        The worker's CPU time (user + system) over the task [s].
+    """
+
+    task: str
+    pid: int
+    ready: float
+    start: float
+    end: float
+    cpu: float
+
+
+_READY = [float("nan")]   # in a worker: when its initializer ended
+
+
 def _init_worker() -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import esail.papers  # noqa: F401  (registers every paper's parts)
+
+    _READY[0] = time.perf_counter()
+
+
+def _timed(task: str, fn: Callable[..., Any], *args: Any) -> tuple[Any, TaskSpan]:
+    """``fn(*args)`` and the span it ran in (:class:`TaskSpan`)."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    value = fn(*args)
+    return value, TaskSpan(task, os.getpid(), _READY[0], t0, time.perf_counter(), time.process_time() - c0)
 
 
 def _run_one(key: str, index: int, shared: dict[str, Any] | None) -> PartResult:
@@ -116,15 +159,26 @@ def _share_one(key: str, k: int) -> Any:
     return PAPERS[key].shared_results[k][1]()
 
 
-def _result(future: Any, title: str) -> PartResult:
-    """The part's result, or a failed one where its worker died."""
+def _unpack(future: Any, trace: list | None) -> tuple[Any, BaseException | None]:
+    """(value, None) of a task sent through :func:`_timed`, its span appended to ``trace``; (None,
+    the exception) where it raised or its worker died."""
     try:
-        return future.result()
+        value, span = future.result()
     except Exception as exc:
-        res = PartResult(title)
-        res.error = f"{type(exc).__name__}: {exc}"
-        res.notes.append(traceback.format_exc(limit=4))
-        return res
+        return None, exc
+    if trace is not None:
+        trace.append(span)
+    return value, None
+
+
+def _result(value: Any, exc: BaseException | None, title: str) -> PartResult:
+    """The part's result, or a failed one where its worker died."""
+    if exc is None:
+        return value
+    res = PartResult(title)
+    res.error = f"{type(exc).__name__}: {exc}"
+    res.notes.append("".join(traceback.format_exception(exc, limit=4)))
+    return res
 
 
 @dataclasses.dataclass
@@ -166,13 +220,11 @@ class _Schedule:
         best = min(range(len(self.ready)), key=lambda i: (-self.ready[i][0], self.ready[i][1]))
         return self.ready.pop(best)
 
-    def shared_back(self, key: str, name: str, future: Any) -> None:
-        """A shared result is back (one that raised is left out: the parts compute it themselves);
-        when it is the paper's last, its waiting parts are ready."""
-        try:
-            self.shared[key][name] = future.result()
-        except Exception:
-            pass
+    def shared_back(self, key: str, name: str, value: Any, exc: BaseException | None = None) -> None:
+        """A shared result is back (one that raised, ``exc`` not None, is left out: the parts compute
+        it themselves); when it is the paper's last, its waiting parts are ready."""
+        if exc is None:
+            self.shared[key][name] = value
         self.missing[key] -= 1
         if self.missing[key] == 0:
             paper = PAPERS[key]
@@ -181,7 +233,8 @@ class _Schedule:
             self.waiting[key] = []
 
 
-def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str], None] | None = None) -> list:
+def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str], None] | None = None,
+                 trace: list | None = None) -> list:
     """Run the parts of the papers ``keys`` on a pool of ``workers`` processes.
 
     The pool is given a task whenever a worker is free, the ready task of largest declared cost
@@ -197,6 +250,9 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
     on_part : callable, optional
         ``on_part(paper_key, text)``, called as each part and each shared result finishes
         (progress display).
+    trace : list, optional
+        Where a :class:`TaskSpan` is appended for every task that comes back (``bench/
+        bench_reproduce.py`` prints them).
 
     Returns
     -------
@@ -219,10 +275,12 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
         while sch.ready and len(in_flight) < workers:
             _, _, key, k, is_shared = task = sch.next()
             if is_shared:
-                in_flight[pool.submit(_share_one, key, k)] = task
+                label = f"{key}: shared: {PAPERS[key].shared_results[k][0]}"
+                in_flight[pool.submit(_timed, label, _share_one, key, k)] = task
             else:
                 shared = sch.shared[key] if PAPERS[key].shared_results else None
-                in_flight[pool.submit(_run_one, key, k, shared)] = task
+                label = f"{key}: {PAPERS[key].parts[k][0]}"
+                in_flight[pool.submit(_timed, label, _run_one, key, k, shared)] = task
 
     try:
         _without_sigint(fill)
@@ -231,12 +289,13 @@ def run_parallel(keys: Sequence[str], workers: int, on_part: Callable[[str, str]
             for future in done:
                 _, _, key, k, is_shared = in_flight.pop(future)
                 paper = PAPERS[key]
+                value, exc = _unpack(future, trace)
                 if is_shared:
                     name = paper.shared_results[k][0]
-                    sch.shared_back(key, name, future)
+                    sch.shared_back(key, name, value, exc)
                 else:
                     name = paper.parts[k][0]
-                    sch.results[(key, k)] = _result(future, name)
+                    sch.results[(key, k)] = _result(value, exc, name)
                 if on_part is not None:
                     on_part(key, f"{'shared: ' if is_shared else ''}{name}: done")
             _without_sigint(fill)   # the workers a submission starts inherit the blocked SIGINT

@@ -114,7 +114,7 @@ def _counts(numbers: Sequence[Number]) -> dict[str, int]:
 
 
 def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None = None,
-               workers: int | None = 1) -> Report:
+               workers: int | None = 1, trace: list | None = None) -> Report:
     """Run the parts of the papers ``keys``, in that order.
 
     Parameters
@@ -127,6 +127,9 @@ def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None =
     workers : int or None
         1: every part in this process, in order; N > 1: on a pool of N processes
         (:func:`esail.papers.parallel.run_parallel`; the same numbers); None: one per core.
+    trace : list, optional
+        On the pool, where each task's :class:`~esail.papers.parallel.TaskSpan` is appended
+        (``bench/bench_reproduce.py``); unused in order.
 
     Returns
     -------
@@ -139,7 +142,7 @@ def run_report(keys: Sequence[str], on_part: Callable[[str, str], None] | None =
     if n > 1:
         from .parallel import run_parallel
 
-        return Report([PaperResult(paper, parts) for paper, parts in run_parallel(keys, n, on_part)])
+        return Report([PaperResult(paper, parts) for paper, parts in run_parallel(keys, n, on_part, trace)])
     results = []
     for key in keys:
         paper = PAPERS[key]
