@@ -12,6 +12,7 @@ from esail.equilibria import aep_at_distance
 from esail.equilibria import hermite as hm
 from esail.equilibria import kernels as kern
 from esail.equilibria import sampling as smp
+from esail.equilibria import simulate_kernels as skern
 
 
 @pytest.mark.parametrize("spatial", [False, True])
@@ -130,3 +131,32 @@ def test_shared_grid_is_the_sample_grid_read_only():
     g = smp.shared_grid(314.0, 0.0172)
     assert np.array_equal(g, smp.sample_grid(314.0, 0.0172)) and not g.flags.writeable
     assert smp.shared_grid(314.0, 0.0172) is g
+
+
+@pytest.mark.parametrize("spatial", [False, True])
+@pytest.mark.parametrize("cap", [kern.NO_CAP, 1.01])
+def test_one_leg_call_equals_the_leg_pass(spatial, cap):
+    """``simulate_kernels.postprocess_one_leg`` (the samples' pass, the times, both Hermite maxima and the
+    square-root integral in one compiled call) gives ``postprocess_legs`` with one leg bit for bit:
+    random states around the AEP (the cap reached on some samples), long enough for the compiled
+    passes' vector loops and their remainders."""
+    aep = aep_at_distance(0.980521)
+    rng = np.random.default_rng(8)
+    n = 6 if spatial else 4
+    s = np.cumsum(rng.uniform(0.01, 0.03, 3001))
+    s[0] = 0.0
+    y = rng.normal(scale=3e-3, size=(len(s), n))
+    y[:, 0] += aep.x0
+    pars = np.array([aep.mass_ratio, aep.beta0, 5.0, 0.0, aep.x0, 0.97, cap, kern.NO_EVENT, 0.01])
+
+    def t_of(x):
+        return np.asarray(x) * smp.scales(aep.mass_ratio).time
+
+    ref, _ = smp.postprocess_legs(aep, s, y, t_of, pars[:5], (np.array((s[0], s[-1])), pars[5:7].reshape(2, 1)),
+                                  False)
+    got = skern.postprocess_one_leg(aep, s, y, pars)
+    assert list(got) == list(ref)
+    for k in ref:
+        assert np.array_equal(got[k], ref[k]), k
+    if cap != kern.NO_CAP:
+        assert 0 < np.mean(got["beta"] == aep.beta0 * cap) < 1

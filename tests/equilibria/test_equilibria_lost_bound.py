@@ -13,6 +13,7 @@ from esail.equilibria import Feedback, aep_at_distance, simulate
 from esail.equilibria import closed_loop as cl
 from esail.equilibria import dynamics as dyn
 from esail.equilibria import kernels as kern
+from esail.equilibria import simulate_kernels as skern
 from esail.equilibria.control import PAPER_PERTURBATION, Perturbation
 from esail.equilibria.sampling import scales, shared_grid
 
@@ -36,7 +37,7 @@ def _both(k1: float, years: float, lost_distance: float | None = None, spatial: 
     ref = prop.advance(y0, 0.0, tau_end, pars, tau)
     free = dyn.propagator(False, spatial, lost_event=False).advance(y0, 0.0, tau_end, pars[:7], tau, dense=True)
     seg = free.dense.pieces[0]
-    return got, ref, kern.lost_reach(seg.times, seg.tcs, AEP.x0, 3 if spatial else 2) / pars[8]
+    return got, ref, skern.lost_reach(seg.times, seg.tcs, AEP.x0, 3 if spatial else 2) / pars[8]
 
 
 def _assert_same(got, ref):
@@ -91,10 +92,10 @@ def test_lost_reach_bounds_the_distance_inside_every_step():
         ts = seg.times[i] + s * (seg.times[i + 1] - seg.times[i])
         y = seg(ts)
         d2 = (y[:, 0] - AEP.x0) ** 2 + y[:, 1] ** 2
-        bound = kern.lost_reach(seg.times[i:i + 2], seg.tcs[i:i + 1], AEP.x0, 2)
+        bound = skern.lost_reach(seg.times[i:i + 2], seg.tcs[i:i + 1], AEP.x0, 2)
         assert d2.max() <= bound
         worst = max(worst, d2.max())
-    assert kern.lost_reach(seg.times, seg.tcs, AEP.x0, 2) < 10 * worst
+    assert skern.lost_reach(seg.times, seg.tcs, AEP.x0, 2) < 10 * worst
     bad = seg.tcs.copy()
     bad[3, 1, 2] = np.nan
-    assert not kern.lost_reach(seg.times, bad, AEP.x0, 2) < 1.0      # NaN never proves a run held
+    assert not skern.lost_reach(seg.times, bad, AEP.x0, 2) < 1.0      # NaN never proves a run held

@@ -35,11 +35,12 @@ from ..core.propagate.taylor import TaylorSegment
 from ..errors import InputError, check_finite, check_range
 from . import dynamics as dyn
 from . import kernels as kern
+from . import simulate_kernels as skern
 from .control import PAPER_PERTURBATION, Feedback, Perturbation
 from .design import Aep
 from .results import STATUS_FAILED, STATUS_LOST, STATUS_OK, ClosedLoopResult, ClosedLoopStatus
 from .hermite import hermite_integral, hermite_max, hermite_sqrt_integral  # noqa: F401  (callers import them from here)
-from .sampling import postprocess, postprocess_legs, samples, scales, shared_grid
+from .sampling import postprocess, samples, scales, shared_grid
 
 __all__ = ["RunOptions", "RunSetup", "simulate", "AnomalyScan", "anomaly_scan", "check_common", "outcome", "MERGE_CAP",
            "MAX_LEGS"]
@@ -268,7 +269,7 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
 
 
 LOST_MARGIN = 1e-9
-"""Relative margin between the bound of :func:`~esail.equilibria.kernels.lost_reach` and
+"""Relative margin between the bound of :func:`~esail.equilibria.simulate_kernels.lost_reach` and
 r_lost^2 under which a run without the ``lost`` event is accepted (the rounding of heyoka's event
 polynomial and of the bound are ~1e-14 relative)."""
 
@@ -283,7 +284,7 @@ def _circular_run(prop: Any, y0: np.ndarray, tau_end: float, pars: np.ndarray, t
     held run. Without events heyoka takes the same steps and gives the same states (events do
     not enter its step-size control; tested bit for bit). A long grid is evaluated from the
     recorded steps anyway, so their Taylor polynomials come at no extra cost: when the bound of
-    :func:`~esail.equilibria.kernels.lost_reach` on every step stays below r_lost^2 by
+    :func:`~esail.equilibria.simulate_kernels.lost_reach` on every step stays below r_lost^2 by
     :data:`LOST_MARGIN`, heyoka's event polynomial is negative on every step, so the run with
     the event would have found no zero and ends with the same result. Otherwise (the bound
     reaches the neighbourhood's edge, the run failed or met the step limit) the run is redone
@@ -296,7 +297,7 @@ def _circular_run(prop: Any, y0: np.ndarray, tau_end: float, pars: np.ndarray, t
         pieces = res.dense.pieces if res.success and res.dense is not None else ()
         if len(pieces) == 1 and isinstance(pieces[0], TaylorSegment):
             seg = pieces[0]
-            reach = kern.lost_reach(seg.times, seg.tcs, pars[4], 3 if spatial else 2)
+            reach = skern.lost_reach(seg.times, seg.tcs, pars[4], 3 if spatial else 2)
             if reach * (1.0 + LOST_MARGIN) < pars[8]:
                 return res
     return prop.advance(y0, 0.0, tau_end, pars, tau)     # the grid is valid by construction
@@ -310,9 +311,8 @@ def _constant_wind_result(aep: Aep, feedback: Feedback, run: RunSetup, res: Any,
     status, message, t_lost = outcome(res, t_of, run.lost_distance)
     s, y = samples(res)
     if not elliptic and pars[3] == 0.0 and len(s) >= 2:
-        # one leg without a derivative gain: postprocess's own shortcut, taken directly
-        post = postprocess_legs(aep, s, y, t_of, pars[:5], (np.array((s[0], s[-1])), pars[5:7].reshape(2, 1)),
-                                False)[0]
+        # one leg without a derivative gain (t_of is s T): postprocess's own shortcut in one compiled call
+        post = skern.postprocess_one_leg(aep, s, y, pars)
     else:
         pars_rows = np.broadcast_to(pars, (len(s), len(pars)))
         post = postprocess(aep, (elliptic, run.spatial, ecc if elliptic else 0.0), s, y, pars_rows, t_of)

@@ -75,7 +75,7 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
     lost_event : bool
         Circular problem: False for no events at all (the equations' seven parameters, at most
         :data:`LOST_FREE_MAX_STEPS` steps), for a run whose ``lost`` check is done afterwards
-        from its steps (:func:`esail.equilibria.kernels.lost_reach`).
+        from its steps (:func:`esail.equilibria.simulate_kernels.lost_reach`).
 
     Returns
     -------

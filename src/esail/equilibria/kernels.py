@@ -46,7 +46,7 @@ import numpy as np
 from ..core.propagate import Event, NUMPY_OPS, OdeSystem
 
 __all__ = ["CIRCULAR_PARS", "ELLIPTIC_PARS", "NO_CAP", "NO_EVENT", "circular_system", "elliptic_system", "events_for",
-           "evaluate_rhs", "circular_samples", "circular_leg_samples", "lost_reach"]
+           "evaluate_rhs", "circular_samples", "circular_leg_samples"]
 
 CIRCULAR_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "q_ff", "s_cap", "s_event", "r_lost2")
 ELLIPTIC_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "ecc", "feedforward", "r_lost2")
@@ -522,66 +522,3 @@ def _scratch(rows: int, m: int) -> np.ndarray:
     if buf is None or buf.shape[0] < rows or buf.shape[1] < m:
         buf = _SCRATCH.buf = np.empty((max(rows, 8), max(m, 1024)))
     return buf[:rows, :m]
-
-
-# --- how far the steps of a run can reach from the AEP (the ``lost`` event without the event) -------
-def _lost_reach_py(times, tcs, x0, n_pos):  # pragma: no cover  (compiled by numba)
-    """The largest ``sum_q (sum_k |a_qk| H^k)^2`` over the steps (see :func:`lost_reach`)."""
-    n_steps, _, n_c = tcs.shape
-    worst = 0.0
-    for i in range(n_steps):
-        big_h = abs(times[i + 1] - times[i]) * (1.0 + 1e-9)
-        tot = 0.0
-        for q in range(n_pos):
-            a = abs(tcs[i, q, n_c - 1])
-            for k in range(n_c - 2, 0, -1):
-                a = a * big_h + abs(tcs[i, q, k])
-            a = a * big_h + abs(tcs[i, q, 0] - (x0 if q == 0 else 0.0))
-            tot += a * a
-        if tot != tot:              # NaN: nothing is proved
-            return tot
-        worst = max(worst, tot)
-    return worst
-
-
-_COMPILED_REACH: list = []
-
-
-def lost_reach(times: np.ndarray, tcs: np.ndarray, x0: float, n_pos: int) -> float:
-    """An upper bound of the squared distance from the AEP that heyoka's ``lost`` event
-    polynomial can reach on any step of a run (circular problem, canonical units).
-
-    On step i (length h, expanded about its start) heyoka's event polynomial is the Taylor
-    series of g = (x - x0)^2 + y^2 [+ z^2] - r_lost2 truncated at the integrator's order n:
-    g_k = sum_{j <= k} (a_j a_{k-j} + b_j b_{k-j} [+ ...]) for k >= 1, with a_j, b_j the
-    coefficients of x - x0 and y (Biscani & Izzo 2021, Sec. 4: events are the roots of the
-    series of g on the step). For 0 <= tau <= h each truncated convolution is bounded by the
-    full product of the absolute series, so g(tau) + r_lost2 <= A(h)^2 + B(h)^2 [+ C(h)^2],
-    A(h) = |a_0| + sum_k |a_k| h^k. The step length is enlarged by 1e-9 relative (the step's
-    recorded end is a rounded time); the sums of non-negative terms carry a relative rounding
-    error below 1e-13, which the caller's margin covers.
-
-    Parameters
-    ----------
-    times : numpy.ndarray
-        ``(n_steps + 1,)`` step boundaries (canonical time).
-    tcs : numpy.ndarray
-        ``(n_steps, n_state, order + 1)`` the steps' Taylor coefficients.
-    x0 : float
-        The AEP's x (canonical).
-    n_pos : int
-        2 (planar) or 3 (spatial): the position states, first in the state.
-
-    Returns
-    -------
-    float
-        The bound (canonical length squared); NaN or infinite when a coefficient is.
-    """
-    if not _COMPILED_REACH:
-        try:
-            from numba import njit
-
-            _COMPILED_REACH.append(njit(cache=True, nogil=True)(_lost_reach_py))
-        except ImportError:  # pragma: no cover
-            _COMPILED_REACH.append(_lost_reach_py)
-    return float(_COMPILED_REACH[0](times, tcs, float(x0), int(n_pos)))

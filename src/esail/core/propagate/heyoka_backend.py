@@ -292,7 +292,7 @@ class HeyokaBackend(FastPaths, Backend):
                 left = self.max_steps - n
                 gr = sp.grid
                 if rec is not None:
-                    out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec)
+                    out = ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec.step)
                 elif gr is not None and len(gr):
                     m = len(gr)
                     g = np.empty(m + 2)
@@ -361,7 +361,7 @@ class HeyokaBackend(FastPaths, Backend):
         ``pts`` from ``gi``), or plain. Returns heyoka's outcome tuple and the next grid index."""
         ta = self.ta
         if rec is not None:
-            return ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec), gi
+            return ta.propagate_until(sp.t_end, max_steps=left, write_tc=True, callback=rec.step), gi
         if gi < len(pts):
             rest = pts[gi:]
             g = np.concatenate(([float(ta.time)], rest, [sp.t_end] if rest[-1] != sp.t_end else []))

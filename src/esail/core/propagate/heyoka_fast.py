@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from .results import STATUS_SUCCESS, STATUS_TERMINAL_EVENT, DenseOutput, PropagationResult
-from .taylor import TaylorRecorder, evaluate
+from .taylor import TaylorRecorder, evaluate_into
 
 __all__ = ["FastPaths", "TAYLOR_GRID_MIN"]
 
@@ -109,7 +109,7 @@ class FastPaths:
         try:
             if long:
                 rec = TaylorRecorder(ta)
-                out = ta.propagate_until(t1, max_steps=self.max_steps, write_tc=True, callback=rec)
+                out = ta.propagate_until(t1, max_steps=self.max_steps, write_tc=True, callback=rec.step)
             elif at_t0 and rest[-1] == t1:   # the grid from t0 to t1 itself
                 out = ta.propagate_grid(grid, max_steps=self.max_steps)
             else:
@@ -133,16 +133,16 @@ class FastPaths:
             k = int(np.searchsorted(rest if sgn > 0 else -rest, sgn * t_b,
                                     side="right" if stop[0] == STATUS_SUCCESS else "left"))
             ys = np.empty((k + at_t0, len(y0)))
-            if k:
-                evaluate(seg.times, seg.tcs, rest[:k], out=ys[at_t0:])
+            if k and not evaluate_into(seg.times, seg.tcs, rest[:k], ys[at_t0:]):
+                return None                  # a non-finite grid state: the general loop cuts there
         else:
             states = out[5]
             k = min(len(states) - 1, len(rest))
             ys = states[:k + 1] if at_t0 else states[1:k + 1]
+            if not math.isfinite(ys.sum()):      # a non-finite grid state: the general loop cuts there
+                return None
         if at_t0:
             ys[0] = y0
-        if not math.isfinite(ys.sum()):      # a non-finite grid state: the general loop cuts there
-            return None
         res = self._fast_result(y0, t0, stop, int(out[3]), (np.array(grid[:k + at_t0]), ys))
         if dense:
             res.__dict__["dense"] = DenseOutput([(t0, seg.times[-1], seg)], len(y0))

@@ -1,0 +1,241 @@
+"""Compiled passes of a constant-wind closed-loop run (:func:`esail.equilibria.simulate`).
+
+* :func:`one_leg_run` -- the samples' distance and lightness number, the times, both Hermite maxima
+  and the square-root integral of a one-leg run in one compiled call (the passes of
+  :mod:`.kernels` and :mod:`.hermite`, operation for operation).
+* :func:`postprocess_one_leg` -- ``sampling.postprocess_legs`` of such a run through that call.
+* :func:`lost_reach` -- how far a run's steps can reach from the AEP: the proof that the ``lost``
+  event could not have fired on a run integrated without it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..constants import AU
+from . import kernels as kern
+from .sampling import scales
+
+__all__ = ["one_leg_run", "postprocess_one_leg", "lost_reach"]
+
+_g_of = kern._g_of_py
+
+
+def _one_leg_run_py(y, s, t_unit, base, q_cap, consts, t, out, offset, gl):  # pragma: no cover  (numba)
+    """:func:`_one_leg_py`, the two Hermite maxima and the square-root integral of D^2 of a one-leg
+    run in one call: ``t`` = s T (``t[0]`` = 0), ``out`` the 7 rows of :func:`circular_samples`,
+    ``gl`` the quadrature's basis and weights; returns (max D^2, its time, max g, integral of D),
+    the operations of ``postprocess_legs`` (each pass the same compiled function)."""
+    m = s.shape[0]
+    for j in range(m):
+        t[j] = s[j] * t_unit
+    t[0] = 0.0
+    _one_leg_rows(y, base, q_cap[0], q_cap[1], consts, out, offset)
+    d2, dd2, g, gd = out[0], out[1], out[5], out[6]
+    dmax2, t_dmax = _hmax(t, d2[:-1], d2[1:], dd2[:-1], dd2[1:])
+    gmax, _ = _hmax(t, g[:-1], g[1:], gd[:-1], gd[1:])
+    return dmax2, t_dmax, gmax, _hsqrt(t, d2, dd2, gl[0], gl[1])
+
+
+def _one_leg_rows_py(y, base, q, cap, consts, out, offset):  # pragma: no cover  (compiled by numba)
+    """:func:`_one_leg_py` without the leg of each sample (all 0): the same operations, in loops
+    of one kind each (the square roots and the clips then vectorize)."""
+    m, n = y.shape
+    nv = n // 2
+    b0, k1, k2, x0 = base[1], base[2], base[3], base[4]
+    scale, conv, b_ref = consts[:3], consts[3], consts[4]
+    d2s, dd2s, dist, beta, bnom, g, gd = out
+    sc0, sc1 = scale[0], scale[1]
+    for j in range(m):
+        dx = y[j, 0] - x0
+        dy = y[j, 1]
+        s2 = dx * dx + dy * dy
+        sd = dx * y[j, nv] + dy * y[j, nv + 1]
+        if nv == 3:
+            dz = y[j, 2]
+            s2 += dz * dz
+            sd += dz * y[j, nv + 2]
+        d2s[j] = s2 * sc0
+        dd2s[j] = sd * sc1
+    for j in range(m):
+        dist[j] = math.sqrt(d2s[j])
+    for j in range(m):
+        beta[j], bnom[j], g[j], gd[j] = _g_of(y[j, 0] - x0, y[j, nv], b0, q, cap, k1, k2, conv, b_ref)
+    for j in range(m):
+        offset[j, 0] = (y[j, 0] - x0) * scale[2]
+        offset[j, 1] = y[j, 1] * scale[2]
+        offset[j, 2] = (y[j, 2] if nv == 3 else 0.0) * scale[2]
+
+
+_one_leg_rows = _one_leg_rows_py
+_hmax = _hsqrt = None
+_COMPILED_RUN: list = []
+
+
+def one_leg_run(y: np.ndarray, s: np.ndarray, t_unit: float, base: np.ndarray, q_cap: np.ndarray,
+                consts: tuple) -> tuple:
+    """:func:`circular_leg_samples` of a one-leg run (a constant wind without a derivative gain)
+    with the times and both Hermite maxima, in one compiled call: the numbers of
+    ``sampling.postprocess_legs`` with one leg, operation for operation (tested bit for bit).
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        (m, n_state) canonical states, m >= 2.
+    s : numpy.ndarray
+        (m,) canonical times of the samples.
+    t_unit : float
+        The time unit T [s] (t = s T).
+    base : numpy.ndarray
+        (5,) mu, beta0, k1, k2 (0), x0.
+    q_cap : numpy.ndarray
+        (2,) the feedforward factor and the cap (over beta0).
+    consts : tuple
+        (scale, conv, b_ref) as :func:`circular_leg_samples`.
+
+    Returns
+    -------
+    t : numpy.ndarray
+        (m,) times [s], ``t[0]`` = 0.
+    keep : numpy.ndarray
+        (3, m) distance [m], beta and beta_nominal.
+    offset : numpy.ndarray
+        (m, 3) offset from the AEP [m].
+    work : numpy.ndarray
+        (4, m) D^2 [m^2], dD^2/dt [m^2/s], g and dg/dt: this thread's scratch, valid until its
+        next call.
+    maxima : tuple of float
+        (max D^2 [m^2], its time [s], max g) of the cubic Hermite interpolants, and the integral
+        of sqrt(D^2) over [t[0], t[-1]] [m s] (:func:`~esail.equilibria.hermite.hermite_sqrt_integral`).
+    """
+    if not _COMPILED_RUN:
+        _compile_one_leg_run(y, s, base, q_cap, consts)
+    from .hermite import _GL_B, _GL_W
+
+    m = len(y)
+    scale, conv, b_ref = consts
+    c = np.array([scale[0], scale[1], scale[2], conv, b_ref], dtype=float)
+    t, keep, offset = np.empty(m), np.empty((3, m)), np.empty((m, 3))
+    work = kern._scratch(4, m)
+    out = (work[0], work[1], keep[0], keep[1], keep[2], work[2], work[3])
+    maxima = _COMPILED_RUN[0](y, s, float(t_unit), base, q_cap, c, t, out, offset, (_GL_B, _GL_W))
+    return t, keep, offset, work, maxima
+
+
+def _compile_one_leg_run(y: np.ndarray, s: np.ndarray, base: np.ndarray, q_cap: np.ndarray, consts: tuple) -> None:
+    """Compile :func:`_one_leg_run_py` (numba, cached on disk) with the compiled passes it calls:
+    the Hermite maximum and square-root integral of :mod:`.hermite` (the same compiled functions,
+    so the same operations) and the leg pass's ``_g_of``."""
+    from .hermite import _kernels as hermite_kernels
+
+    global _one_leg_rows, _hmax, _hsqrt, _g_of
+    try:
+        from numba import njit
+    except ImportError:  # pragma: no cover
+        _hmax, _hsqrt = hermite_kernels()
+        _COMPILED_RUN.append(_one_leg_run_py)
+        return
+    kern.circular_leg_samples(y[:2], s[:2], s[:2], base, q_cap.reshape(2, 1), consts, False)   # compiles _g_of
+    _g_of = kern._g_of
+    _hmax, _hsqrt = hermite_kernels()
+    _one_leg_rows = njit(nogil=True)(_one_leg_rows_py)
+    _COMPILED_RUN.append(njit(cache=True, nogil=True)(_one_leg_run_py))
+
+
+def postprocess_one_leg(aep: Any, s: np.ndarray, y: np.ndarray, pars: np.ndarray) -> dict[str, Any]:
+    """``sampling.postprocess_legs`` of a circular run of one leg without a derivative gain (a
+    constant wind), with ``t_of`` = s T: the samples' pass, the times, both maxima and the
+    square-root integral in one compiled call (:func:`one_leg_run`); the same numbers, bit for bit
+    (tested).
+
+    Parameters
+    ----------
+    aep : Aep
+        The equilibrium point.
+    s : numpy.ndarray
+        (m,) canonical times of the samples, increasing, m >= 2.
+    y : numpy.ndarray
+        (m, n_state) canonical states at the samples.
+    pars : numpy.ndarray
+        The run's parameter row (:data:`~esail.equilibria.kernels.CIRCULAR_PARS`; k2 = 0).
+
+    Returns
+    -------
+    dict
+        The fields of ``sampling.postprocess``.
+    """
+    sc = scales(aep.mass_ratio)
+    consts = (np.array([AU**2, 2 * AU**2 / sc.time, AU]), 1.0 / sc.time, aep.beta0)
+    t, keep, offset, _, (dmax2, t_dmax, gmax, d_int) = one_leg_run(
+        np.ascontiguousarray(y, dtype=float), s, sc.time, pars[:5], pars[5:7], consts)
+    distance = keep[0]
+    mean_d = d_int / (t[-1] - t[0]) if t[-1] > t[0] else float(distance[0])
+    return dict(t=t, offset=offset, distance=distance, beta=keep[1], beta_nominal=keep[2],
+                max_distance=math.sqrt(max(dmax2, 0.0)), t_max_distance=t_dmax, mean_distance=mean_d,
+                max_beta_variation=math.sqrt(max(gmax, 0.0)) / aep.beta0, t_end=float(t[-1]))
+
+
+# --- how far the steps of a run can reach from the AEP (the ``lost`` event without the event) -------
+def _lost_reach_py(times, tcs, x0, n_pos):  # pragma: no cover  (compiled by numba)
+    """The largest ``sum_q (sum_k |a_qk| H^k)^2`` over the steps (see :func:`lost_reach`)."""
+    n_steps, _, n_c = tcs.shape
+    worst = 0.0
+    for i in range(n_steps):
+        big_h = abs(times[i + 1] - times[i]) * (1.0 + 1e-9)
+        tot = 0.0
+        for q in range(n_pos):
+            a = abs(tcs[i, q, n_c - 1])
+            for k in range(n_c - 2, 0, -1):
+                a = a * big_h + abs(tcs[i, q, k])
+            a = a * big_h + abs(tcs[i, q, 0] - (x0 if q == 0 else 0.0))
+            tot += a * a
+        if tot != tot:              # NaN: nothing is proved
+            return tot
+        worst = max(worst, tot)
+    return worst
+
+
+_COMPILED_REACH: list = []
+
+
+def lost_reach(times: np.ndarray, tcs: np.ndarray, x0: float, n_pos: int) -> float:
+    """An upper bound of the squared distance from the AEP that heyoka's ``lost`` event
+    polynomial can reach on any step of a run (circular problem, canonical units).
+
+    On step i (length h, expanded about its start) heyoka's event polynomial is the Taylor
+    series of g = (x - x0)^2 + y^2 [+ z^2] - r_lost2 truncated at the integrator's order n:
+    g_k = sum_{j <= k} (a_j a_{k-j} + b_j b_{k-j} [+ ...]) for k >= 1, with a_j, b_j the
+    coefficients of x - x0 and y (Biscani & Izzo 2021, Sec. 4: events are the roots of the
+    series of g on the step). For 0 <= tau <= h each truncated convolution is bounded by the
+    full product of the absolute series, so g(tau) + r_lost2 <= A(h)^2 + B(h)^2 [+ C(h)^2],
+    A(h) = |a_0| + sum_k |a_k| h^k. The step length is enlarged by 1e-9 relative (the step's
+    recorded end is a rounded time); the sums of non-negative terms carry a relative rounding
+    error below 1e-13, which the caller's margin covers.
+
+    Parameters
+    ----------
+    times : numpy.ndarray
+        ``(n_steps + 1,)`` step boundaries (canonical time).
+    tcs : numpy.ndarray
+        ``(n_steps, n_state, order + 1)`` the steps' Taylor coefficients.
+    x0 : float
+        The AEP's x (canonical).
+    n_pos : int
+        2 (planar) or 3 (spatial): the position states, first in the state.
+
+    Returns
+    -------
+    float
+        The bound (canonical length squared); NaN or infinite when a coefficient is.
+    """
+    if not _COMPILED_REACH:
+        try:
+            from numba import njit
+
+            _COMPILED_REACH.append(njit(cache=True, nogil=True)(_lost_reach_py))
+        except ImportError:  # pragma: no cover
+            _COMPILED_REACH.append(_lost_reach_py)
+    return float(_COMPILED_REACH[0](times, tcs, float(x0), int(n_pos)))
