@@ -55,7 +55,7 @@ ESCAPE_RADIUS = 100.0 * AU
 #: 8 and 16 au) finds the same six minima (docs/transfer.md), in some three times the time.
 ESCAPE_SEARCH = {"fall_aphelia": (8.0 * AU,), "dive": False, "seeds": 1}
 
-PHOTON_SEEDS_AU = (1.5, 0.7)   # where the photon chains start cold (outside and inside 1 au)
+PHOTON_SEEDS_AU = (1.26, 0.83)   # where the photon chains start cold (outside and inside 1 au): cheap cold starts
 CHAIN_WORK = 2.5e4             # integration work of one continuation step (a verified step takes ~1e4)
 H_NAME = "H (maximised Hamiltonian, H/H(t0) - 1)"
 
@@ -192,8 +192,9 @@ def _free_phase(z: tuple[float, ...]) -> np.ndarray:
 def photon_chains(r0: float, radii: np.ndarray, a_c: float) -> dict[int, Any]:
     """Minimum-time transfers of an ideal photon sail from the circle r0 to the circles of
     ``radii``, along two continuation chains (outside and inside r0), each started cold at the
-    radius nearest :data:`PHOTON_SEEDS_AU` and continued both ways, each step from its verified
-    neighbour with a budget of :data:`CHAIN_WORK`; a direction stops at its first failed step.
+    radius nearest :data:`PHOTON_SEEDS_AU` and continued both ways by :func:`_chain_step` (each
+    solve from a secant prediction, with a budget of :data:`CHAIN_WORK`); a direction stops at
+    its first failed step.
 
     Parameters
     ----------
@@ -211,10 +212,6 @@ def photon_chains(r0: float, radii: np.ndarray, a_c: float) -> dict[int, Any]:
     """
     from ..transfer.spatial import circular_orbit, min_time_transfer_3d
 
-    def solve(i: int, guess: Any = None):
-        kw = {} if guess is None else {"guess": _free_phase(guess.z), "max_work": CHAIN_WORK}
-        return min_time_transfer_3d(circular_orbit(r0), circular_orbit(float(radii[i])), a_c, "photon", **kw)
-
     out: dict[int, Any] = {}
     outer = [int(i) for i in np.argsort(radii) if radii[i] > r0]
     inner = [int(i) for i in np.argsort(-radii) if radii[i] < r0]
@@ -222,13 +219,47 @@ def photon_chains(r0: float, radii: np.ndarray, a_c: float) -> dict[int, Any]:
         if not chain:
             continue
         k = int(np.argmin(np.abs(radii[chain] / AU - seed_au)))
-        out[chain[k]] = solve(chain[k])
+        out[chain[k]] = seed = min_time_transfer_3d(circular_orbit(r0), circular_orbit(float(radii[chain[k]])),
+                                                    a_c, "photon")
         for part in (chain[k + 1:], chain[:k][::-1]):
-            for prev, i in zip([chain[k], *part], part):
-                if not out[prev].success:
+            path = [(float(radii[chain[k]]), _free_phase(seed.z))] if seed.success else []
+            for i in part:
+                if not path:
                     break
-                out[i] = solve(i, out[prev])
+                out[i] = _chain_step(r0, a_c, path, float(radii[i]))
+                if not out[i].success:
+                    break
     return out
+
+
+#: Halvings of a failed chain step at most (down to an eighth of the step). Measured: the step from
+#: 0.396 to 0.348 au fails from its neighbour's solution, and in steps of 0.006 au (an eighth)
+#: the family goes on to 0.300 au.
+CHAIN_HALVINGS = 3
+
+
+def _chain_step(r0: float, a_c: float, path: list, r1: float) -> Any:
+    """The photon transfer to the circle r1 [m] from the verified ``path`` [(radius, z), ...]
+    (extended in place with every solution on the way): predicted by the secant of the last two
+    solutions, and where that fails, by halving the step towards r1 (:data:`CHAIN_HALVINGS`
+    times at most); the last result (verified, or the failure)."""
+    from ..transfer.spatial import circular_orbit, min_time_transfer_3d
+
+    targets, res = [r1], None
+    while targets:
+        r = targets[-1]
+        (ra, za), (rb, zb) = path[-2] if len(path) > 1 else path[-1], path[-1]
+        guess = zb + (zb - za) * (r - rb) / (rb - ra) if rb != ra else zb
+        res = min_time_transfer_3d(circular_orbit(r0), circular_orbit(r), a_c, "photon", guess=guess,
+                                   max_work=CHAIN_WORK)
+        if res.success:
+            path.append((r, _free_phase(res.z)))
+            targets.pop()
+        elif len(targets) <= CHAIN_HALVINGS:
+            targets.append(0.5 * (rb + r))
+        else:
+            break
+    return res
 
 
 def _photon_contrast(ctx: PartContext, st13) -> None:

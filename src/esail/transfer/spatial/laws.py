@@ -17,10 +17,24 @@ the primer cone angle delta in [0, pi] (Eq. 23 with |sin delta|)::
 On a mode of a planar law (:class:`esail.transfer.hamiltonian.Mode`) the maximum is
 ``k0_r lam_rad + |k0_theta| lam_perp + k1 |lam_v|`` (the planar modes with delta < 0 fold onto
 those with delta > 0). The ideal photon sail (thrust along the normal, a_c (r_E/r)^2
-cos^2(pitch)) has one always-on mode with the classical optimal pitch,
+cos^2(pitch)) thrusts with the classical optimal pitch,
 tan(alpha*) = 2 sin(delta)/(3 cos(delta) + sqrt(9 cos^2(delta) + 8 sin^2(delta))); written with
 P = lam_perp^2 its maximised H' is a smooth function of (lam_rad, P) away from the anti-Sun
-primer, so one expression covers every attitude.
+primer, so one expression covers every other attitude.
+
+At the anti-Sun primer (lam_rad < 0, P = 0) the photon H' goes as (4/27) P^(3/2) / lam_rad^2,
+which is not analytic in the state where P is the square of a signed quantity crossing zero: on
+every coplanar extremal whose primer turns through the sunward direction. A Taylor step across
+that point has an error its own estimate does not see, and so do steps that pass within ~1e-4 rad
+of it (measured on a 0.83 au extremal, against DOP853 at rtol 1e-13: 1e-6 through the point,
+4e-7 and 1e-8 at 5e-5 and 1.7e-4 rad, 5e-13 at 1.7e-3 rad). So the photon law has a second mode,
+a coast inside the cone of half-angle :data:`PHOTON_TIP_CONE` about the anti-Sun direction,
+entered and left by the modes' exit events like a switch of the E-sail laws, with the tangents'
+saltation there: the coast's H has no P^(3/2), and the integration restarts on the cone's edge,
+where the photon H' is analytic. Inside the cone the optimal thrust is at most
+(4/9) PHOTON_TIP_CONE^2 a_c (r_E/r)^2 (4.4e-7 a_c) and H' at most (4/27) PHOTON_TIP_CONE^3 |lam_v|
+(1.5e-10 |lam_v|): the boundary residual at fixed unknowns moves by ~1e-10, the flight time by
+less than the shooting tolerance (docs/transfer.md).
 """
 
 from __future__ import annotations
@@ -37,13 +51,21 @@ from ..hamiltonian import ControlLaw, RadialLaw, law_for
 from ...errors import InputError, check_range
 
 __all__ = ["STATE_NAMES", "N_STATE", "PAR_NAMES", "SpatialMode", "SpatialLaw", "spatial_law",
-           "spatial_hamiltonian", "exit_event", "primer_split", "photon_pitch"]
+           "spatial_hamiltonian", "exit_event", "primer_split", "photon_pitch", "PHOTON_TIP_CONE"]
 
 STATE_NAMES = ("x", "y", "z", "vx", "vy", "vz", "lx", "ly", "lz", "lvx", "lvy", "lvz")
 N_STATE = len(STATE_NAMES)
 PAR_NAMES = ("a_c", "k0_r", "k0_p", "k1", "e_r", "e_p", "e_abs")
 N_PAR = len(PAR_NAMES)
 KINDS = ("axial", "perp", "photon", "off")
+#: Half-angle [rad] of the cone about the anti-Sun direction in which the photon law coasts (the
+#: module docstring): small enough that the thrust left out (4.4e-7 a_c at most) moves an extremal
+#: by less than the shooting tolerance, large enough that the Taylor steps outside it are accurate.
+PHOTON_TIP_CONE = 1e-3
+#: The coast's own half-angle, 0.1% wider: an arc whose exit event is exactly zero where it starts
+#: misses a zero within its first Taylor step (heyoka 7, measured: g = x (2a - x) from x = 0
+#: never stops at x = 2a), and the coast's event is the negative of the one that started it.
+_PHOTON_COAST_CONE = 1.001 * PHOTON_TIP_CONE
 
 
 def primer_split(y: Sequence[Any], ops: Any) -> tuple[Any, Any, Any, Any]:
@@ -106,11 +128,7 @@ def spatial_hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: 
     h_ballistic = lx * vx + ly * vy + lz * vz - (lvx * x + lvy * yy + lvz * z) * inv_r3
     scale = inv_r if exponent == 1.0 else inv_r * inv_r if exponent == 2.0 else inv_r ** float(exponent)
     if kind == "photon":
-        # tan(alpha*) lam_perp = 2 P / q, tan^2 = 4 P / q^2, q = 3 lam_rad + sqrt(9 lam_rad^2 + 8 P)
-        q = 3.0 * lam_rad + ops.sqrt(9.0 * lam_rad * lam_rad + 8.0 * perp2)
-        t2 = 4.0 * perp2 / (q * q)
-        one_t2 = 1.0 + t2
-        h_prime = p[0] * scale * (lam_rad + 2.0 * perp2 / q) / (one_t2 * ops.sqrt(one_t2))
+        h_prime = p[0] * scale * _photon_h(lam_rad, perp2, ops)
     elif kind == "off":     # no thrust term at all: |lam_v| would limit the Taylor steps where lam_v -> 0
         return h_ballistic
     elif kind == "perp":
@@ -121,6 +139,25 @@ def spatial_hamiltonian(y: Sequence[Any], p: Sequence[Any], ops: Any, exponent: 
     else:
         h_prime = p[0] * scale * (p[1] * lam_rad + p[3] * lam)
     return h_ballistic + h_prime
+
+
+def _photon_h(lam_rad: Any, perp2: Any, ops: Any) -> Any:
+    """max over the pitch of cos^2(alpha) (lam_rad cos(alpha) + lam_perp sin(alpha)), P = lam_perp^2.
+
+    With s = sqrt(9 lam_rad^2 + 8 P) and u = s + 3 lam_rad, the optimal pitch has
+    tan(alpha*) = 2 lam_perp / u and cos^2(alpha*) = 2 u / (3 (s + lam_rad)), so the maximum is
+    (2/3)^(3/2) / 4 u^(3/2) / sqrt(s + lam_rad). On the sunward side u = 8 P / (s - 3 lam_rad) is
+    small and s + 3 lam_rad cancels; u = (w^2 + 8 P) / (2 s) with w = s + 3 lam_rad is the same
+    number (u (s - 3 lam_rad) = 8 P) to a relative 1e-16 everywhere, in the Taylor coefficients
+    too (w enters squared), and s + lam_rad >= 2 |lam_rad| never cancels.
+    """
+    s = ops.sqrt(9.0 * lam_rad * lam_rad + 8.0 * perp2)
+    w = s + 3.0 * lam_rad
+    u = (w * w + 8.0 * perp2) / (2.0 * s)
+    return _PHOTON_C * u * ops.sqrt(u / (s + lam_rad))
+
+
+_PHOTON_C = math.sqrt(8.0 / 27.0) / 4.0     # (2/3)^(3/2) / 4
 
 
 def exit_event(y: Sequence[Any], p: Sequence[Any], ops: Any, perp: bool) -> Any:
@@ -200,7 +237,7 @@ class SpatialMode:
 
     @functools.cached_property
     def event(self) -> tuple[float, float, float]:
-        if self.kind == "photon" or self.half_width >= math.pi:
+        if self.half_width >= math.pi:
             return 0.0, 0.0, -1.0          # never zero: g = |lam_v|
         s = math.sin(self.centre) if self.perp_event else 0.0
         return math.cos(self.centre), s, math.cos(self.half_width)
@@ -241,7 +278,9 @@ class SpatialLaw:
             self.name = name or "photon"
             self.exponent = 2.0
             self.kind = "photon"
-            self.modes: tuple[SpatialMode, ...] = (SpatialMode("on", 1.0, 0.0, 0.0, 0.0, 0.0, math.pi, "photon"),)
+            self.modes: tuple[SpatialMode, ...] = (
+                SpatialMode("on", 1.0, 0.0, 0.0, 0.0, 0.0, math.pi - PHOTON_TIP_CONE, "photon"),
+                SpatialMode("anti-Sun coast", 0.0, 0.0, 0.0, 0.0, math.pi, _PHOTON_COAST_CONE, "off"))
         else:
             self.name = name or planar.name
             self.exponent = float(planar.exponent)
@@ -265,7 +304,7 @@ class SpatialLaw:
     @property
     def thrust_off_angle(self) -> float:
         """delta [rad] above which the thrust is off (pi: never)."""
-        return math.pi if self.planar is None else self.planar.thrust_off_angle
+        return math.pi - PHOTON_TIP_CONE if self.planar is None else self.planar.thrust_off_angle
 
     @property
     def transverse_max(self) -> float:
@@ -294,7 +333,7 @@ class SpatialLaw:
                     "a_r": c["a_r"], "a_p": np.abs(c["a_theta"])}
         a = photon_pitch(d)
         mag = np.cos(a) ** 2
-        on = (d < math.pi).astype(float)
+        on = (d < math.pi - PHOTON_TIP_CONE).astype(float)
         return {"tau": on, "alpha": a, "alpha_n": a, "a_r": on * mag * np.cos(a), "a_p": on * mag * np.sin(a)}
 
     def smoothed(self, eps: float) -> "SpatialLaw":
