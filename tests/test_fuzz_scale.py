@@ -39,8 +39,9 @@ def test_count_examples_reads_the_statistics():
 def test_fuzzing_at_scale():
     env = {**os.environ, "ESAIL_FUZZ_SCALE": SCALE}
     t0 = time.monotonic()
-    proc = subprocess.run([sys.executable, "-m", "pytest", *FILES, "-q", "-p", "no:cacheprovider", "-m", "not slow",
-                           "--hypothesis-show-statistics"], cwd=ROOT, env=env, capture_output=True, text=True,
+    # -n 0: in one process, so that hypothesis' statistics are printed where count_examples reads them
+    proc = subprocess.run([sys.executable, "-m", "pytest", *FILES, "-q", "-n", "0", "-p", "no:cacheprovider",
+                           "-m", "not slow", "--hypothesis-show-statistics"], cwd=ROOT, env=env, capture_output=True, text=True,
                           timeout=HANG_S)
     n = count_examples(proc.stdout)
     failed = re.findall(r"^(?:FAILED|ERROR) \S+", proc.stdout, flags=re.M)
