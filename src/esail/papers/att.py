@@ -217,7 +217,7 @@ def removal(ctx: PartContext) -> None:
              f"; at 10 deg Eq. (42) asks {ratio[np.argmin(np.abs(fine - a10))] - 1:+.1%} more modulation.")
 
 
-@ATT.part("Torque removal in closed loop (beyond the paper)", cost=5.0)
+@ATT.part("Torque removal in closed loop (beyond the paper)", cost=3.2)
 def closed_loop(ctx: PartContext) -> None:
     from ..attitude import from_case, simulate_attitude
     from ..plotting.attitude import plot_closed_loop_azimuth, plot_closed_loop_pitch
@@ -331,7 +331,7 @@ def flying(ctx: PartContext) -> None:
 
 
 @ATT.part("Flying MT's Earth-Mars transfer at a_c = 0.1 mm/s^2 with the Table 1 sails (issue 19, beyond the papers)",
-          cost=9.3)
+          cost=5.0)
 def flying_low(ctx: PartContext) -> None:
     from .att_fly import fly_part
 

@@ -290,7 +290,7 @@ def control_law(ctx: PartContext) -> None:
                "Eq. 42) is never used.", fig)
 
 
-@MT.part("Minimum-time transfers (Sec. 5: Figs. 13-18, Eq. 49)", cost=5.7)
+@MT.part("Minimum-time transfers (Sec. 5: Figs. 13-18, Eq. 49)", cost=2.5)
 def transfers(ctx: PartContext) -> None:
     from ..constants import AU
 
@@ -482,7 +482,7 @@ def spatial(ctx: PartContext) -> None:
 
 
 @MT.part("The 3-D solver: escapes to 100 au with a perihelion bound (beyond the paper)", independent=True,
-         cost=15.3)
+         cost=12.0)
 def spatial_escapes(ctx: PartContext) -> None:
     from .mt_spatial import escape_part
 
