@@ -74,13 +74,16 @@ def extremal():
 
 
 def test_0p83_au_primer_passes_through_the_cone(extremal) -> None:
-    """The extremal coasts once through the cone, and its primer there points at the Sun."""
+    """The extremal coasts once through the cone (a short arc whose primer points at the Sun), and
+    the result reports one thrust arc (the cone is the integration's, not a switch of the sail)."""
     res, prob, z = extremal
-    assert res.arc_modes == ("on", "anti-Sun coast", "on")
-    t_a, t_b = (t / HELIO.time for t in res.switch_times)
+    assert res.arc_modes == ("on",) and res.switch_times == ()
+    ex = prob.prop0.propagate(prob.initial_state(z), prob.split(z)[2])
+    assert [prob.law.modes[m].name for m in ex.modes] == ["on", "anti-Sun coast", "on"]
+    t_a, t_b = ex.switch_t
     assert 0.0 < t_b - t_a < 1e-2
-    ex = prob.prop0.propagate(prob.initial_state(z), 0.5 * (t_a + t_b))
-    assert primer_angle(ex.y1) > math.pi - PHOTON_TIP_CONE
+    mid = prob.prop0.propagate(prob.initial_state(z), 0.5 * (t_a + t_b))
+    assert primer_angle(mid.y1) > math.pi - PHOTON_TIP_CONE
 
 
 def test_0p83_au_extremal_meets_its_boundary_conditions_by_dop853(extremal) -> None:

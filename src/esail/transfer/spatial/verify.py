@@ -23,7 +23,7 @@ from .laws import SpatialLaw
 from .results import SpatialHistory, SpatialTransferResult
 from .shooting import SpatialProblem
 
-__all__ = ["accept", "build_result", "sample_history"]
+__all__ = ["accept", "build_result", "sample_history", "reported_arcs"]
 
 RESIDUAL_TOL = 1e-8
 H_TOL = 1e-7
@@ -171,14 +171,40 @@ def build_result(found: tuple[SpatialProblem, np.ndarray, np.ndarray] | None, la
     q, lam0, t1, qa = prob.split(z)
     scale = prob.costate_scale(z, ex.y1)
     hist = sample_history(prob, z, a_c, Q, samples)
+    switches, names = reported_arcs(law, ex.switch_t, ex.modes)
     nu0 = float(q[0]) if prob.nd else (float(prob.departure.nu) if hasattr(prob.departure, "nu") else nan)
     return SpatialTransferResult(
         True, TransferStatus.OK, "converged and verified", tof=t1 * HELIO.time, nu0=nu0,
-        nu1=float(qa[0]) if prob.na else nan, switch_times=tuple(t * HELIO.time for t in ex.switch_t),
-        arc_modes=tuple(law.modes[m].name for m in ex.modes), lam0=tuple(np.asarray(lam0) / scale),
+        nu1=float(qa[0]) if prob.na else nan, switch_times=tuple(t * HELIO.time for t in switches),
+        arc_modes=names, lam0=tuple(np.asarray(lam0) / scale),
         residual=float(np.max(np.abs(F))), h_drift=drift, structure_ok=ok, min_radius=float(np.min(hist.radius)),
         history=hist, z=tuple(float(x) for x in z), method=next((a.start for a in reversed(attempts) if a.verified), ""),
         wait=float(getattr(prob.departure, "wait", 0.0)), **common)
+
+
+def reported_arcs(law: SpatialLaw, switch_t: list[float], modes: list[int]) -> tuple[list[float], tuple[str, ...]]:
+    """The switches and arc names a result reports: the photon law's passes through its anti-Sun
+    cone (:data:`~.laws.PHOTON_TIP_CONE`, where the optimal thrust is at most 4.4e-7 a_c) are a
+    device of the integration, not switches of the sail: a photon extremal is reported as one
+    thrust arc. Other laws' arcs are reported as integrated.
+
+    Parameters
+    ----------
+    law : SpatialLaw
+        The law.
+    switch_t : list of float
+        The switch times of the extremal [-].
+    modes : list of int
+        The mode of each arc (one more than the switches).
+
+    Returns
+    -------
+    tuple
+        (switch times, arc names).
+    """
+    if law.planar is not None:
+        return list(switch_t), tuple(law.modes[m].name for m in modes)
+    return [], (law.modes[0].name,)     # the photon law: one thrust arc, whatever the cone's passes
 
 
 def _reachability(law: SpatialLaw, departure: Any, arrival: Any) -> str:
