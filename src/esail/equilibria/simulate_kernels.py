@@ -11,33 +11,39 @@
 from __future__ import annotations
 
 import math
+import threading
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
 from ..constants import AU
 from . import kernels as kern
+from .hermite import _GL_B, _GL_W
 from .sampling import scales
 
 __all__ = ["one_leg_run", "postprocess_one_leg", "lost_reach"]
 
 _g_of = kern._g_of_py
+_GL = np.vstack((_GL_B, _GL_W))     # the quadrature's basis (rows 0-3) and weights (row 4)
 
 
-def _one_leg_run_py(y, s, t_unit, base, q_cap, consts, t, out, offset, gl):  # pragma: no cover  (numba)
+def _one_leg_run_py(y, s, t_unit, base, q_cap, consts, keep, work, offset, gl):  # pragma: no cover  (numba)
     """:func:`_one_leg_py`, the two Hermite maxima and the square-root integral of D^2 of a one-leg
-    run in one call: ``t`` = s T (``t[0]`` = 0), ``out`` the 7 rows of :func:`circular_samples`,
-    ``gl`` the quadrature's basis and weights; returns (max D^2, its time, max g, integral of D),
-    the operations of ``postprocess_legs`` (each pass the same compiled function)."""
+    run in one call: ``keep`` (4, m) rows t = s T (``t[0]`` = 0), distance, beta, beta_nominal;
+    ``work`` (4, m) D^2, dD^2/dt, g, dg/dt; ``gl`` (5, n_nodes) the quadrature's basis (rows 0-3)
+    and weights (row 4); returns (max D^2, its time, max g, integral of D), the operations of
+    ``postprocess_legs`` (each pass the same compiled function)."""
     m = s.shape[0]
+    t = keep[0]
     for j in range(m):
         t[j] = s[j] * t_unit
     t[0] = 0.0
-    _one_leg_rows(y, base, q_cap[0], q_cap[1], consts, out, offset)
-    d2, dd2, g, gd = out[0], out[1], out[5], out[6]
+    d2, dd2, g, gd = work[0], work[1], work[2], work[3]
+    _one_leg_rows(y, base, q_cap[0], q_cap[1], consts, (d2, dd2, keep[1], keep[2], keep[3], g, gd), offset)
     dmax2, t_dmax = _hmax(t, d2[:-1], d2[1:], dd2[:-1], dd2[1:])
     gmax, _ = _hmax(t, g[:-1], g[1:], gd[:-1], gd[1:])
-    return dmax2, t_dmax, gmax, _hsqrt(t, d2, dd2, gl[0], gl[1])
+    return dmax2, t_dmax, gmax, _hsqrt(t, d2, dd2, gl[:4], gl[4])
 
 
 def _one_leg_rows_py(y, base, q, cap, consts, out, offset):  # pragma: no cover  (compiled by numba)
@@ -76,10 +82,11 @@ _COMPILED_RUN: list = []
 
 
 def one_leg_run(y: np.ndarray, s: np.ndarray, t_unit: float, base: np.ndarray, q_cap: np.ndarray,
-                consts: tuple) -> tuple:
-    """:func:`circular_leg_samples` of a one-leg run (a constant wind without a derivative gain)
-    with the times and both Hermite maxima, in one compiled call: the numbers of
-    ``sampling.postprocess_legs`` with one leg, operation for operation (tested bit for bit).
+                consts: np.ndarray) -> tuple:
+    """The samples' pass of :func:`~esail.equilibria.kernels.circular_leg_samples` for a one-leg
+    run (a constant wind without a derivative gain) with the times, both Hermite maxima and the
+    square-root integral, in one compiled call: the numbers of ``sampling.postprocess_legs`` with
+    one leg, operation for operation (tested bit for bit).
 
     Parameters
     ----------
@@ -93,15 +100,14 @@ def one_leg_run(y: np.ndarray, s: np.ndarray, t_unit: float, base: np.ndarray, q
         (5,) mu, beta0, k1, k2 (0), x0.
     q_cap : numpy.ndarray
         (2,) the feedforward factor and the cap (over beta0).
-    consts : tuple
-        (scale, conv, b_ref) as :func:`circular_leg_samples`.
+    consts : numpy.ndarray
+        (5,) l^2 [m^2], 2 l^2 / T [m^2/s], l [m], 1 / T [1/s] and the reference beta of the
+        variation (:func:`one_leg_consts`).
 
     Returns
     -------
-    t : numpy.ndarray
-        (m,) times [s], ``t[0]`` = 0.
     keep : numpy.ndarray
-        (3, m) distance [m], beta and beta_nominal.
+        (4, m) times [s] (``t[0]`` = 0), distance [m], beta and beta_nominal.
     offset : numpy.ndarray
         (m, 3) offset from the AEP [m].
     work : numpy.ndarray
@@ -113,19 +119,50 @@ def one_leg_run(y: np.ndarray, s: np.ndarray, t_unit: float, base: np.ndarray, q
     """
     if not _COMPILED_RUN:
         _compile_one_leg_run(y, s, base, q_cap, consts)
-    from .hermite import _GL_B, _GL_W
-
     m = len(y)
-    scale, conv, b_ref = consts
-    c = np.array([scale[0], scale[1], scale[2], conv, b_ref], dtype=float)
-    t, keep, offset = np.empty(m), np.empty((3, m)), np.empty((m, 3))
-    work = kern._scratch(4, m)
-    out = (work[0], work[1], keep[0], keep[1], keep[2], work[2], work[3])
-    maxima = _COMPILED_RUN[0](y, s, float(t_unit), base, q_cap, c, t, out, offset, (_GL_B, _GL_W))
-    return t, keep, offset, work, maxima
+    keep, offset = np.empty((4, m)), np.empty((m, 3))
+    work = _scratch(4 * m).reshape(4, m)
+    maxima = _COMPILED_RUN[0](y, s, float(t_unit), base, q_cap, consts, keep, work, offset, _GL)
+    return keep, offset, work, maxima
 
 
-def _compile_one_leg_run(y: np.ndarray, s: np.ndarray, base: np.ndarray, q_cap: np.ndarray, consts: tuple) -> None:
+@lru_cache(maxsize=16)
+def one_leg_consts(mass_ratio: float, beta0: float) -> tuple[float, np.ndarray]:
+    """The time unit T [s] and the constants of :func:`one_leg_run` for a problem (kept, read-only).
+
+    Parameters
+    ----------
+    mass_ratio : float
+        mu of the Sun-[Earth+Moon] problem [-].
+    beta0 : float
+        The reference lightness number of the variation [-].
+
+    Returns
+    -------
+    t_unit : float
+        T [s].
+    consts : numpy.ndarray
+        (5,) l^2 [m^2], 2 l^2 / T [m^2/s], l [m], 1 / T [1/s], beta0.
+    """
+    sc = scales(mass_ratio)
+    c = np.array([AU**2, 2 * AU**2 / sc.time, AU, 1.0 / sc.time, beta0])
+    c.flags.writeable = False
+    return sc.time, c
+
+
+_SCRATCH = threading.local()
+
+
+def _scratch(size: int) -> np.ndarray:
+    """A flat float work array of this thread, reused from call to call (a reshaped prefix is
+    C-contiguous; contents overwritten; valid until the next call in the thread)."""
+    buf = getattr(_SCRATCH, "buf", None)
+    if buf is None or len(buf) < size:
+        buf = _SCRATCH.buf = np.empty(max(size, 8192))
+    return buf[:size]
+
+
+def _compile_one_leg_run(y: np.ndarray, s: np.ndarray, base: np.ndarray, q_cap: np.ndarray, consts: np.ndarray) -> None:
     """Compile :func:`_one_leg_run_py` (numba, cached on disk) with the compiled passes it calls:
     the Hermite maximum and square-root integral of :mod:`.hermite` (the same compiled functions,
     so the same operations) and the leg pass's ``_g_of``."""
@@ -138,7 +175,8 @@ def _compile_one_leg_run(y: np.ndarray, s: np.ndarray, base: np.ndarray, q_cap: 
         _hmax, _hsqrt = hermite_kernels()
         _COMPILED_RUN.append(_one_leg_run_py)
         return
-    kern.circular_leg_samples(y[:2], s[:2], s[:2], base, q_cap.reshape(2, 1), consts, False)   # compiles _g_of
+    kern.circular_leg_samples(y[:2], s[:2], s[:2], base, q_cap.reshape(2, 1), (consts[:3], consts[3], consts[4]),
+                              False)   # compiles _g_of
     _g_of = kern._g_of
     _hmax, _hsqrt = hermite_kernels()
     _one_leg_rows = njit(nogil=True)(_one_leg_rows_py)
@@ -167,13 +205,12 @@ def postprocess_one_leg(aep: Any, s: np.ndarray, y: np.ndarray, pars: np.ndarray
     dict
         The fields of ``sampling.postprocess``.
     """
-    sc = scales(aep.mass_ratio)
-    consts = (np.array([AU**2, 2 * AU**2 / sc.time, AU]), 1.0 / sc.time, aep.beta0)
-    t, keep, offset, _, (dmax2, t_dmax, gmax, d_int) = one_leg_run(
-        np.ascontiguousarray(y, dtype=float), s, sc.time, pars[:5], pars[5:7], consts)
-    distance = keep[0]
+    t_unit, consts = one_leg_consts(aep.mass_ratio, aep.beta0)
+    keep, offset, _, (dmax2, t_dmax, gmax, d_int) = one_leg_run(
+        np.ascontiguousarray(y, dtype=float), s, t_unit, pars[:5], pars[5:7], consts)
+    t, distance = keep[0], keep[1]
     mean_d = d_int / (t[-1] - t[0]) if t[-1] > t[0] else float(distance[0])
-    return dict(t=t, offset=offset, distance=distance, beta=keep[1], beta_nominal=keep[2],
+    return dict(t=t, offset=offset, distance=distance, beta=keep[2], beta_nominal=keep[3],
                 max_distance=math.sqrt(max(dmax2, 0.0)), t_max_distance=t_dmax, mean_distance=mean_d,
                 max_beta_variation=math.sqrt(max(gmax, 0.0)) / aep.beta0, t_end=float(t[-1]))
 

@@ -188,11 +188,23 @@ def _evaluate_py(times, tcs, ts, out):  # pragma: no cover  (compiled by numba)
         for b in range(nb):
             hb[b] = ts[j_a + b] - t_i
         for q in range(n_state):
-            ab[:] = tcs[i, q, n_c - 1]
-            for k in range(n_c - 2, -1, -1):
-                ck = tcs[i, q, k]
+            if n_c == 16:
+                # heyoka's order at tol 1e-12 (15): a recurrence of constant length, which LLVM
+                # unrolls; the loop over the times then vectorizes with the value in registers
+                # (0.17 against 0.28 ms for 18 263 times; the same operations, bit for bit)
+                c = tcs[i, q]
                 for b in range(nb):
-                    ab[b] = ab[b] * hb[b] + ck
+                    x = hb[b]
+                    v = c[15]
+                    for k in range(14, -1, -1):
+                        v = v * x + c[k]
+                    ab[b] = v
+            else:
+                ab[:] = tcs[i, q, n_c - 1]
+                for k in range(n_c - 2, -1, -1):
+                    ck = tcs[i, q, k]
+                    for b in range(nb):
+                        ab[b] = ab[b] * hb[b] + ck
             for b in range(nb):
                 out[j_a + b, q] = ab[b]
             for b in range(nb):
