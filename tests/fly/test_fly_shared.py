@@ -43,10 +43,10 @@ def _same(a, b) -> bool:
 
 def test_fly_transfers_shares_only_the_same_flight_and_gives_each_its_own_bits(earth_mars, monkeypatch):
     sail = with_tether_inertia(from_case("att-sail-3"))
-    actuator = FlightOptions(coast="actuator", spin="held")
+    actuator = FlightOptions(coast="actuator", spin="held", rtol=1e-8)    # a loose tolerance: a short test
     cases = [(SteeringLaw(m_max=0.5, time_constant=DAY), actuator),
              (SteeringLaw(m_max=0.2, time_constant=DAY), actuator),         # the same flight: the need is ~2%
-             (SteeringLaw(m_max=0.5, time_constant=DAY), FlightOptions(spin="held")),   # the coast held: another
+             (SteeringLaw(m_max=0.5, time_constant=DAY), FlightOptions(spin="held", rtol=1e-8)),   # coast held: another
              (SteeringLaw(m_max=1e-3, time_constant=DAY), actuator)]        # the bound saturates: another
     own = [fly_transfer(earth_mars, sail, law, opts) for law, opts in cases]
     flown = []

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..constants import AU, DAY, DEG, G_SUN_1AU, HOUR, KM, MASS_RATIO_SUN_EARTH_MOON, MM_S2, NPA, YEAR
-from ..plotting import new_axes
+from .. import plotting  # lazy packages: the report's process imports no matplotlib or scipy
 from .base import Paper, PartContext, register_paper
 
 AEP = register_paper(Paper(
@@ -89,12 +89,12 @@ def linear_stability(ctx: PartContext) -> None:
                  f"{2 * math.pi / out_of_plane_frequency(a) * synodic_scales(a.mass_ratio).time / DAY:.1f} days): "
                  "z oscillates and does not affect stability, as Sec. III says.")
     k = np.linspace(0.0, 10.0, 401)
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_eigenvalues(eigenvalue_curves(aeps, k, 0.0), ax=ax)
     ax.set_ylim(-0.5, 3.0)
     ctx.figure("AEP-fig3", "Fig. 3", "Real parts of the closed-loop eigenvalues against k1 for P control (k2 = 0), "
                "a_c0 = 0.1, 0.3, 1 mm/s^2; k* dotted.", fig)
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_eigenvalues(eigenvalue_curves(aeps, k, 1.0), ax=ax)
     ax.set_ylim(-1.0, 3.0)
     ctx.figure("AEP-fig5", "Fig. 5", "Real parts of the closed-loop eigenvalues against k = k1 = k2 for PD control; "
@@ -171,14 +171,14 @@ def circular_control(ctx: PartContext) -> None:
              f"{d_steps / KM:.1f} km at its steps alone and {d_dense / KM:.1f} km on its dense output; esail (heyoka, "
              f"Hermite refinement of daily samples of its Taylor output) {p.max_distance / KM:.3f} km. Integration: "
              f"heyoka Taylor method, rtol 1e-12, {p.n_steps} steps (P) and {pd.n_steps} (PD).")
-    fig, (ax,) = new_axes(1, size=(5.5, 5.0))
+    fig, (ax,) = plotting.new_axes(1, size=(5.5, 5.0))
     plot_trajectory(p, ax=ax)
     ctx.figure("AEP-fig4", "Fig. 4", "Path relative to the AEP (rho_sun0 = 0.980521) in the ecliptic, P control k1 = 5, "
                "50 years from the insertion error of Eq. (28).", fig)
-    fig, (ax,) = new_axes(1, size=(5.5, 5.0))
+    fig, (ax,) = plotting.new_axes(1, size=(5.5, 5.0))
     plot_trajectory(pd, ax=ax)
     ctx.figure("AEP-fig6", "Fig. 6", "Path relative to the AEP, PD control k1 = k2 = 5, 50 years.", fig)
-    fig, (a1, a2) = new_axes(2)
+    fig, (a1, a2) = plotting.new_axes(2)
     plot_distance([p, pd], ["P, k1 = 5", "PD, k1 = k2 = 5"], ax=a1)
     plot_beta_variation([p, pd], ["P, k1 = 5", "PD, k1 = k2 = 5"], ax=a2)
     ctx.figure("AEP-distance", "Figs. 4 and 6 (time histories)", "Distance from the AEP (largest marked) and the "
@@ -233,11 +233,11 @@ def elliptic(ctx: PartContext) -> None:
              f"{100 * pdf.max_beta_variation:.2f} % (mostly the feedforward's +-{100 * e / (1 - e):.2f} %). The paper's "
              "numbers match the run without feedforward. At e = 0 the elliptic equations reduce to the circular ones "
              "(tested).")
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_scan(scan, ax=ax, published=(7.23e-4 * AU, 4.04e-4 * AU))
     ctx.figure("AEP-elliptic-f0", "Sec. IV-B (no figure in the paper)", "Largest distance in 50 years against the "
                "unknown initial true anomaly, P and PD; the paper's values dashed.", fig)
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_distance([p, pd, pf], ["P", "PD", "P with feedforward"], ax=ax)
     ctx.figure("AEP-elliptic", "Sec. IV-B (no figure in the paper)", "Distance from the pulsating AEP in the elliptic "
                "problem (f0 = 0).", fig)
@@ -293,12 +293,12 @@ def random_wind(ctx: PartContext) -> None:
     i = int(mc.table["max_distance"].to_numpy(dtype=float).argmax())
     run = monte_carlo_run(i, mc)
     const = simulate(aep_at_distance(RHO_FIG), Feedback(5.0, 0.0), run.duration)
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_radial_history(run, const, ax=ax)
     ctx.figure("AEP-fig7", "Fig. 7", f"Synodic x against time, rho_sun0 = 0.980521, V_max = 80 kV: constant pressure "
                f"(black), random pressure (blue; run {i} of the Monte Carlo, the one with the largest distance), AEP "
                "(green); saturated legs marked.", fig)
-    fig, (a1, a2) = new_axes(2)
+    fig, (a1, a2) = plotting.new_axes(2)
     plot_monte_carlo(mc, ax=a1)
     plot_voltage(run, ax=a2)
     ctx.figure("AEP-montecarlo", "Sec. IV-C (no figure in the paper)", "Left: the runs' largest and time-mean distances "
@@ -346,13 +346,13 @@ def tail(ctx: PartContext) -> None:
              f"(P = {best.p_below_saturation:.2e}, {best.p_below_saturation / study.rows[0].p_below_saturation:.1f} "
              "times the measured days'). The paper's distribution thus has a heavier lower tail than 2014-2026, or the "
              "paper's runs differ in a way it does not state.")
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_sensitivity(study, ax=ax, published=(176335 * KM, 26123 * KM))
     ctx.figure("AEP-tail", "Sec. IV-C (no figure in the paper)", "Monte Carlo distances against the probability of a "
                "saturating pressure, for the models listed above; the paper's global maximum (dashed) and mean "
                "(dotted).", fig)
     p = np.geomspace(0.05, 10.0, 300) * NPA
-    fig, (ax,) = new_axes(1)
+    fig, (ax,) = plotting.new_axes(1)
     plot_pressure_tail(pressure_tail(models[3:], labels[3:], p, law.saturation_pressure, data=data), ax=ax)
     ctx.figure("AEP-pressure", "Sec. III-B (no figure in the paper)", "Lower tail of the pressure models: the measured "
                "OMNI days (steps), the gamma and lognormal fits and the lognormal family; saturation pressure dashed. "

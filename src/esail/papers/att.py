@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..constants import AU, DEG, GM_SUN, HOUR, KM, RPH
-from ..plotting import new_axes
+from .. import plotting  # lazy packages: the report's process imports no matplotlib or scipy
 from .base import Paper, PartContext, register_paper
 
 ATT = register_paper(Paper(
@@ -130,12 +130,12 @@ def _free_motion_figures(ctx: PartContext, name: str, span: float, figs: tuple[s
     """Figs. 4-5 (sail 1) or 6-7 (sail 5): pitch angle and spin axis, then the thrust components."""
     from ..plotting.attitude import plot_axis, plot_pitch, plot_thrust
 
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_pitch(h, ax=a)
     plot_axis(h, ax=b)
     ctx.figure(f"ATT-fig{figs[0]}", f"Fig. {figs[0]}", f"Pitch angle and inertial components k_x, k_y of the spin "
                f"axis of {name} from alpha_n = 10 deg, delta_n = 90 deg, psi = 0, at rest; {span:g} s.", fig)
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_thrust(h, ax=a, component="xy")
     plot_thrust(h, ax=b, component="z")
     ctx.figure(f"ATT-fig{figs[1]}", f"Fig. {figs[1]}", f"Thrust components in the inertial frame (z: the Sun "
@@ -200,7 +200,7 @@ def removal(ctx: PartContext) -> None:
     curves = removal_curves({f"E-sail {i}": s for i, s in enumerate(sails.values(), start=1)}, alphas,
                             np.array([2.0, 4.0, 6.0, 8.0, 10.0]) * DEG)
     worst = float(np.max(np.abs((1 - curves.root) / (1 - curves.eq40[:, [20, 40, 60, 80, 100]]) - 1)))
-    fig, (a,) = new_axes(1, size=(5.5, 4.2))
+    fig, (a,) = plotting.new_axes(1, size=(5.5, 4.2))
     plot_removal(curves, ax=a)
     ctx.figure("ATT-fig9", "Fig. 9", "sigma1/sigma against the pitch angle for the five sails of Table 1: Eq. (40) "
                "(solid), Toivanen-Janhunen's Eq. (42) with the same small-angle slope (dotted), and the numerical "
@@ -239,7 +239,7 @@ def closed_loop(ctx: PartContext) -> None:
     ctx.table("E-sail 5 held at 10 deg, per law and start: the residual torque is the cycle average of the "
               "tether-by-tether torque over the uncontrolled one; predictions from the averaging theory.",
               CLOSED_LOOP_COLUMNS, rows)
-    fig, (a, b, c) = new_axes(3, size=(4.4, 3.8))
+    fig, (a, b, c) = plotting.new_axes(3, size=(4.4, 3.8))
     plot_closed_loop_pitch([runs[0]], ax=a, free=free, t_max=120.0)
     plot_closed_loop_pitch([runs[0], runs[1]], ax=b, offset=True, t_max=120.0)
     plot_closed_loop_azimuth(runs, ax=c)
@@ -310,7 +310,7 @@ def _drift_against_tethers(ctx: PartContext, s5) -> None:
         groups[0].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001))
         groups[1].append(simulate_torque_removal(s, spn, alpha_n=a10, law="exact", num=1001,
                                                  delta_n0=zero_drift_clock_angle(n)))
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_drift_vs_tethers(groups, ax=a, labels=("start at a crossing", "zero-drift start"))
     ctx.figure("ATT-drift-N", "Sec. 4 (check)", "Azimuth drift of the held sail against the number of tethers "
                "(E-sail 5's L, omega, V; law exact, so that only the discreteness of the tethers acts).", fig)

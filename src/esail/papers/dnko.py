@@ -10,8 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..constants import DEG, MM_S2
-from ..plotting import new_axes, plot_cone_and_gamma
-from ..thrust import get_model, tabulate
+from .. import plotting, thrust  # lazy packages: the report's process imports no matplotlib or scipy
 from .base import Paper, PartContext, register_paper
 
 DNKO = register_paper(Paper(
@@ -23,8 +22,8 @@ DNKO = register_paper(Paper(
 
 @DNKO.part("Thrust model (Sec. 2)")
 def thrust_model(ctx: PartContext) -> None:
-    refined = get_model("refined", a_c=1.0 * MM_S2)
-    table = tabulate(refined, num=361)
+    refined = thrust.get_model("refined", a_c=1.0 * MM_S2)
+    table = thrust.tabulate(refined, num=361)
     ctx.number("Sec. 2, Fig. 1", "maximum cone angle ('slightly less than 20')", "deg", "20",
                refined.cone_angle_max / DEG, tol=0.5)
     ctx.number("Sec. 2, Fig. 1", "pitch angle of the maximum cone angle ('about 55')", "deg", "55",
@@ -38,8 +37,8 @@ def thrust_model(ctx: PartContext) -> None:
         f"(gamma {refined.gamma(a1):.4f}) and alpha_n2 = {a2 / DEG:.2f} deg (gamma {refined.gamma(a2):.4f}); "
         f"the branches split at alpha_n = {refined.pitch_at_cone_max / DEG:.2f} deg."
     )
-    fig, (ax,) = new_axes(1)
-    plot_cone_and_gamma(table, ax=ax)
+    fig, (ax,) = plotting.new_axes(1)
+    plotting.plot_cone_and_gamma(table, ax=ax)
     ctx.figure("DNKO-fig1", "Fig. 1", "Cone angle (solid) and dimensionless thrust (dashed) of the refined "
                "model against the pitch angle.", fig)
 
@@ -83,14 +82,14 @@ def families(ctx: PartContext) -> None:
     c_ref = type2_curves(r, psi, refined)
     psi_o = np.linspace(55.05, 89.9, 200) * DEG
     c_orig = type2_curves(r, psi_o, original)
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_type2(c_ref, 1, ax=a)
     a.set_title(r"(a) $\alpha_{n_1}$", fontsize="small")
     plot_type2(c_ref, 2, ax=b)
     b.set_title(r"(b) $\alpha_{n_2} \geq \alpha_{n_1}$", fontsize="small")
     ctx.figure("DNKO-fig3", "Fig. 3", "Characteristic acceleration needed for a Type II orbit against elevation, "
                f"for r = {', '.join(f'{x:g}' for x in TYPE2_R_AU)} au, on the two pitch branches.", fig)
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_type2(c_ref, 1, ax=a)
     plot_type2(c_orig, 1, ax=a, style="--", label_prefix="original, ")
     ctx.figure("DNKO-fig4", "Fig. 4", "Type II requirement, refined model (solid, alpha_n1) against the original "
@@ -105,14 +104,14 @@ def families(ctx: PartContext) -> None:
 
     a_c = np.linspace(0.02, 3.0, 150) * MM_S2
     T = np.array(ECLIPTIC_T_YEARS) * YEAR
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_ecliptic([ecliptic_curves(a_c, T, refined), ecliptic_curves(a_c, T, original)], ax=a,
                   labels=("", "original, "))
     ctx.figure("DNKO-fig5", "Fig. 5", "Radius of an ecliptic circular orbit (psi = 0, Sun-facing sail) against a_c "
                f"for periods {', '.join(f'{x:g}' for x in ECLIPTIC_T_YEARS)} years; refined model solid, original dashed.",
                fig)
     a_c = np.linspace(0.5, 12.0, 150) * MM_S2
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_heliostationary([heliostationary_curve(a_c, refined), heliostationary_curve(a_c, original)], ax=a,
                          labels=("refined (1/r)", "original (1/r^(7/6))"))
     ctx.figure("DNKO-fig6", "Fig. 6", "Heliostationary distance over the Sun's pole against a_c (Eq. 15).", fig)
@@ -156,12 +155,12 @@ def stability(ctx: PartContext) -> None:
              f"coefficients (where the cone angle reaches its maximum), psi = {psi_c / DEG:.2f} deg at w = {w_c:.4f} "
              f"with the corrected ones. Map grid: psi {MAP_PSI_DEG[0]:g}-{MAP_PSI_DEG[1]:g} deg in {MAP_PSI_DEG[2]} "
              f"points, w = (omega/omega_tilde)^2 {MAP_W[0]:g}-{MAP_W[1]:g} in {MAP_W[2]} points.")
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_stability_map(m, "paper", ax=a)
     plot_stability_map(m, "corrected", ax=b)
     ctx.figure("DNKO-fig7", "Fig. 7", "Stability and feasibility over (psi, w) with the paper's coefficients (a) "
                "and the corrected ones (b); the cone-angle limit is the refined model's 19.76 deg.", fig)
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_admissible(m, ax=a)
     ctx.figure("DNKO-fig8", "Fig. 8", "Admissible (feasible and linearly stable) band of w against elevation, "
                "for both sets of coefficients.", fig)
@@ -180,7 +179,7 @@ def stability(ctx: PartContext) -> None:
              f"simulated growth rate from the corrected linear rate {err_c:.1%}, from the paper's {err_p:.0%} "
              f"(relative to max(rate, 0.05 omega_tilde)); stability verdicts wrong at {wrong_c} points with the "
              f"corrected coefficients and {wrong_p} with the paper's.")
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_growth_comparison(comp, ax=a)
     ctx.figure("DNKO-growth", "Sec. 4 (check)", "Growth rate of a perturbation in the full nonlinear 3-D motion "
                "against the two linear predictions; the corrected coefficients lie on the diagonal.", fig)

@@ -18,8 +18,7 @@ import math
 import numpy as np
 
 from ..constants import DEG, MM_S2
-from ..plotting import new_axes, plot_cone_angle, plot_gamma, plot_locus, plot_optimal_pitch
-from ..thrust import RefinedModel, get_model, optimal_pitch_table, tabulate
+from .. import plotting, thrust  # lazy packages: the report's process imports no matplotlib or scipy
 from .base import Paper, PartContext, register_paper
 
 MT = register_paper(Paper(
@@ -33,8 +32,8 @@ MT = register_paper(Paper(
 @MT.part("Thrust models (Secs. 2 and 4)", independent=True)
 def thrust_models(ctx: PartContext) -> None:
     a_c = 1.0 * MM_S2
-    refined = get_model("refined", a_c=a_c)
-    circle = get_model("circle", a_c=a_c)
+    refined = thrust.get_model("refined", a_c=a_c)
+    circle = thrust.get_model("circle", a_c=a_c)
     opt = _thrust_numbers(ctx, refined, circle)
     _thrust_figures(ctx, refined, circle, opt)
 
@@ -67,7 +66,7 @@ def _thrust_numbers(ctx: PartContext, refined, circle):
                reason="the polynomial gives 18.660 deg (two decimals: 18.66); MT truncates to 18.6 "
                       "(docs/papers-notes.md#mt-gamma-alpha-bar)")
 
-    opt = optimal_pitch_table(refined, num=181)
+    opt = thrust.optimal_pitch_table(refined, num=181)
     ctx.number("Fig. 6(b), Eq. (26)", "critical primer angle delta_tilde, numerical maximum of H' ('about 110')",
                "deg", "110", opt.delta_tilde / DEG)
     on = np.abs(opt.delta) <= opt.delta_tilde
@@ -83,49 +82,49 @@ def _thrust_numbers(ctx: PartContext, refined, circle):
 
 def _thrust_figures(ctx: PartContext, refined, circle, opt) -> None:
     """The circle form against the polynomial, and Figs. 3, 5, 6, 10 and 11."""
-    linear = get_model("classical", a_c=refined.a_c, alpha_max=45.0 * DEG)  # alpha = alpha_n/2 on [0, 90] deg
-    t_ref = tabulate(refined, num=361)
-    t_ref_signed = tabulate(refined, num=721, signed=True)
-    t_circle = tabulate(circle, num=361)
-    t_circle_signed = tabulate(circle, num=721, signed=True)
-    t_linear = tabulate(linear, num=361)
+    linear = thrust.get_model("classical", a_c=refined.a_c, alpha_max=45.0 * DEG)  # alpha = alpha_n/2 on [0, 90] deg
+    t_ref = thrust.tabulate(refined, num=361)
+    t_ref_signed = thrust.tabulate(refined, num=721, signed=True)
+    t_circle = thrust.tabulate(circle, num=361)
+    t_circle_signed = thrust.tabulate(circle, num=721, signed=True)
+    t_linear = thrust.tabulate(linear, num=361)
     err_alpha = np.max(np.abs(t_ref.alpha - t_circle.alpha)) / DEG
     err_gamma = np.max(np.abs(t_ref.gamma - t_circle.gamma))
     ctx.note(
         f"Circle form against the polynomial (Fig. 11) on [0, 90] deg: largest cone-angle difference "
         f"{err_alpha:.3f} deg, largest gamma difference {err_gamma:.4f}. The polynomial's own edge: its raw "
-        f"cone angle at 90 deg is {RefinedModel.cone_angle_raw(0.5 * math.pi) / DEG:.3f} deg and it crosses zero "
-        f"at {RefinedModel.cone_zero_crossing() / DEG:.2f} deg; esail holds the cone angle at 0 beyond the "
+        f"cone angle at 90 deg is {thrust.RefinedModel.cone_angle_raw(0.5 * math.pi) / DEG:.3f} deg and it crosses zero "
+        f"at {thrust.RefinedModel.cone_zero_crossing() / DEG:.2f} deg; esail holds the cone angle at 0 beyond the "
         f"crossing. The numerical optimum of H' gives delta_tilde = {opt.delta_tilde / DEG:.2f} deg = 90 deg + "
         f"the polynomial's maximum cone angle, against arccos(-R/d) = {circle.thrust_off_angle / DEG:.2f} deg "
         f"for the circle form."
     )
 
-    fig, (a, b) = new_axes(2)
-    plot_cone_angle([t_ref, t_linear], ax=a, labels=["refined (Eq. 4)", r"$\alpha = \alpha_n/2$"])
-    plot_gamma([t_ref], ax=b, labels=["refined (Eq. 6)"])
+    fig, (a, b) = plotting.new_axes(2)
+    plotting.plot_cone_angle([t_ref, t_linear], ax=a, labels=["refined (Eq. 4)", r"$\alpha = \alpha_n/2$"])
+    plotting.plot_gamma([t_ref], ax=b, labels=["refined (Eq. 6)"])
     ctx.figure("MT-fig3", "Fig. 3", "Cone angle (a) and dimensionless thrust (b) of the refined model "
                "against the pitch angle on [0, 90] deg; the dotted line is the linear law of the older model.", fig)
 
-    fig, (a, b) = new_axes(2)
-    plot_cone_angle([t_ref_signed], ax=a, labels=["refined, signed (Eq. 9)"])
-    plot_gamma([t_ref_signed], ax=b, labels=["refined (Eq. 10)"])
+    fig, (a, b) = plotting.new_axes(2)
+    plotting.plot_cone_angle([t_ref_signed], ax=a, labels=["refined, signed (Eq. 9)"])
+    plotting.plot_gamma([t_ref_signed], ax=b, labels=["refined (Eq. 10)"])
     ctx.figure("MT-fig5", "Fig. 5", "Signed planar form: the cone angle is odd and gamma even in the pitch "
                "angle on [-90, 90] deg.", fig)
 
-    fig, (a, b) = new_axes(2)
-    plot_optimal_pitch(opt, axes=[a, b])
+    fig, (a, b) = plotting.new_axes(2)
+    plotting.plot_optimal_pitch(opt, axes=[a, b])
     ctx.figure("MT-fig6", "Fig. 6", "Pitch angle maximising H' (golden section and parabolic interpolation) "
                "against the primer cone angle (a), and the maximum of H' (b); dashed: delta_tilde.", fig)
 
-    fig, (a,) = new_axes(1, size=(5.5, 5.0))
-    plot_locus([t_ref_signed, t_circle_signed], ax=a, labels=["refined polynomial", "circle (Eqs. 29-35)"])
+    fig, (a,) = plotting.new_axes(1, size=(5.5, 5.0))
+    plotting.plot_locus([t_ref_signed, t_circle_signed], ax=a, labels=["refined polynomial", "circle (Eqs. 29-35)"])
     ctx.figure("MT-fig10", "Fig. 10", "Normalised transverse and radial thrust for pitch angles in [-90, 90] deg; "
                "dotted rays are lines of constant cone angle. The circle has centre (0, d) and radius R.", fig)
 
-    fig, (a, b) = new_axes(2)
-    plot_cone_angle([t_ref, t_circle], ax=a, labels=["polynomial (Eq. 4)", "circle (Eq. 34)"])
-    plot_gamma([t_ref, t_circle], ax=b, labels=["polynomial (Eq. 6)", "circle (Eq. 33)"])
+    fig, (a, b) = plotting.new_axes(2)
+    plotting.plot_cone_angle([t_ref, t_circle], ax=a, labels=["polynomial (Eq. 4)", "circle (Eq. 34)"])
+    plotting.plot_gamma([t_ref, t_circle], ax=b, labels=["polynomial (Eq. 6)", "circle (Eq. 33)"])
     ctx.figure("MT-fig11", "Fig. 11", "The polynomial model against its analytical circle form with "
                "nu = 2 alpha_n: cone angle (a) and gamma (b).", fig)
 
@@ -267,23 +266,23 @@ def control_law(ctx: PartContext) -> None:
              f"its thrust-off angle is {t_poly.thrust_off_angle / DEG:.2f} deg against arccos(-R/d) = "
              f"{t_circle.thrust_off_angle / DEG:.2f} deg of the circle form. The largest transverse thrust is at "
              f"|delta| = {abs(t_circle.delta[i_best]) / DEG:.1f} deg.")
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_control_law([t_circle, t_poly], "pitch", ax=a, labels=["circle (Eq. 37)", "polynomial (Eq. 25)"])
     plot_control_law([t_circle, t_poly], "switching", ax=b, labels=["circle (Eq. 40)", "polynomial (Eq. 25)"])
     ctx.figure("MT-fig7", "Fig. 7", "(a) Optimal pitch angle alpha_n* and switch tau* (grey, x 90) against the "
                "primer cone angle delta: the analytical law (solid) and the numerical maximum of H' of the "
                "polynomial model (dashed); dotted lines: the thrust-off angle. (b) The maximum of H' per unit, "
                "whose sign sets tau* (Eqs. 26, 40-41).", fig)
-    fig, (a, b) = new_axes(2)
+    fig, (a, b) = plotting.new_axes(2)
     plot_control_law([t_circle, t_poly], "cone", ax=a, labels=["circle (Eq. 38)", "polynomial"])
     plot_control_law([t_circle, t_poly], "gamma", ax=b, labels=["circle (Eq. 39)", "polynomial"])
     ctx.figure("MT-fig8", "Fig. 8", "Optimal cone angle (a) and dimensionless thrust (b) against delta, "
                "thrust on.", fig)
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_control_law([t_circle], "components", ax=a, labels=["Eqs. (43)-(44)"])
     ctx.figure("MT-fig9", "Fig. 9", "Optimal radial and transverse thrust (normalised by a_c r_E/r) against "
                "delta; the transverse thrust is largest at |delta| = 90 deg.", fig)
-    fig, (a,) = new_axes(1, size=(5.0, 5.0))
+    fig, (a,) = plotting.new_axes(1, size=(5.0, 5.0))
     plot_thrust_off(t_circle, ax=a)
     ctx.figure("MT-fig12", "Fig. 12", "Thrust-off condition (Eq. 41) in the (a_theta, a_r) plane: the arc of the "
                "thrust circle between the two tangents from the origin (dotted, cone angle arccos(-R/d) - 90 deg, "
@@ -437,38 +436,38 @@ def _transfer_figures(ctx: PartContext, st13, st15, ac_vals: np.ndarray, em_low,
     from ..plotting.transfer import plot_diagnostics, plot_eq49, plot_histories, plot_study, plot_trajectory
     from ..transfer.study import study_point_result
 
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_study(st13, ax=a)
     ctx.figure("MT-fig13", "Fig. 13", "Minimum flight time against the final radius, r0 = 1 au, a_c = 1 mm/s^2: "
                "refined (solid) and classical, alpha_max = 30 deg (dashed). The steps are changes of the "
                "switching structure (extra revolutions and coast arcs), confirmed by direct collocation.", fig)
     picks = [0.3, 0.5, 0.7, 1.2, 1.6]
     res14 = [study_point_result(st13, "refined", int(np.argmin(np.abs(st13.values / AU - r)))) for r in picks]
-    fig, (a,) = new_axes(1, size=(6.0, 6.0))
+    fig, (a,) = plotting.new_axes(1, size=(6.0, 6.0))
     plot_trajectory([r for r in res14 if r.success], ax=a,
                     labels=[f"r1 = {r.r1 / AU:.2g} au, {r.tof_days:.0f} d" for r in res14 if r.success])
     ctx.figure("MT-fig14", "Fig. 14", "Refined-model minimum-time trajectories for several final radii "
                "(a_c = 1 mm/s^2); dashed: coast arcs.", fig)
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_study(st15, ax=a)
     a.set_yscale("log")
     ctx.figure("MT-fig15", "Fig. 15", "Earth-Mars minimum flight time against a_c: refined (solid) and "
                "classical (dashed).", fig)
     picks = [1.0, 0.5, 0.25, 0.1]
     res16 = [study_point_result(st15, "refined", int(np.argmin(np.abs(ac_vals / MM_S2 - v)))) for v in picks]
-    fig, (a,) = new_axes(1, size=(6.0, 6.0))
+    fig, (a,) = plotting.new_axes(1, size=(6.0, 6.0))
     plot_trajectory([r for r in res16 if r.success], ax=a,
                     labels=[f"a_c = {r.a_c / MM_S2:.2g} mm/s^2, {r.tof_days:.0f} d" for r in res16 if r.success])
     ctx.figure("MT-fig16", "Fig. 16", "Earth-Mars refined-model trajectories for several a_c; dashed: coast arcs.",
                fig)
-    fig, axes = new_axes(4, size=(4.0, 3.4))
+    fig, axes = plotting.new_axes(4, size=(4.0, 3.4))
     plot_histories(em_low, axes=axes)
     ctx.figure("MT-fig17", "Fig. 17", f"Earth-Mars, refined model, a_c = 0.1 mm/s^2 ({em_low.tof_days:.1f} days): "
                "radius, velocity components over the local circular speed, cone angle and angular momentum.", fig)
-    fig, (a,) = new_axes(1)
+    fig, (a,) = plotting.new_axes(1)
     plot_eq49(st15, e49, ax=a)
     ctx.figure("MT-fig18", "Fig. 18", "Earth-Mars: actual minimum time (solid) and Eq. (49) (dashed).", fig)
-    fig, axes = new_axes(2)
+    fig, axes = plotting.new_axes(2)
     plot_diagnostics(em_low, axes=axes)
     ctx.figure("MT-diag", "(diagnostics)", f"Switching function and H - 1 along the a_c = 0.1 mm/s^2 extremal "
                f"(residual {em_low.residual:.1e}, H drift {em_low.h_drift:.1e}).", fig)

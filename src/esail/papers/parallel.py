@@ -112,6 +112,7 @@ def _init_worker() -> None:
 
     matplotlib.use("Agg")
     import esail.papers  # noqa: F401  (registers every paper's parts)
+    import esail.plotting.figure  # noqa: F401  (matplotlib: every part draws; the report's process does not)
 
     _READY[0] = time.perf_counter()
 
