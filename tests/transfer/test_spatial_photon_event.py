@@ -112,3 +112,19 @@ def test_0p83_au_jacobian_matches_central_differences(extremal) -> None:
         e[col] = h
         fd = (prob.evaluate(z + e, jacobian=False)[0] - prob.evaluate(z - e, jacobian=False)[0]) / (2.0 * h)
         np.testing.assert_allclose(J[:, col], fd, rtol=1e-5, atol=1e-6 * np.max(np.abs(J[:, col])))
+
+
+@pytest.mark.slow
+def test_photon_chains_verify_every_fig13_radius() -> None:
+    """The report's photon chains (issue 16: 14 of 28 before the cone): every Fig. 13 radius
+    verified, H constant, and the time rising away from 1 au on both sides (~20 s)."""
+    from esail.papers.mt_spatial import photon_chains
+
+    radii = np.linspace(0.3, 1.6, 28) * AU
+    out = photon_chains(AU, radii, 1.0 * MM_S2)
+    assert sorted(out) == list(range(28))
+    assert all(r.success for r in out.values()), [(i, r.message) for i, r in out.items() if not r.success]
+    assert max(r.h_drift for r in out.values()) < 1e-7
+    tof = np.array([out[i].tof for i in range(28)])
+    inner, outer = tof[radii < AU], tof[radii > AU]
+    assert np.all(np.diff(inner) < 0.0) and np.all(np.diff(outer) > 0.0)
