@@ -324,7 +324,7 @@ def _constant_wind_result(aep: Aep, feedback: Feedback, run: RunSetup, res: Any,
     elif status == STATUS_OK:
         message = (f"held the AEP for {run.duration / YEAR:.6g} years: max distance {post['max_distance'] / 1e3:.6g} "
                    f"km, max |delta beta|/beta0 {post['max_beta_variation']:.4%}")
-    return ClosedLoopResult(
+    return ClosedLoopResult.filled(
         success=status == STATUS_OK, status=status, message=message, aep=aep, feedback=feedback,
         model="elliptic" if elliptic else "circular", eccentricity=ecc if elliptic else 0.0,
         f0=problem["f0"] if elliptic else 0.0, feedforward=bool(problem["feedforward"]) and elliptic,

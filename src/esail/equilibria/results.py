@@ -9,7 +9,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields as dataclass_fields
 from enum import IntEnum
 from typing import Any
 
@@ -129,6 +129,33 @@ class ClosedLoopResult:
     s_nd: np.ndarray = field(repr=False)          # independent variable at the samples (canonical time or f)
     y_nd: np.ndarray = field(repr=False)          # canonical states (m, n_state)
     jacobi_drift: float = math.nan                # -, see the class docstring
+
+    @classmethod
+    def filled(cls, **fields: Any) -> "ClosedLoopResult":
+        """The result from every field by name, without the frozen dataclass's ``__init__``
+        (``object.__setattr__`` per field: ~5 us of a 0.7 ms run); the same object (tested).
+
+        Parameters
+        ----------
+        **fields
+            Every field of the class, by name.
+
+        Returns
+        -------
+        ClosedLoopResult
+            The result.
+
+        Raises
+        ------
+        TypeError
+            When a field is missing or unknown.
+        """
+        if fields.keys() != _CLOSED_LOOP_FIELDS:
+            raise TypeError(f"ClosedLoopResult.filled: fields {sorted(set(fields) ^ _CLOSED_LOOP_FIELDS)} "
+                            "missing or unknown")
+        res = object.__new__(cls)
+        res.__dict__.update(fields)
+        return res
 
     def last_time_above(self, d: float) -> float:
         """The last sample time at which the distance exceeds ``d``, refined linearly to the crossing.
@@ -275,3 +302,6 @@ class RandomWindResult(ClosedLoopResult):
     voltage_low: float = math.nan                # V, smallest leg voltage
     n_legs_integrated: int = 0                   # legs after merging equal parameter rows
     merged: bool = True
+
+
+_CLOSED_LOOP_FIELDS = frozenset(f.name for f in dataclass_fields(ClosedLoopResult))
