@@ -181,7 +181,8 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"# bench_floor, {datetime.date.today()}, {platform.machine()} ({os.cpu_count()} CPUs), Python "
           f"{sys.version.split()[0]}, numpy {np.__version__}, heyoka {heyoka.__version__}; "
-          f"{'wall clock' if args.wall else 'thread CPU time'}, best of {repeat}\n")
+          f"{'wall clock' if args.wall else 'thread CPU time'}, best of {repeat}; load average "
+          f"{os.getloadavg()[0]:.1f} at the start\n")
     print("| call | calls of the layer | steps | call [ms] | floor [ms] | ratio | target | back to back [ms] | "
           "page faults a call |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -200,6 +201,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{faults:.0f} |")
     if args.batch:
         batch_mode()
+    print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
     return 0
 
 
