@@ -264,6 +264,8 @@ def _chain_step(r0: float, a_c: float, path: list, r1: float) -> Any:
 
 def _photon_contrast(ctx: PartContext, st13) -> None:
     """E-sail (refined, the Fig. 13 study) against an ideal photon sail over the Fig. 13 radii."""
+    from ..transfer.spatial.laws import PHOTON_TIP_CONE
+
     a_c = float(st13.table["a_c"].iloc[0])
     esail = st13.tof("refined")
     photon = photon_chains(st13.r0, st13.values, a_c)
@@ -283,10 +285,21 @@ def _photon_contrast(ctx: PartContext, st13) -> None:
     lo, hi = (min(ratio), max(ratio)) if ratio else (math.nan, math.nan)
     ctx.note(f"The photon sail's thrust falls as 1/r^2 and the E-sail's as 1/r, and the sail turns its thrust up to "
              f"90 deg from the Sun line against the E-sail's 20 deg: the E-sail takes {lo:.2f} to {hi:.2f} times the "
-             f"photon sail's time. {len(ok)} of {len(st13.values)} photon transfers are verified; those marked did not "
-             f"pass the 3-D solver's checks within a step's budget, and a chain does not go on past a failed step.")
+             f"photon sail's time. {len(ok)} of {len(st13.values)} photon transfers are verified{_missing_note(ok, st13)} "
+             f"A chain step that fails is halved, {CHAIN_HALVINGS} times at most. Where the photon sail's primer turns "
+             f"through the sunward direction (here the extremals of r1 near 1 au) its optimal thrust vanishes as lam_perp^2 and "
+             f"H' as lam_perp^3, not an analytic function there: the law coasts in a cone of {PHOTON_TIP_CONE:g} rad about "
+             f"it (thrust at most {4.0 / 9.0 * PHOTON_TIP_CONE ** 2:.1e} a_c), so that the Taylor steps restart on its edge "
+             f"(docs/transfer.md).")
     ctx.invariant(f"3-D photon-sail extremals, a_c = {a_c / MM_S2:g} mm/s^2, r1 = 0.3-1.6 au: {len(ok)}", H_NAME,
                   max(p.h_drift for p in ok) if ok else math.nan, _spatial_tol())
+
+
+def _missing_note(ok: list, st13) -> str:
+    if len(ok) == len(st13.values):
+        return "."
+    return ("; those marked did not pass the 3-D solver's checks within a step's budget, and a chain does not go "
+            "on past a failed step.")
 
 
 # --- Kelley's problem ----------------------------------------------------------------------------
