@@ -56,7 +56,7 @@ ESCAPE_RADIUS = 100.0 * AU
 ESCAPE_SEARCH = {"fall_aphelia": (8.0 * AU,), "dive": False, "seeds": 1}
 
 PHOTON_SEEDS_AU = (1.26, 0.83)   # where the photon chains start cold (outside and inside 1 au): cheap cold starts
-CHAIN_WORK = 2.5e4             # integration work of one continuation step (a verified step takes ~1e4)
+CHAIN_WORK = 2.0e4             # integration work of one continuation step (a verified step takes 4e3-1.9e4)
 H_NAME = "H (maximised Hamiltonian, H/H(t0) - 1)"
 
 
