@@ -30,14 +30,15 @@ def _both(k1: float, years: float, lost_distance: float | None = None, spatial: 
     y0 = cl._initial_state(AEP, pert, spatial)
     tau_end = run.duration / sc.time
     tau = shared_grid(tau_end, DAY / sc.time)
-    pars = np.array([AEP.mass_ratio, AEP.beta0, k1, 0.0, AEP.x0, 1.0, kern.NO_CAP, kern.NO_EVENT,
-                     (run.lost_distance / AU) ** 2])
+    r_lost2 = (run.lost_distance / AU) ** 2
+    pars = np.array([AEP.mass_ratio, AEP.beta0, k1, 0.0, AEP.x0, 1.0, kern.NO_CAP,
+                     *kern.constant_wind_lost_pars(AEP.mass_ratio, AEP.x0, r_lost2)])
     prop = dyn.propagator(False, spatial, merge_event=False)
-    got = cl._circular_run(prop, y0, tau_end, pars, tau, spatial, opts)
+    got = cl._circular_run(prop, y0, tau_end, pars, tau, spatial, opts, r_lost2)
     ref = prop.advance(y0, 0.0, tau_end, pars, tau)
     free = dyn.propagator(False, spatial, lost_event=False).advance(y0, 0.0, tau_end, pars[:7], tau, dense=True)
     seg = free.dense.pieces[0]
-    return got, ref, skern.lost_reach(seg.times, seg.tcs, AEP.x0, 3 if spatial else 2) / pars[8]
+    return got, ref, skern.lost_reach(seg.times, seg.tcs, AEP.x0, 3 if spatial else 2) / r_lost2
 
 
 def _assert_same(got, ref):
@@ -99,3 +100,42 @@ def test_lost_reach_bounds_the_distance_inside_every_step():
     bad = seg.tcs.copy()
     bad[3, 1, 2] = np.nan
     assert not skern.lost_reach(seg.times, bad, AEP.x0, 2) < 1.0      # NaN never proves a run held
+
+
+@pytest.mark.parametrize("spatial", [False, True])
+def test_the_constant_wind_lost_event_is_the_distance_from_the_aep(spatial):
+    """r_e^2 + lost_xe xe + lost_c0 equals (x - x0)^2 + y^2 [+ z^2] - r_lost^2 (to rounding of
+    its ~4e-4 terms), with the same sign on both sides of the edge; a run lost through it stops
+    where the distance is r_lost."""
+    rng = np.random.default_rng(12)
+    n = 6 if spatial else 4
+    y = rng.normal(scale=5e-3, size=(200, n))
+    y[:, 0] += AEP.x0
+    r_lost2 = 2.4e-5
+    p = np.zeros(9)
+    p[0], p[4] = AEP.mass_ratio, AEP.x0
+    p[7], p[8] = kern.constant_wind_lost_pars(AEP.mass_ratio, AEP.x0, r_lost2)
+    from esail.core.propagate import NUMPY_OPS
+
+    got = kern.constant_wind_lost(spatial).fn(0.0, list(y.T), list(p), NUMPY_OPS)
+    ref = np.sum((y[:, :n // 2] - np.r_[AEP.x0, np.zeros(n // 2 - 1)]) ** 2, axis=1) - r_lost2
+    assert np.allclose(got, ref, rtol=0, atol=1e-18) and np.array_equal(got > 0, ref > 0)
+    r = simulate(AEP, Feedback(5.0), 50 * YEAR, lost_distance=7.38e6, sample_interval=10 * DAY)
+    assert r.status == cl.STATUS_LOST and r.distance[-1] == pytest.approx(7.38e6, rel=1e-9)
+
+
+def test_a_wide_neighbourhood_keeps_the_event():
+    """With r_lost = 10 au the event function (~ -100) is larger than the state and changes
+    heyoka's steps (518 with it, 704 without, for the uncontrolled 50-year run of the report):
+    such a run is integrated with the event, field for field the event run."""
+    got, ref, _ = _both(0.0, 50.0, lost_distance=10 * AU)
+    assert ref.n_steps == 518
+    _assert_same(got, ref)
+    free = dyn.propagator(False, False, lost_event=False)
+    assert cl.LOST_FREE_MAX_R2 < 1.0
+    r_free = free.advance(cl._initial_state(AEP, PAPER_PERTURBATION, False), 0.0, got.t_final, _pars7(), got.t)
+    assert r_free.n_steps != ref.n_steps          # what the guard prevents
+
+
+def _pars7():
+    return np.array([AEP.mass_ratio, AEP.beta0, 0.0, 0.0, AEP.x0, 1.0, kern.NO_CAP])

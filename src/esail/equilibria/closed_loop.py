@@ -259,14 +259,19 @@ def simulate(aep: Aep, feedback: Feedback = Feedback(), duration: float = 50.0 *
             return (dyn.true_to_mean_anomaly(s, ecc) - M0) * sc.time
     else:
         pars = np.array([aep.mass_ratio, aep.beta0, feedback.k1, feedback.k2, aep.x0, 1.0, kern.NO_CAP,
-                         kern.NO_EVENT, r_lost2])
-        res = _circular_run(prop, y0, tau_end, pars, tau, run.spatial, opts)
+                         *kern.constant_wind_lost_pars(aep.mass_ratio, aep.x0, r_lost2)])   # CONSTANT_WIND_PARS
+        res = _circular_run(prop, y0, tau_end, pars, tau, run.spatial, opts, r_lost2)
 
         def t_of(s: Any) -> Any:
             return np.asarray(s) * sc.time
     return _constant_wind_result(aep, feedback, run, res, pars, t_of, elliptic=elliptic, ecc=ecc, f0=f0,
                                  feedforward=feedforward)
 
+
+LOST_FREE_MAX_R2 = 0.25
+"""Largest r_lost^2 (canonical, (0.5 au)^2) of a run integrated without the ``lost`` event: with a
+larger one the event function's magnitude enters heyoka's step-size control (measured: the same
+steps up to r_lost^2 = 1, fewer from 2; the report's uncontrolled run uses 10 au)."""
 
 LOST_MARGIN = 1e-9
 """Relative margin between the bound of :func:`~esail.equilibria.simulate_kernels.lost_reach` and
@@ -275,30 +280,34 @@ polynomial and of the bound are ~1e-14 relative)."""
 
 
 def _circular_run(prop: Any, y0: np.ndarray, tau_end: float, pars: np.ndarray, tau: np.ndarray, spatial: bool,
-                  opts: RunOptions) -> Any:
+                  opts: RunOptions, r_lost2: float) -> Any:
     """The propagation of a circular constant-wind run: ``prop.advance`` with the ``lost`` event,
     or, for a long grid on heyoka, the same run without the event when its steps prove that the
-    event could not have fired.
+    event could not have fired (``pars``: :data:`~esail.equilibria.kernels.CONSTANT_WIND_PARS`;
+    ``r_lost2`` the squared radius of the neighbourhood).
 
     Locating the event costs ~13 % of the integration on every step, and it never fires on a
-    held run. Without events heyoka takes the same steps and gives the same states (events do
-    not enter its step-size control; tested bit for bit). A long grid is evaluated from the
-    recorded steps anyway, so their Taylor polynomials come at no extra cost: when the bound of
+    held run. A long grid is evaluated from the recorded steps anyway, so their Taylor
+    polynomials come at no extra cost: when the bound of
     :func:`~esail.equilibria.simulate_kernels.lost_reach` on every step stays below r_lost^2 by
     :data:`LOST_MARGIN`, heyoka's event polynomial is negative on every step, so the run with
-    the event would have found no zero and ends with the same result. Otherwise (the bound
-    reaches the neighbourhood's edge, the run failed or met the step limit) the run is redone
-    with the event: the result is the event run's in every case; a lost run costs one event-free
-    run more.
+    the event would have found no zero. Its steps are then the same: heyoka's step-size control
+    sees an event only through the magnitudes of its series next to the state's (an event
+    function larger than the state, r_lost^2 >= 2, changes the steps: measured), and here
+    |g| <= r_lost^2 <= :data:`LOST_FREE_MAX_R2` < 1 while ``lost_reach`` checks that the event
+    series' two top coefficients stay below the state's on every step (tested bit for bit
+    against the event runs). Otherwise (a larger neighbourhood, the bound reaching its edge, a
+    failure or the step limit) the run is redone with the event: the result is the event run's;
+    a lost run costs one event-free run more.
     """
-    if opts.backend == "heyoka" and len(tau) - 1 >= TAYLOR_GRID_MIN:
+    if opts.backend == "heyoka" and len(tau) - 1 >= TAYLOR_GRID_MIN and r_lost2 <= LOST_FREE_MAX_R2:
         free = dyn.propagator(False, spatial, opts.rtol, opts.backend, lost_event=False)
         res = free.advance(y0, 0.0, tau_end, pars[:7], tau, dense=True)
         pieces = res.dense.pieces if res.success and res.dense is not None else ()
         if len(pieces) == 1 and isinstance(pieces[0], TaylorSegment):
             seg = pieces[0]
             reach = skern.lost_reach(seg.times, seg.tcs, pars[4], 3 if spatial else 2)
-            if reach * (1.0 + LOST_MARGIN) < pars[8]:
+            if reach * (1.0 + LOST_MARGIN) < r_lost2:
                 return res
     return prop.advance(y0, 0.0, tau_end, pars, tau)     # the grid is valid by construction
 

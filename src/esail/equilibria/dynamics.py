@@ -19,7 +19,7 @@ import numpy as np
 from ..constants import AU, GM_SUN
 from ..core.propagate import Propagator
 from ..scales import Scales
-from .kernels import circular_system, elliptic_system, events_for
+from .kernels import circular_system, constant_wind_lost, constant_wind_system, elliptic_system, events_for
 
 __all__ = ["propagator", "synodic_scales", "jacobi_constant", "jacobi_drift", "pulsating_distance_factor",
            "true_to_mean_anomaly", "mean_to_true_anomaly"]
@@ -71,7 +71,10 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
     backend : str
         ``"heyoka"`` or ``"scipy"``.
     merge_event : bool
-        Circular problem: compile the ``merge`` event (the guard of merged legs) with ``lost``.
+        Circular problem: compile the ``merge`` event (the guard of merged legs) with ``lost``;
+        False: a constant wind's system and ``lost`` event (parameters
+        :data:`~esail.equilibria.kernels.CONSTANT_WIND_PARS`, the event on the right-hand side's
+        own terms, :func:`~esail.equilibria.kernels.constant_wind_lost`).
     lost_event : bool
         Circular problem: False for no events at all (the equations' seven parameters, at most
         :data:`LOST_FREE_MAX_STEPS` steps), for a run whose ``lost`` check is done afterwards
@@ -94,8 +97,11 @@ def propagator(elliptic: bool, spatial: bool, rtol: float = 1e-12, backend: str 
             prop = cache[key] = Propagator(circular_system(spatial, event_pars=False), rtol=rtol, backend=backend,
                                            max_steps=LOST_FREE_MAX_STEPS)
             return prop
-        system = elliptic_system(spatial) if elliptic else circular_system(spatial)
-        events = [ev for ev in events_for(elliptic, spatial) if merge_event or ev.name != "merge"]
+        if not (elliptic or merge_event):      # a constant wind: lost on the right-hand side's terms
+            system, events = constant_wind_system(spatial), [constant_wind_lost(spatial)]
+        else:
+            system = elliptic_system(spatial) if elliptic else circular_system(spatial)
+            events = events_for(elliptic, spatial)
         prop = cache[key] = Propagator(system, rtol=rtol, events=events, backend=backend)
     return prop
 

@@ -45,11 +45,13 @@ import numpy as np
 
 from ..core.propagate import Event, NUMPY_OPS, OdeSystem
 
-__all__ = ["CIRCULAR_PARS", "ELLIPTIC_PARS", "NO_CAP", "NO_EVENT", "circular_system", "elliptic_system", "events_for",
+__all__ = ["CIRCULAR_PARS", "CONSTANT_WIND_PARS", "ELLIPTIC_PARS", "NO_CAP", "NO_EVENT", "circular_system",
+           "constant_wind_system", "constant_wind_lost", "constant_wind_lost_pars", "elliptic_system", "events_for",
            "evaluate_rhs", "circular_samples", "circular_leg_samples"]
 
 CIRCULAR_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "q_ff", "s_cap", "s_event", "r_lost2")
 ELLIPTIC_PARS = ("mass_ratio", "beta0", "k1", "k2", "x0", "ecc", "feedforward", "r_lost2")
+CONSTANT_WIND_PARS = CIRCULAR_PARS[:7] + ("lost_xe", "lost_c0")
 NO_CAP = 1.0e6      # s_cap meaning "no voltage cap"
 NO_EVENT = 1.0e6    # s_event meaning "no merged leg to guard"
 
@@ -138,6 +140,76 @@ def circular_system(spatial: bool = False, event_pars: bool = True) -> OdeSystem
     """
     return OdeSystem(f"aep_cr3bp_{'3d' if spatial else '2d'}", _state_names(spatial),
                      CIRCULAR_PARS if event_pars else CIRCULAR_PARS[:7], _circular_rhs(spatial))
+
+
+def constant_wind_system(spatial: bool = False) -> OdeSystem:
+    """The circular problem of a run without merged legs (a constant wind): the equations of
+    :func:`circular_system`, the parameters :data:`CONSTANT_WIND_PARS` (the ``lost`` event of
+    :func:`constant_wind_lost` after the equations' seven).
+
+    Parameters
+    ----------
+    spatial : bool
+        3-D instead of planar.
+
+    Returns
+    -------
+    OdeSystem
+        The system.
+    """
+    return OdeSystem(f"aep_cr3bp_{'3d' if spatial else '2d'}", _state_names(spatial), CONSTANT_WIND_PARS,
+                     _circular_rhs(spatial))
+
+
+def constant_wind_lost(spatial: bool = False) -> Event:
+    """The ``lost`` event of :func:`constant_wind_system`, on the right-hand side's own terms.
+
+    With c = 1 - mu - x0 and xe = x - 1 + mu (the offset from the Earth+Moon), the squared
+    distance from the AEP is D^2 = (xe + c)^2 + y^2 [+ z^2] = r_e^2 + 2 c xe + c^2, so
+    D^2 - r_lost^2 = r_e^2 + lost_xe xe + lost_c0 with lost_xe = 2 c, lost_c0 = c^2 - r_lost^2
+    (:func:`constant_wind_lost_pars`). r_e^2 and xe are subexpressions of the right-hand side,
+    so heyoka's decomposition shares them and the event adds no product of series (measured:
+    ``propagate_grid`` of the 10-day, 50-year run 0.580 against 0.603 ms with (x - x0)^2 + y^2,
+    0.538 without an event). The terms are ~4e-4 (the Earth is 0.0195 au away) against
+    r_lost^2 ~ 2e-5: the zero is located to the same few units of rounding.
+
+    Parameters
+    ----------
+    spatial : bool
+        3-D state.
+
+    Returns
+    -------
+    Event
+        The terminal event, upward (the distance growing through r_lost).
+    """
+    def lost(t, y, p, ops):
+        z = y[2] if spatial else 0.0
+        _, xe, _, re2, _, _ = _primary_distances(ops, y[0], y[1], z, p[0], spatial)
+        return re2 + p[7] * xe + p[8]
+
+    return Event("lost", lost, terminal=True, direction=1)
+
+
+def constant_wind_lost_pars(mass_ratio: float, x0: float, r_lost2: float) -> tuple[float, float]:
+    """``lost_xe`` and ``lost_c0`` of :func:`constant_wind_lost`.
+
+    Parameters
+    ----------
+    mass_ratio : float
+        mu [-].
+    x0 : float
+        The AEP's x (canonical).
+    r_lost2 : float
+        The squared radius of the neighbourhood (canonical).
+
+    Returns
+    -------
+    tuple of float
+        (2 c, c^2 - r_lost2), c = 1 - mu - x0.
+    """
+    c = 1.0 - mass_ratio - x0
+    return 2.0 * c, c * c - r_lost2
 
 
 def elliptic_system(spatial: bool = False) -> OdeSystem:

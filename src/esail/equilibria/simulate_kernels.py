@@ -217,8 +217,10 @@ def postprocess_one_leg(aep: Any, s: np.ndarray, y: np.ndarray, pars: np.ndarray
 
 # --- how far the steps of a run can reach from the AEP (the ``lost`` event without the event) -------
 def _lost_reach_py(times, tcs, x0, n_pos):  # pragma: no cover  (compiled by numba)
-    """The largest ``sum_q (sum_k |a_qk| H^k)^2`` over the steps (see :func:`lost_reach`)."""
-    n_steps, _, n_c = tcs.shape
+    """The largest ``sum_q (sum_k |a_qk| H^k)^2`` over the steps (see :func:`lost_reach`); inf
+    when on some step a bound of the event series' top two coefficients exceeds the largest
+    state coefficient of that order."""
+    n_steps, n_state, n_c = tcs.shape
     worst = 0.0
     for i in range(n_steps):
         big_h = abs(times[i + 1] - times[i]) * (1.0 + 1e-9)
@@ -232,6 +234,18 @@ def _lost_reach_py(times, tcs, x0, n_pos):  # pragma: no cover  (compiled by num
         if tot != tot:              # NaN: nothing is proved
             return tot
         worst = max(worst, tot)
+        for k in range(n_c - 2, n_c):
+            conv = 0.0
+            for q in range(n_pos):
+                for j in range(k + 1):
+                    aj = abs(tcs[i, q, j] - (x0 if q == 0 and j == 0 else 0.0))
+                    ak = abs(tcs[i, q, k - j] - (x0 if q == 0 and k == j else 0.0))
+                    conv += aj * ak
+            top = 0.0
+            for q in range(n_state):
+                top = max(top, abs(tcs[i, q, k]))
+            if not conv <= top:
+                return math.inf
     return worst
 
 
@@ -243,7 +257,9 @@ def lost_reach(times: np.ndarray, tcs: np.ndarray, x0: float, n_pos: int) -> flo
     polynomial can reach on any step of a run (circular problem, canonical units).
 
     On step i (length h, expanded about its start) heyoka's event polynomial is the Taylor
-    series of g = (x - x0)^2 + y^2 [+ z^2] - r_lost2 truncated at the integrator's order n:
+    series of g = (x - x0)^2 + y^2 [+ z^2] - r_lost2 truncated at the integrator's order n
+    (written as r_e^2 + 2 c xe + c^2 - r_lost2 in :func:`~esail.equilibria.kernels.constant_wind_lost`:
+    the same truncated series, the convolution being bilinear):
     g_k = sum_{j <= k} (a_j a_{k-j} + b_j b_{k-j} [+ ...]) for k >= 1, with a_j, b_j the
     coefficients of x - x0 and y (Biscani & Izzo 2021, Sec. 4: events are the roots of the
     series of g on the step). For 0 <= tau <= h each truncated convolution is bounded by the
@@ -251,6 +267,11 @@ def lost_reach(times: np.ndarray, tcs: np.ndarray, x0: float, n_pos: int) -> flo
     A(h) = |a_0| + sum_k |a_k| h^k. The step length is enlarged by 1e-9 relative (the step's
     recorded end is a rounded time); the sums of non-negative terms carry a relative rounding
     error below 1e-13, which the caller's margin covers.
+
+    Also checked on every step, for the orders n - 1 and n: the same convolution bound of the
+    event series' coefficient is at most the largest state coefficient of that order; otherwise
+    the result is infinite (nothing proved; see :func:`~esail.equilibria.closed_loop._circular_run`
+    for why it matters).
 
     Parameters
     ----------
@@ -266,7 +287,8 @@ def lost_reach(times: np.ndarray, tcs: np.ndarray, x0: float, n_pos: int) -> flo
     Returns
     -------
     float
-        The bound (canonical length squared); NaN or infinite when a coefficient is.
+        The bound (canonical length squared); NaN or infinite when a coefficient is, or when the
+        top-order check fails.
     """
     if not _COMPILED_REACH:
         try:
