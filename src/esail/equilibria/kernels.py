@@ -29,7 +29,9 @@ elliptic numbers; see docs/equilibria.md). At e = 0 the equations are those of t
 
 Events (compiled with each system): ``lost`` -- the distance from the AEP reaches the radius
 sqrt(r_lost2) (terminal); ``merge`` (circular only) -- beta_cmd reaches beta0 * s_event
-(terminal; guards merged legs, see :mod:`esail.equilibria.closed_loop`). Event functions are kept of
+(terminal; guards merged legs, see :mod:`esail.equilibria.closed_loop`). A run without merged
+legs (a constant wind) compiles :func:`constant_wind_system` with :func:`constant_wind_lost`, the
+same ``lost`` on the right-hand side's own terms. Event functions are kept of
 order <= 1 (the merge event as an arctangent): with heyoka 7.13 the error control loosens with
 their magnitude (measured here: an event function of size 5e4 halved the number of steps and cost
 2 km of accuracy over 50 years; of size 0.5 it changes nothing).
