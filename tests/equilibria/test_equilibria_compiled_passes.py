@@ -160,3 +160,29 @@ def test_one_leg_call_equals_the_leg_pass(spatial, cap):
         assert np.array_equal(got[k], ref[k]), k
     if cap != kern.NO_CAP:
         assert 0 < np.mean(got["beta"] == aep.beta0 * cap) < 1
+
+
+def test_the_one_leg_call_checks_its_cached_copy():
+    """``simulate_kernels._agrees`` (run when the one-leg call is first compiled or loaded from
+    numba's cache, which only this file's changes invalidate) accepts the compiled call and refuses
+    one whose numbers differ in the last bit."""
+    aep = aep_at_distance(0.980521)
+    rng = np.random.default_rng(9)
+    s = np.linspace(0.0, 1.0, 50)
+    y = rng.normal(scale=1e-3, size=(50, 4))
+    y[:, 0] += aep.x0
+    skern.postprocess_one_leg(aep, s, y, np.array([aep.mass_ratio, aep.beta0, 5.0, 0.0, aep.x0, 1.0, kern.NO_CAP,
+                                                   0.0, 0.0]))
+    run = skern._COMPILED_RUN[0]
+    assert skern._agrees(run)
+
+    def off_by_one_bit(*args):
+        d2, t_d2, g, d_int = run(*args)
+        return d2, t_d2, g, np.nextafter(d_int, np.inf)
+
+    def other_rows(*args):
+        out = run(*args)
+        args[6][2, 7] = np.nextafter(args[6][2, 7], np.inf)       # one beta
+        return out
+
+    assert not skern._agrees(off_by_one_bit) and not skern._agrees(other_rows)

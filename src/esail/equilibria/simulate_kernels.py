@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import threading
+import warnings
 from functools import lru_cache
 from typing import Any
 
@@ -180,7 +181,43 @@ def _compile_one_leg_run(y: np.ndarray, s: np.ndarray, base: np.ndarray, q_cap: 
     _g_of = kern._g_of
     _hmax, _hsqrt = hermite_kernels()
     _one_leg_rows = njit(nogil=True)(_one_leg_rows_py)
-    _COMPILED_RUN.append(njit(cache=True, nogil=True)(_one_leg_run_py))
+    run = njit(cache=True, nogil=True)(_one_leg_run_py)
+    if not _agrees(run):
+        # numba's disk cache is invalidated by this file's changes only, so a cached copy may hold
+        # older versions of the passes it calls from hermite.py and kernels.py: compile afresh
+        # (~1.4 s) for this process
+        warnings.warn("esail.equilibria.simulate_kernels: the cached one-leg pass disagrees with the passes it "
+                      "calls (a stale numba cache); compiled afresh", RuntimeWarning, stacklevel=2)
+        run = njit(nogil=True)(_one_leg_run_py)
+    _COMPILED_RUN.append(run)
+
+
+def _agrees(run: Any) -> bool:
+    """Whether the compiled :func:`_one_leg_run_py` gives, bit for bit, the numbers of the passes
+    it stands for called one by one (``kernels.circular_leg_samples`` with one leg and the Hermite
+    maximum and integral, each compiled and cached from its own file), on a small random run."""
+    from .hermite import hermite_max, hermite_sqrt_integral
+
+    rng = np.random.default_rng(0)
+    m = 300
+    y = rng.normal(scale=3e-3, size=(m, 4))
+    y[:, 0] += 0.98
+    s = np.cumsum(rng.uniform(0.01, 0.03, m))
+    s[0] = 0.0
+    t_unit, base, q_cap = 5.0e6, np.array([3e-6, 0.05, 5.0, 0.0, 0.98]), np.array([0.97, 1.01])
+    consts = np.array([2.2e22, 8.0e15, 1.5e11, 2.0e-7, 0.05])
+    keep, work, offset = np.empty((4, m)), np.empty((4, m)), np.empty((m, 3))
+    got = run(y, s, t_unit, base, q_cap, consts, keep, work, offset, _GL)
+    rows, off, _, _ = kern.circular_leg_samples(y, s, s[[0, -1]], base, q_cap.reshape(2, 1),
+                                                (consts[:3], consts[3], consts[4]), False)
+    t = s * t_unit
+    t[0] = 0.0
+    ref = (*hermite_max(t, rows[0], rows[1]), hermite_max(t, rows[5], rows[6])[0],
+           hermite_sqrt_integral(t, rows[0], rows[1]))
+    same_rows = all(np.array_equal(a, b) for a, b in
+                    zip((keep[0], keep[1], keep[2], keep[3], work[0], work[1], work[2], work[3], offset),
+                        (t, rows[2], rows[3], rows[4], rows[0], rows[1], rows[5], rows[6], off)))
+    return tuple(got) == ref and same_rows
 
 
 def postprocess_one_leg(aep: Any, s: np.ndarray, y: np.ndarray, pars: np.ndarray) -> dict[str, Any]:
