@@ -57,3 +57,17 @@ def test_advance_with_dense_is_advance_plus_the_continuous_output(backend, event
         assert isinstance(piece, TaylorSegment) and len(piece.tcs) == got.n_steps
     no_grid = prop.advance(Y0, 0.0, 6.0, pars, dense=True)
     assert no_grid.dense is not None and no_grid.t_final == got.t_final
+
+
+def test_single_piece_dense_output_is_the_general_one():
+    from esail.core.propagate.results import DenseOutput
+
+    def f(ts):
+        return np.outer(ts, [1.0, 2.0])
+
+    for a, b in ((0.0, 2.0), (3.0, -1.0)):
+        one, ref = DenseOutput.single(a, b, f, 2), DenseOutput([(a, b, f)], 2)
+        assert vars(one).keys() == vars(ref).keys()
+        assert one.t_min == ref.t_min and one.t_max == ref.t_max and one.pieces == ref.pieces
+        ts = np.linspace(min(a, b), max(a, b), 7)
+        assert np.array_equal(one(ts), ref(ts)) and np.array_equal(one(0.5), ref(0.5))

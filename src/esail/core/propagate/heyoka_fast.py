@@ -125,7 +125,7 @@ class FastPaths:
         if stop is None:
             return None
         if long:
-            seg = rec.segment(t0, drop_last=False)
+            seg = rec.segment(t0, drop_last=False, finite=True)     # _fast_stop: a finite end, no error
             if seg is None:
                 return None
             sgn = 1.0 if t1 >= t0 else -1.0
@@ -145,7 +145,7 @@ class FastPaths:
             ys[0] = y0
         res = self._fast_result(y0, t0, stop, int(out[3]), (np.array(grid[:k + at_t0]), ys))
         if dense:
-            res.__dict__["dense"] = DenseOutput([(t0, seg.times[-1], seg)], len(y0))
+            res.__dict__["dense"] = DenseOutput.single(t0, seg.times[-1], seg, len(y0))
         return res
 
     def advance_legs(self, y0: np.ndarray, edges: np.ndarray, pars_per_leg: np.ndarray,

@@ -86,6 +86,33 @@ class DenseOutput:
         self._rows = bool(rows)
         self.n_state = n_state
 
+    @classmethod
+    def single(cls, t_a: float, t_b: float, f: Callable, n_state: int) -> "DenseOutput":
+        """The dense output of one piece ``(t_a, t_b, f)`` (rows), built without the general
+        constructor's sorting (~1 us against ~5 us): the same object.
+
+        Parameters
+        ----------
+        t_a, t_b : float
+            The piece's ends (either order; different).
+        f : callable
+            ``f(ts)`` gives ``(m, n_state)`` rows.
+        n_state : int
+            The number of states.
+
+        Returns
+        -------
+        DenseOutput
+            The dense output.
+        """
+        out = object.__new__(cls)
+        out._lo = np.array((min(t_a, t_b),))
+        out._hi = np.array((max(t_a, t_b),))
+        out._fns = [f]
+        out._rows = True
+        out.n_state = n_state
+        return out
+
     @property
     def pieces(self) -> tuple:
         """The pieces' evaluators ``f``, in time order (the heyoka backend's are

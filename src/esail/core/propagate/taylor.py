@@ -82,7 +82,7 @@ class TaylorRecorder:
             self.tcs.pop()
             self.ts.pop()
 
-    def segment(self, t_start: float, drop_last: bool = False) -> "TaylorSegment | None":
+    def segment(self, t_start: float, drop_last: bool = False, finite: bool = False) -> "TaylorSegment | None":
         """The recorded steps as one piecewise polynomial, cut before a non-finite step.
 
         Parameters
@@ -91,6 +91,11 @@ class TaylorRecorder:
             The time the first recorded step started from.
         drop_last : bool
             Leave out the last step (heyoka stopped on a non-finite state in it).
+        finite : bool
+            The caller knows every step finite: heyoka ended the call with a finite time and state
+            and no error, so every step's state, the sum of its coefficients times powers of a
+            non-zero step, was finite, and with it every coefficient (an infinite or NaN one
+            would have made it infinite or NaN). Skips the check (~13 us for 477 steps).
 
         Returns
         -------
@@ -100,11 +105,12 @@ class TaylorRecorder:
         n = len(self.tcs) - (1 if drop_last else 0)
         if n <= 0:
             return None
+        whole = n == len(self.tcs)
         times = np.empty(n + 1)
         times[0] = t_start
-        times[1:] = self.ts[:n]
-        tcs = np.frombuffer(b"".join(self.tcs[:n])).reshape(n, *self._tc.shape)   # read-only
-        if not (math.isfinite(times.sum()) and math.isfinite(tcs.sum())):
+        times[1:] = self.ts if whole else self.ts[:n]
+        tcs = np.frombuffer(b"".join(self.tcs if whole else self.tcs[:n])).reshape(n, *self._tc.shape)   # read-only
+        if not finite and not (math.isfinite(times.sum()) and math.isfinite(tcs.sum())):
             while n > 0 and not (math.isfinite(times[n]) and np.all(np.isfinite(tcs[n - 1]))):
                 n -= 1
             if n <= 0:
