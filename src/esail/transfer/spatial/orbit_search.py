@@ -33,12 +33,13 @@ of its lengths ahead, was far off) and try Newton before Levenberg-Marquardt.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from ...constants import DEG
+from ...errors import InputError
 from ...scales import HELIO
 from ..results import Attempt
 from ..work import WorkMeter
@@ -80,6 +81,13 @@ class WalkSettings:
     direct_below_revs : float
         Try the symmetric starts at the target only below this many revolutions (measured: none
         converges from its guesses at 45 deg, 1 mm/s^2, 3.9 revolutions, and they cost 2e6 work).
+    detour_eps, detour_span : float
+        The smoothing width (canonical, :meth:`SpatialLaw.smoothed`) and the length in nu1 [rad] of
+        the detour past a stalled step (:func:`_smoothed_detour`).
+    detours : int
+        Detours at most per walk.
+    detour_step : float
+        The first step in nu1 [rad] on the detour and after it.
     """
 
     step: float = 0.1
@@ -94,6 +102,10 @@ class WalkSettings:
     start_incl: float = 3.0 * DEG
     walk_above_revs: float = 1.25
     direct_below_revs: float = 2.5
+    detour_eps: float = 1e-2
+    detour_span: float = 0.5
+    detours: int = 8
+    detour_step: float = 0.1
 
 
 def edelbaum_time(law: SpatialLaw, a_nd: float, radius: float, incl: float) -> float:
@@ -190,6 +202,7 @@ class _Walk:
     best: float = math.inf
     cap: float = math.inf
     top: float = 0.0
+    crossings: bool = True      # solve the crossings of the target (not on a smoothed detour)
 
     def spent(self) -> bool:
         return self.meter.spent > min(self.meter.max_work, self.cap)
@@ -405,11 +418,59 @@ def _jump(walk: _Walk, c: _Cursor) -> _Point | None:
     return None
 
 
+def _smoothed_detour(walk: _Walk, c: _Cursor, attempts: list[Attempt]) -> bool:
+    """Past a stalled step on the law with its switch smoothed (:meth:`SpatialLaw.smoothed`, eps
+    :attr:`WalkSettings.detour_eps`): the stalled point solved there, walked
+    :attr:`WalkSettings.detour_span` further in nu1 without solving crossings, the sharp law
+    solved again there (Newton, then Levenberg-Marquardt) and the cursor moved to it, a crossing
+    between the two solved as the walk's. Whether it got past.
+
+    Measured at 45 deg, 0.3 mm/s^2 (refined, the default budget): the antinode family's steps
+    collapse at nu1 = 34.11 (25.0 deg, where a coast arc is born: the shooting function has a
+    kink, and the hops past it fail); the smoothed point converges in 6 Newton iterations, its
+    walk to 34.61 takes two steps, the sharp law converges there and the walk goes on (the budget
+    then ends it at 36.4 deg). At 45 deg, 0.5 mm/s^2 the walk with the detour crosses at 3612.54
+    days (3874.64 without it) on 6.2e6 work units. Where the smoothed walk stalls too (a fold in
+    nu1) or the sharp law does not converge at its end, the pseudo-arclength takes over as
+    before."""
+    from ..shooting import lm_solve
+
+    s = walk.settings
+    if walk.spent():
+        return False
+    try:
+        smooth = replace(walk, law=walk.law.smoothed(s.detour_eps), found=[], crossings=False)
+    except InputError:      # a law of more modes than one thrust mode and a coast
+        return False
+    prob = FreeInclination(smooth.law, walk.a_nd, walk.arr, walk.kind, c.cur.nu, walk.meter)
+    ok, w, _n, _it = newton_solve(prob, c.cur.w, TOL, 2 * s.newton_iter)
+    p = _point(smooth, c.cur.nu, w) if ok else None
+    if p is None:
+        return False
+    sc = _Cursor(p, None, s.detour_step)
+    if _advance(smooth, sc, c.cur.nu + s.detour_span, attempts) != "reached":
+        return False
+    nu = sc.cur.nu
+    prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
+    ok, w, _n, _it = newton_solve(prob, sc.cur.w, TOL, 2 * s.newton_iter)
+    if not ok:
+        res = lm_solve(prob, sc.cur.w, tol=TOL, max_iter=s.jump_iter, max_step=prob.max_step,
+                       work_limit=walk.meter.max_work)
+        ok, w = res.success, res.z
+    p = _point(walk, nu, w) if ok else None
+    if p is None:
+        return False
+    _check_crossing(walk, c.cur, p, attempts)
+    walk.top = max(walk.top, float(w[10]))
+    c.prev, c.cur, c.h = None, p, s.detour_step
+    return True
+
+
 def _check_crossing(walk: _Walk, a: _Point, b: _Point, attempts: list[Attempt], refine: bool = True) -> None:
     """Solve the crossing of the target inclination between the walk's points a and b, if any:
     located on their Hermite curve, then Newton on the half problem at the target."""
     target = walk.arr.i
-    if (a.w[10] - target) * (b.w[10] - target) > 0.0 or a.w[10] == b.w[10]:
+    if not walk.crossings or (a.w[10] - target) * (b.w[10] - target) > 0.0 or a.w[10] == b.w[10]:
         return
     lo, hi = a.nu, b.nu
     for _ in range(40):         # bisection on the curve's inclination
@@ -490,8 +551,12 @@ def _walk_family(walk: _Walk, attempts: list[Attempt]) -> None:
         why = "started at the target"
     elif p0 is not None:
         c = _Cursor(p0, None, s.step)
-        why = _advance(walk, c, nu0 + 2.0 * math.pi * s.max_turns, attempts)
-        if why == "stalled":        # a fold in nu1 or a kink: on by pseudo-arclength
+        nu_end, detours = nu0 + 2.0 * math.pi * s.max_turns, 0
+        why = _advance(walk, c, nu_end, attempts)
+        while why == "stalled" and detours < s.detours and _smoothed_detour(walk, c, attempts):
+            detours += 1            # past a kink on the smoothed law, then on in nu1
+            why = _advance(walk, c, nu_end, attempts)
+        if why == "stalled":        # a fold in nu1: on by pseudo-arclength
             from .family_arclength import arclength_walk
 
             why = f"stalled in nu1 at {c.cur.nu:.4g}, then by arclength: {arclength_walk(walk, c.cur, attempts)}"
