@@ -39,8 +39,9 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 @pytest.mark.slow
 @pytest.mark.parametrize("a_mm", [
     pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 16, open: at 45-90 deg and 0.3 mm/s^2 both symmetric families stall at a fold "
-        "before the target (antinode 41.1 deg, node 40.4 deg; more budget does not help); docs/transfer.md"))),
+        "issue 16, open: at 45-90 deg and 0.3 mm/s^2 the walks end on the budget (the smoothed detour passes "
+        "the first kink) or, with 3x the budget, stall at nu1 = 38.6 where a stronger detour gets past; "
+        "docs/transfer.md"))),
     *GRID_A[1:]])
 def test_plane_change_grid(a_mm):
     tofs = []
