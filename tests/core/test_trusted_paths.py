@@ -4,36 +4,17 @@ grid holds every edge (integrated over views of one joined array) equal leg-by-l
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
-from esail.core.propagate import BACKENDS, Event, OdeSystem, PropagationResult, Propagator, Span
+from esail.core.propagate import BACKENDS, Propagator, Span
 from esail.core.propagate.heyoka_backend import TAYLOR_GRID_MIN, _joined_grid
+from kepler_cases import Y0, assert_same_fields, kepler, x_low
 
-
-def _kepler(t, y, p, ops):
-    x, yy, vx, vy = y
-    r3 = ops.sqrt(x * x + yy * yy) ** 3
-    return [vx, vy, -p[0] * x / r3, -p[0] * yy / r3]
-
-
-KEPLER = OdeSystem("kepler_trusted", ("x", "y", "vx", "vy"), ("gm",), _kepler)
-Y0 = np.array([0.8, 0.0, 0.0, 1.3])
+KEPLER = kepler("kepler_trusted")
 # a terminal event that fires in the third leg of the forward runs below (x falls through -0.5)
-FAR = Event("x_low", lambda t, y, p, ops: y[0] + 0.5, terminal=True, direction=-1)
-
-
-def _same(a: PropagationResult, b: PropagationResult) -> None:
-    for f in dataclasses.fields(PropagationResult):
-        va, vb = getattr(a, f.name), getattr(b, f.name)
-        if isinstance(va, np.ndarray):
-            assert va.shape == vb.shape and np.array_equal(va, vb), f.name
-        elif isinstance(va, dict):
-            assert list(va) == list(vb) and all(np.array_equal(va[k], vb[k]) for k in va), f.name
-        elif f.name != "dense":
-            assert va == vb, (f.name, va, vb)
+FAR = x_low()
+_same = assert_same_fields
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
