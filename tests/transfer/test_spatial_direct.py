@@ -16,7 +16,7 @@ from esail.transfer.spatial import (EscapeGoal, KeplerTrajectory, Orbit, PointAr
 from esail.transfer.spatial import direct
 from esail.transfer.spatial.boundary import orbit_state_nd
 from esail.transfer.spatial.direct import DirectOptions3D, DirectStatus3D, direct_transfer_3d
-from esail.transfer.spatial.direct_guess import anomaly_of, orbit_state, tau_switches
+from esail.transfer.spatial.direct_guess import _throttle_switches, anomaly_of, orbit_state, tau_switches
 
 pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not installed")
 
@@ -249,3 +249,20 @@ def test_plane_change_from_its_own_guess_is_never_faster(indirect):
     d = _direct("plane-change-10deg", None, nodes=31, refine=(101,))
     assert d.success, d.message
     assert d.tof >= ind.tof * (1.0 - 1e-4)
+
+
+def test_throttle_switches_skip_an_arc_without_history_samples():
+    """A coast arc shorter than the history's spacing has no sample: the guess builder once failed
+    on its NaN median (the 0.5 mm/s^2 plane-change row's second opinion)."""
+    from types import SimpleNamespace
+
+    t = np.linspace(0.0, 10.0, 11)
+    tau = np.where(t < 6.5, 1.0, 0.0)            # thrust, then coast from 6.5
+    hist = SimpleNamespace(t=t, tau=tau)
+    # arcs: [0, 3] on, [3, 3.2] a short coast with no sample, [3.2, 6.5] on, [6.5, 10] off
+    from esail.scales import HELIO
+
+    _T = HELIO.time
+    got = _throttle_switches(hist, [3.0, 3.2, 6.5], 10.0)
+    assert got == (6.5 / _T,)
+    assert _throttle_switches(hist, [6.5], 10.0) == (6.5 / _T,)    # no empty arc: as before

@@ -182,7 +182,10 @@ def _throttle_switches(hist: Any, switch_times: Any, tof: float) -> tuple[float,
     edges = np.array([0.0, *switch_times, tof])
     tau = [np.median(hist.tau[(hist.t > a) & (hist.t < b)]) if np.any((hist.t > a) & (hist.t < b)) else np.nan
            for a, b in zip(edges[:-1], edges[1:])]
-    return tuple(float(edges[i + 1]) / _T for i in range(len(tau) - 1) if round(tau[i]) != round(tau[i + 1]))
+    # an arc shorter than the history's spacing has no sample (NaN): it is left out, and the switch
+    # between its neighbours put at the end of the first (a guess; the collocation moves it)
+    arcs = [(i, v) for i, v in enumerate(tau) if np.isfinite(v)]
+    return tuple(float(edges[i + 1]) / _T for (i, a), (_, b) in zip(arcs, arcs[1:]) if round(a) != round(b))
 
 
 def _nd_states(position: np.ndarray, velocity: np.ndarray) -> np.ndarray:
