@@ -401,21 +401,25 @@ def _jump(walk: _Walk, c: _Cursor) -> _Point | None:
     a coast or thrust arc is born and the family has a kink (measured: the antinode family at
     1 mm/s^2, 25.5 deg, delta - delta_off = -1e-4 at a maximum). Levenberg-Marquardt from the
     predictions a little further on, the first that converges."""
-    from ..shooting import lm_solve
-
     for hop in walk.settings.jumps:
-        nu = c.cur.nu + hop
-        pred = c.cur.w + hop * c.cur.t
-        prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
-        ok, w, _n, _it = newton_solve(prob, pred, TOL, walk.settings.jump_iter // 2)
-        if not ok:
-            res = lm_solve(prob, pred, tol=TOL, max_iter=walk.settings.jump_iter, max_step=prob.max_step,
-                           work_limit=walk.meter.max_work)
-            ok, w = res.success, res.z
-        p = _point(walk, nu, w) if ok else None
+        p = _solve_point(walk, c.cur.nu + hop, c.cur.w + hop * c.cur.t, walk.settings.jump_iter // 2)
         if p is not None:
             return p
     return None
+
+
+def _solve_point(walk: _Walk, nu: float, pred: np.ndarray, newton_iter: int) -> _Point | None:
+    """The walk's point at ``nu`` from ``pred``: Newton (``newton_iter`` iterations), then
+    Levenberg-Marquardt (:attr:`WalkSettings.jump_iter`); None where neither converges."""
+    from ..shooting import lm_solve
+
+    prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
+    ok, w, _n, _it = newton_solve(prob, pred, TOL, newton_iter)
+    if not ok:
+        res = lm_solve(prob, pred, tol=TOL, max_iter=walk.settings.jump_iter, max_step=prob.max_step,
+                       work_limit=walk.meter.max_work)
+        ok, w = res.success, res.z
+    return _point(walk, nu, w) if ok else None
 
 
 def _smoothed_detour(walk: _Walk, c: _Cursor, attempts: list[Attempt]) -> bool:
@@ -433,8 +437,6 @@ def _smoothed_detour(walk: _Walk, c: _Cursor, attempts: list[Attempt]) -> bool:
     days (3874.64 without it) on 6.2e6 work units. Where the smoothed walk stalls too (a fold in
     nu1) or the sharp law does not converge at its end, the pseudo-arclength takes over as
     before."""
-    from ..shooting import lm_solve
-
     s = walk.settings
     if walk.spent():
         return False
@@ -450,18 +452,11 @@ def _smoothed_detour(walk: _Walk, c: _Cursor, attempts: list[Attempt]) -> bool:
     sc = _Cursor(p, None, s.detour_step)
     if _advance(smooth, sc, c.cur.nu + s.detour_span, attempts) != "reached":
         return False
-    nu = sc.cur.nu
-    prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
-    ok, w, _n, _it = newton_solve(prob, sc.cur.w, TOL, 2 * s.newton_iter)
-    if not ok:
-        res = lm_solve(prob, sc.cur.w, tol=TOL, max_iter=s.jump_iter, max_step=prob.max_step,
-                       work_limit=walk.meter.max_work)
-        ok, w = res.success, res.z
-    p = _point(walk, nu, w) if ok else None
+    p = _solve_point(walk, sc.cur.nu, sc.cur.w, 2 * s.newton_iter)
     if p is None:
         return False
     _check_crossing(walk, c.cur, p, attempts)
-    walk.top = max(walk.top, float(w[10]))
+    walk.top = max(walk.top, float(p.w[10]))
     c.prev, c.cur, c.h = None, p, s.detour_step
     return True
 
