@@ -16,7 +16,9 @@ With ``rescue``, a stall is handed on, in turn, to:
    (:meth:`.laws.SpatialLaw.smoothed`: the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 of the switching
    function S), where arcs are born and die smoothly: eps continued up from :data:`EPS_MIN` to
    :data:`EPS_START` at the stall (or as far as it goes, :data:`EPS_WORK_MIN` at least), the rest of the way at that width, eps continued down again,
-   and the sharp law solved from there. This is the smoothing homotopy of
+   and the sharp law solved from there; where it does not converge (a coast that grazes the
+   switching surface), the smoothed extremal's bang-off structure is solved with its switch times
+   as unknowns (:mod:`.sharpen`). This is the smoothing homotopy of
    Bertrand & Epenoy (2002) with a hyperbolic instead of a logarithmic barrier; the planar
    solver's spiral seed smooths its switch the same way (:mod:`esail.transfer.spiral_seed`).
 
@@ -227,11 +229,14 @@ def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: 
     if z is None:
         return None
     prob = make(1.0)
+    z_smooth = z
     z, ok, norm, it = _sharpen(prob, z)
     verdict = light_accept(prob, z) if ok else (False, "Newton and Levenberg-Marquardt did not converge")
-    attempts.append(Attempt(f"{where}: the sharp law", ok, verdict[0], norm,
+    if not verdict[0]:
+        z, verdict, it, norm = _multi_arc(prob, smooth(1.0, EPS_MIN), z_smooth, it, verdict[1], norm)
+    attempts.append(Attempt(f"{where}: the sharp law", ok or verdict[0], verdict[0], norm,
                             math.exp(z[6]) * HELIO.time if verdict[0] else math.nan, it,
-                            "verified" if verdict[0] else verdict[1]))
+                            ("verified" if ok else f"verified ({verdict[1]})") if verdict[0] else verdict[1]))
     return z if verdict[0] else None
 
 
@@ -246,6 +251,22 @@ def _sharpen(prob: SpatialProblem, z0: np.ndarray) -> tuple[np.ndarray, bool, fl
         return z, ok, norm, it
     sol = _solve(prob, z0, LEAP_ITERATIONS)
     return sol.z, bool(sol.success), float(sol.residual), it + int(sol.iterations)
+
+
+def _multi_arc(prob: SpatialProblem, smooth: SpatialProblem, z_smooth: np.ndarray, it: int, why: str,
+               norm: float) -> tuple[np.ndarray, tuple[bool, str], int, float]:
+    """Where the sharp law does not converge from the smoothed end: the smoothed extremal's
+    structure solved with its switch times as unknowns (:func:`.sharpen.sharpen`), its result
+    checked as the sharp solve's would be."""
+    from .sharpen import sharpen
+
+    res = sharpen(prob, smooth, z_smooth)
+    it += res.iterations
+    if not res.success:
+        return z_smooth, (False, f"{why}; multi-arc sharpening: {res.message}"), it, norm
+    verdict = light_accept(prob, res.z)
+    note = f"multi-arc sharpening: {res.message}"
+    return res.z, (verdict[0], note if verdict[0] else f"{note}; {verdict[1]}"), it, res.residual
 
 
 def light_accept(prob: SpatialProblem, z: np.ndarray) -> tuple[bool, str]:

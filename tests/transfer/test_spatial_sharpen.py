@@ -1,0 +1,137 @@
+"""The multi-arc sharpening of a smoothed 3-D extremal (issue 17: Earth-Bennu at 1 mm/s^2, whose
+smoothed free-phase extremal coasts along the edge of the switching surface)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from esail.constants import DAY, MM_S2
+from esail.scales import HELIO
+from esail.transfer.spatial.boundary import OrbitArrival
+from esail.transfer.spatial.homotopy import EPS_MIN, _sharpen, light_accept
+from esail.transfer.spatial.kernels import primer_angle
+from esail.transfer.spatial.laws import spatial_law
+from esail.transfer.spatial.missions import body_transfer
+from esail.transfer.spatial.orbits import Orbit
+from esail.transfer.spatial.rendezvous import HyperbolicDeparture
+from esail.transfer.spatial.sharpen import (SIGN_TOL, MultiArcSharp, SharpenStatus, check_structure, sharpen, sigma,
+                                            structure_of)
+from esail.transfer.spatial.shooting import SpatialProblem, newton_solve
+from esail.transfer.spatial.verify import accept
+from esail.transfer.work import WorkMeter
+
+
+#: The end of the free-phase stage of Earth-Bennu at 1 mm/s^2 (the departure in its own frame,
+#: Bennu's osculating orbit) on two dates: the departure's x and y velocity [m/s], Bennu's
+#: inclination, node and perihelion argument [rad], and a start for the smoothed law (the
+#: search's smoothed solution, 8 digits).
+_BENNU = {
+    "2031-07-02": (152089976734.25272, 24.120099113018554, 29281.716628444956, 0.052702315022594926,
+                   1.4400594783869678, 1.1562645357459602,
+                   [0.14338395, 0.31198007, -2.7999081, 0.12794091, -0.55393869, -0.82266825, 1.5496825, -4.8147772]),
+    "2032-07-02": (152098442688.6389, 34.718818197169306, 29295.98320662531, 0.05269819281506272,
+                   1.4284817442650652, 1.1555446832470577,
+                   [0.11246838, 0.30104422, -2.8120973, 0.11686303, -0.59448554, -0.79556896, 1.5478353, -4.8109433]),
+}
+
+
+def _bennu_free_phase(date: str = "2031-07-02") -> tuple[SpatialProblem, SpatialProblem, np.ndarray]:
+    """The sharp and the smoothed (EPS_MIN) problem of :data:`_BENNU`'s date, and the smoothed
+    solution by Newton from the start given."""
+    x, vx, vy, incl, raan, argp, start = _BENNU[date]
+    law, _ = spatial_law("refined", None, 1.0 * MM_S2)
+    dep = HyperbolicDeparture((x, 0.0, 0.0), (vx, vy, 0.0), 0.0, label="earth")
+    arr = OrbitArrival(Orbit(168505699049.4525, 0.10187253812082053, incl, raan, argp))
+    prob = SpatialProblem(law, 0.16863168904843095, dep, arr, meter=WorkMeter(1e8, 1e6))
+    smooth = replace(prob, law=law.smoothed(EPS_MIN))
+    ok, z, _norm, _it = newton_solve(smooth, np.array(start), 1e-10, 20)
+    assert ok
+    return prob, smooth, z
+
+
+def test_sigma_is_positive_exactly_where_the_sharp_law_thrusts() -> None:
+    law, _ = spatial_law("refined", None, 1.0 * MM_S2)
+    rng = np.random.default_rng(3)
+    ys = rng.normal(size=(200, 12))
+    ys[:, :3] += np.array([1.0, 0.0, 0.0])
+    s = sigma(law, ys)
+    on = [law.mode_index(primer_angle(y)) == 0 for y in ys]
+    far = np.abs(s) > 1e-9
+    assert np.array_equal((s > 0.0)[far], np.array(on)[far])
+    assert law.modes[0].kind == "axial" and law.modes[1].kind == "off"
+
+
+def test_sigma_refuses_a_law_without_one_coast() -> None:
+    law, _ = spatial_law("classical", None, 1.0 * MM_S2)
+    with pytest.raises(ValueError, match="one thrust mode and a coast"):
+        sigma(law, np.ones(12))
+
+
+def test_bennu_grazing_coast_is_sharpened_by_its_switch_times() -> None:
+    """The sharp single shooting does not converge from the smoothed extremal (Newton, then LM:
+    before this sharpening the search stopped here); the multi-arc problem, its two switch times as
+    unknowns, converges, keeps the switching function's sign on every arc, and the single shooting
+    with events accepts its unknowns."""
+    prob, smooth, z = _bennu_free_phase()
+    z_old, ok, _norm, _it = _sharpen(prob, z)
+    assert not (ok and light_accept(prob, z_old)[0])
+    res = sharpen(prob, smooth, z)
+    assert res.success and res.status == SharpenStatus.OK, res.message
+    assert [prob.law.modes[m].kind for m in res.structure.modes] == ["axial", "off", "axial"]
+    assert 0.3 < res.structure.fractions[0] < 0.4 and 0.5 < res.structure.fractions[1] < 0.6
+    assert res.sign_error <= SIGN_TOL and res.h_drift < 1e-9
+    assert accept(prob, res.z) == (True, "verified")
+    ex = prob.evaluate(res.z, jacobian=False)[2]       # the events find the structure's switches
+    t1 = math.exp(res.z[6])
+    assert np.allclose(np.array(ex.switch_t) / t1, res.structure.fractions, atol=1e-8)
+    # the coast grazes the switching surface: sigma comes within 1e-4 of zero inside it
+    problem = MultiArcSharp(prob, res.structure.modes)
+    ta, tb, _ya, _yb, dense = problem.arcs(np.concatenate([res.z, res.structure.fractions]), dense=True)[1]
+    s = sigma(prob.law, dense(np.linspace(ta, tb, 200)[1:-1])[:, :12])
+    assert np.all(s < 0.0) and np.max(s) > -1e-4
+    assert 270.0 < t1 * HELIO.time / DAY < 280.0
+
+
+def test_a_structure_with_a_wrong_sign_is_seen_by_the_check() -> None:
+    """The smoothed extremal posed with its coast begun at 0.2 of the flight instead of 0.36: the
+    check sees sigma positive (the sharp law thrusting) on that coast; with the switches where
+    sigma changes sign it sees none."""
+    prob, smooth, z = _bennu_free_phase()
+    problem = MultiArcSharp(prob, (0, 1, 0))
+    _res, _drift, wrong = check_structure(problem, np.concatenate([z, [0.2, 0.56]]))
+    assert wrong > 1e-3
+    st = structure_of(prob, smooth, z)
+    _res, _drift, wrong = check_structure(problem, np.concatenate([z, st.fractions]))
+    assert wrong < 1e-3       # not converged yet: only near the switches can the sign be wrong
+
+
+def test_bennu_chattering_coast_entry_is_refined_but_not_followed_by_the_single_shooting() -> None:
+    """On 2032-07-02 the smoothed structure (thrust-coast-thrust) converges with sigma of the wrong
+    sign by 3.8e-6 at the coast's entry; read again from the signs, each round adds a coast and a
+    thrust arc there, each with a smaller wrong sign (a chattering entry to the grazing coast), to
+    within SIGN_TOL. The events of the single shooting do not reproduce so many short arcs, so the
+    result is not handed on as a single-shooting root."""
+    prob, smooth, z = _bennu_free_phase("2032-07-02")
+    res = sharpen(prob, smooth, z)
+    assert res.success, res.message
+    assert "structure change" in res.message
+    assert len(res.structure.modes) >= 5 and res.sign_error <= SIGN_TOL
+    first = res.structure.fractions
+    assert 0.35 < first[0] < first[-2] < 0.37 and 0.55 < first[-1] < 0.57      # the added arcs at the entry
+    assert not light_accept(prob, res.z)[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("date", ["2031-07-02", "2032-07-02", "2033-07-02"])
+def test_bennu_at_1_mm_s2_converges_with_the_sharpening(date: str) -> None:
+    """Before the sharpening these three dates did not converge (the smoothed free-phase march
+    reached its end, the sharp law did not)."""
+    res = body_transfer("earth", "bennu", date, 1.0 * MM_S2)
+    assert res.success, res.message
+    assert any("multi-arc sharpening" in a.note and a.verified for a in res.transfer.attempts)
+    assert 200.0 < res.tof / DAY < 1000.0
+    assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
