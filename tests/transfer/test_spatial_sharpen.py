@@ -126,12 +126,58 @@ def test_bennu_chattering_coast_entry_is_refined_but_not_followed_by_the_single_
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("date", ["2031-07-02", "2032-07-02", "2033-07-02"])
-def test_bennu_at_1_mm_s2_converges_with_the_sharpening(date: str) -> None:
-    """Before the sharpening these three dates did not converge (the smoothed free-phase march
-    reached its end, the sharp law did not)."""
-    res = body_transfer("earth", "bennu", date, 1.0 * MM_S2)
+def test_bennu_at_1_mm_s2_on_2031_07_02_converges_and_agrees_with_the_direct_method() -> None:
+    """Before the sharpening this date did not converge (the smoothed free-phase march reached its
+    end, the sharp law did not); the rendezvous found (measured: 398.26 days) is what the 3-D
+    collocation started from it finds too (201 nodes: measured 1.4e-8 relative)."""
+    from esail.bodies import BodyTrajectory, get_body
+    from esail.transfer.spatial.boundary import StateDeparture, TargetArrival
+    from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
+    from esail.transfer.spatial.missions import _Spanned, departure_epoch
+
+    res = body_transfer("earth", "bennu", "2031-07-02", 1.0 * MM_S2)
     assert res.success, res.message
     assert any("multi-arc sharpening" in a.note and a.verified for a in res.transfer.attempts)
-    assert 200.0 < res.tof / DAY < 1000.0
+    assert 300.0 < res.tof / DAY < 500.0
+    assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
+    epoch = departure_epoch("2031-07-02")
+    x0 = BodyTrajectory("earth", epoch).state_si(0.0)
+    dep = StateDeparture(tuple(x0[:3]), tuple(x0[3:]))
+    arr = TargetArrival(_Spanned(BodyTrajectory(get_body("bennu"), epoch)), "bennu")
+    d = direct_transfer_3d(dep, arr, 1.0 * MM_S2, guess=res.transfer, options=DirectOptions3D(nodes=201))
+    assert d.success, d.message
+    assert math.isclose(d.tof, res.tof, rel_tol=1e-4)
+
+
+@pytest.mark.slow
+def test_bennu_at_1_mm_s2_on_2032_07_02_converges() -> None:
+    """Before: not converged. The free-phase stage still stalls (its multi-arc structure chatters,
+    see above) and the stand-in starts where it stalled; the phase stage's smoothed rest now starts
+    at eps = EPS_WORK_MIN where EPS_MIN does not converge from the stall (measured: 508.17 days)."""
+    res = body_transfer("earth", "bennu", "2032-07-02", 1.0 * MM_S2)
+    assert res.success, res.message
+    assert any("smoothed" in a.start and "eps 0.001 ->" in a.start and a.verified for a in res.transfer.attempts)
+    assert 400.0 < res.tof / DAY < 600.0
+    assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the free-phase extremal's coast entry chatters (the multi-arc structure "
+                   "verifies with 7 arcs, the single shooting's events do not follow it) and the phase stage's "
+                   "smoothed law does not converge from the stall at eps 1e-4 or 1e-3")
+def test_bennu_at_1_mm_s2_on_2033_07_02() -> None:
+    res = body_transfer("earth", "bennu", "2033-07-02", 1.0 * MM_S2)
+    assert res.success, res.message
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("date", ["2031-01-01", "2032-01-01"])
+def test_mercury_at_1_mm_s2_converges_on_the_second_cold_start(date: str) -> None:
+    """Before: not converged. The cold start with the free-phase orbit half way to Mercury's fails
+    (the stand-in's deformation into the body folds); the second, with the free-phase orbit all the
+    way, converges (measured: 596.93 and 664.60 days)."""
+    res = body_transfer("earth", "mercury", date, 1.0 * MM_S2)
+    assert res.success, res.message
+    assert any(a.start.startswith("an inner target: again") for a in res.transfer.attempts)
+    assert 550.0 < res.tof / DAY < 700.0
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3

@@ -14,7 +14,9 @@ With ``rescue``, a stall is handed on, in turn, to:
    crosses a vanishing arc when the far side is regular);
 2. :func:`smoothed_rest`: the rest of the way on the law with its switch smoothed
    (:meth:`.laws.SpatialLaw.smoothed`: the throttle (1 + S / sqrt(S^2 + eps^2)) / 2 of the switching
-   function S), where arcs are born and die smoothly: eps continued up from :data:`EPS_MIN` to
+   function S), where arcs are born and die smoothly: eps continued up from :data:`EPS_MIN` (from
+   :data:`EPS_WORK_MIN` where the smoothed law does not converge at EPS_MIN from the stall: measured
+   on Earth-Bennu at 1 mm/s^2, 2032-07-02, the phase stage) to
    :data:`EPS_START` at the stall (or as far as it goes, :data:`EPS_WORK_MIN` at least), the rest of the way at that width, eps continued down again,
    and the sharp law solved from there; where it does not converge (a coast that grazes the
    switching surface), the smoothed extremal's bang-off structure is solved with its switch times
@@ -210,15 +212,18 @@ def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: 
         return replace(prob, law=prob.law.smoothed(eps))
 
     where = f"{label}: smoothed from {s_cur:.4f} of the way"
-    z, ok, norm, it = _sharpen(smooth(s_cur, EPS_MIN), z_cur)
+    for eps_lo in (EPS_MIN, EPS_WORK_MIN):      # a wider smoothing where the narrow one fails from the stall
+        z, ok, norm, it = _sharpen(smooth(s_cur, eps_lo), z_cur)
+        if ok:
+            break
     if not ok:
         attempts.append(Attempt(where, False, False, norm, math.nan, it, "the smoothed law did not converge"))
         return None
     reached: list = [0.0, z]      # eps up as far as the smoothed family goes (measured: Earth-Mercury
-    march(lambda u: smooth(s_cur, EPS_MIN * (EPS_START / EPS_MIN) ** u), z,     # stalled at eps 0.02)
-          f"{where}: eps {EPS_MIN:g} -> {EPS_START:g}", attempts, meter, first=0.1, min_step=SMOOTH_MIN_STEP,
+    march(lambda u: smooth(s_cur, eps_lo * (EPS_START / eps_lo) ** u), z,     # stalled at eps 0.02)
+          f"{where}: eps {eps_lo:g} -> {EPS_START:g}", attempts, meter, first=0.1, min_step=SMOOTH_MIN_STEP,
           reached=reached)
-    eps = EPS_MIN * (EPS_START / EPS_MIN) ** reached[0]
+    eps = eps_lo * (EPS_START / eps_lo) ** reached[0]
     z = reached[1] if eps >= EPS_WORK_MIN else None
     if z is not None:
         z = march(lambda u: smooth(s_cur + u * (1.0 - s_cur), eps), z, f"{where} (eps = {eps:.3g})",

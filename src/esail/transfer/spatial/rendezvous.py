@@ -61,6 +61,10 @@ _L, _V = HELIO.length, HELIO.velocity
 #: residual evaluations; from half way the last stage still converges where from the circle itself
 #: it folded on 2001-02-04 and 2033-01-01 (docs/bodies.md).
 FREE_SHAPE = 0.5
+#: The same for the second cold start of a target inside the departure's orbit: measured on
+#: Earth-Mercury at 1 mm/s^2 (half-yearly 2031-2033), with 0.5 none converged; with 1 five of six
+#: (the stand-in's deformation into the eccentric, inclined body folded from half way).
+INNER_FREE_SHAPE = 1.0
 #: The first step of the phase stage [rad of the target's phase]: the family bends sharply next
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
@@ -326,7 +330,9 @@ def _kepler_at(orbit: Orbit, t_ref: float, mean_ref: float) -> KeplerTrajectory:
 
 def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any,
                          attempts: list) -> tuple | None:
-    """The cold start of a rendezvous or flyby with a moving body from a given state (module docstring).
+    """The cold start of a rendezvous or flyby with a moving body from a given state (module docstring);
+    where it fails for a target inside the departure's orbit, again with the free-phase orbit deformed
+    all the way to the target's osculating orbit (:data:`INNER_FREE_SHAPE`).
 
     Parameters
     ----------
@@ -349,12 +355,28 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
         (problem, z, identity) of the verified extremal, posed in the ecliptic (the search runs in
         the departure's orbit-plane frame and the result is rotated back and checked once).
     """
+    found = _cold_start(law, a_nd, departure, arrival, meter, attempts, FREE_SHAPE)
+    if found is not None or meter.spent > meter.max_work:
+        return found
+    x = departure.state(np.zeros(0))
+    osc = _elements(arrival.trajectory.state(0.0))
+    if osc is None or osc[0].a >= float(np.linalg.norm(x[:3])) * _L:
+        return None
+    attempts.append(Attempt(f"an inner target: again with the free-phase orbit {INNER_FREE_SHAPE:g} of the way to "
+                            "the target's", False, False, math.inf, math.nan, 0, ""))
+    return _cold_start(law, a_nd, departure, arrival, meter, attempts, INNER_FREE_SHAPE)
+
+
+def _cold_start(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any, attempts: list,
+                free_shape: float) -> tuple | None:
+    """:func:`moving_target_search` with the free-phase orbit ``free_shape`` of the way from the
+    arrival circle to the target's osculating orbit."""
     x_ecl = departure.state(np.zeros(0))
     Q = plane_frame(x_ecl)
     x_dep = np.concatenate([Q.T @ x_ecl[:3], Q.T @ x_ecl[3:]])
     v_inf = float(getattr(departure, "v_inf", 0.0))
     body = _Rotated(arrival.trajectory, Q.T)
-    free = _free_phase(law, a_nd, departure, x_dep, v_inf, body, meter, attempts)
+    free = _free_phase(law, a_nd, departure, x_dep, v_inf, body, meter, attempts, free_shape)
     if free is None:
         return None
     orbit, z_free, circle = free
@@ -450,7 +472,7 @@ def rotate_costates(z: np.ndarray, M: np.ndarray) -> np.ndarray:
 
 
 def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf: float, body: Any, meter: Any,
-                attempts: list) -> tuple[Orbit, np.ndarray, tuple] | None:
+                attempts: list, free_shape: float) -> tuple[Orbit, np.ndarray, tuple] | None:
     """The minimum time from the departure state to the target's osculating orbit (arrival phase free):
     the coplanar circle-to-circle seed with the departure and the orbit deformed into the real ones."""
     from .starts import coplanar_seed
@@ -488,20 +510,20 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
         return None
     reached: list = [0.0, z]
     z_circle = z
-    if FREE_SHAPE > 0.0:
-        z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * FREE_SHAPE)), meter=meter),
+    if free_shape > 0.0:
+        z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * free_shape)), meter=meter),
                    z, "then the arrival circle towards the target's orbit (arrival phase free)", attempts, meter,
                    reached=reached, rescue=True)
-    circle = (shape, z_circle)
+    circle = (shape, z_circle, free_shape)
     if z is not None:
-        return shape(FREE_SHAPE), z, circle
+        return shape(free_shape), z, circle
     if reached[0] < 0.5:
         return None
     # the free-phase extremal jumps to another arrival phase near there (a fold): the stand-in of
     # the next stages starts on the orbit reached, and the last stage deforms it into the body
     attempts.append(Attempt(f"the target's orbit reached {reached[0]:.2f} of the way: the stand-in starts there",
                             True, True, 0.0, math.exp(reached[1][6]) * HELIO.time, 0, ""))
-    return shape(reached[0]), reached[1], (shape, z_circle)
+    return shape(reached[0]), reached[1], (shape, z_circle, free_shape)
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,

@@ -3,8 +3,8 @@ times unknowns.
 
 Where the smoothed homotopy (:func:`.homotopy.smoothed_rest`) reaches its end but the sharp law
 does not converge from there, the single shooting has no smooth function to work on: on a coast
-that grazes the switching surface (the primer within a few 1e-3 rad of the switch angle for a
-third of the flight, measured on Earth-Bennu at 1 mm/s^2 on 2031-07-02), a small change of the
+that grazes the switching surface (the primer within 0.002 rad of the switch angle for a fifth
+of the flight, measured on Earth-Bennu at 1 mm/s^2 on 2031-07-02), a small change of the
 unknowns makes the sharp extremal thrust throughout, and the switches found as events jump. So
 the structure is taken from the smoothed extremal instead (the arcs where its switching function
 S is positive, thrust, or negative, coast), each arc is integrated in its own mode with no
@@ -18,9 +18,13 @@ A converged structure is verified on dense samples of every arc (:func:`check_st
 the boundary residual, H constant across the arcs, and the sign of the normalised switching
 function sigma = S / |lam_v| on each arc: sigma >= -:data:`SIGN_TOL` on a thrust arc,
 sigma <= :data:`SIGN_TOL` on a coast (a coast that grazes S = 0 inside is accepted as long as the
-sign never goes wrong by more than that). The solver returns the unknowns of the single-shooting
-problem, so the caller checks them as before (:func:`.homotopy.light_accept`: the events find the
-same switches when the structure's signs hold).
+sign never goes wrong by more than that). Where a sign is wrong, the structure is read again from
+the signs of sigma on the converged extremal and solved again (:func:`repaired`). A verified
+structure is polished by Newton on the single shooting, whose events find the same switches when
+the signs hold, and the solver returns the single shooting's unknowns, so the caller checks them
+as before (:func:`.homotopy.light_accept`, then :func:`.verify.accept`). A structure with arcs too
+short for the events (a chattering entry: Earth-Bennu at 1 mm/s^2 on 2032-07-02 and 2033-07-02)
+verifies here but not there, and is not handed on.
 """
 
 from __future__ import annotations
@@ -37,12 +41,13 @@ from .laws import N_STATE
 from .shooting import SpatialProblem, newton_solve
 
 __all__ = ["Structure", "MultiArcSharp", "SharpenStatus", "SharpenResult", "structure_of", "sharpen",
-           "check_structure", "sigma", "SIGN_TOL",
-           "MIN_ARC", "MAX_SWITCHES", "SAMPLES"]
+           "check_structure", "repaired", "sigma", "SIGN_TOL", "MIN_ARC", "MAX_SWITCHES", "SAMPLES",
+           "REPAIRS"]
 
-#: The largest wrong-signed normalised switching function S / |lam_v| accepted on an arc: the
-#: sigma of a grazing coast (measured on Earth-Bennu at 1 mm/s^2, 2031-07-02: about -1e-3 along a
-#: third of the flight) is far from it; the integration's own error in sigma is ~1e-10.
+#: The largest wrong-signed normalised switching function S / |lam_v| accepted on an arc, against
+#: ~1e-10 of integration error in sigma (rtol 1e-12). Measured on Earth-Bennu at 1 mm/s^2: the
+#: converged grazing coast of 2031-07-02 comes within 1.5e-7 of zero and never crosses it; the
+#: chattering entries of 2032-07-02 were wrong by 3.8e-6, then 4.3e-7, then 7.9e-8.
 SIGN_TOL = 1e-7
 #: Arcs of the smoothed extremal shorter than this fraction of the flight are merged into their
 #: neighbours (a sign change of S inside the smoothing width, not an arc of the sharp law).

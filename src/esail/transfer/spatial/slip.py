@@ -115,9 +115,9 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     body : Trajectory
         The target in that frame, time from the requested date.
     free : tuple
-        (orbit, z_free, shape, z_circle): the free-phase arrival orbit in that frame, the free-phase
-        unknowns, the arrival orbit's deformation shape(s) from the circle (s = 0) to the target's
-        osculating orbit (s = 1), and the free-phase unknowns on the circle.
+        (orbit, z_free, shape, z_circle, fraction): the free-phase arrival orbit in that frame, the
+        free-phase unknowns, the arrival orbit's deformation shape(s) from the circle (s = 0) to the
+        target's osculating orbit (s = 1), the free-phase unknowns on the circle, and the s of orbit.
     lead : float
         The target's lead over the free-phase arrival point [rad of mean anomaly], positive.
 
@@ -130,7 +130,7 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     from .rendezvous import _departure_at, _elements, _march, rotate_costates, target_lead
 
     law, a_nd, meter, attempts = search
-    orbit, z_free, shape, z_circle = free
+    orbit, z_free, shape, z_circle, fraction = free
     v_inf = float(getattr(departure, "v_inf", 0.0))
     dep_orbit = _elements(_in_frame(Q, departure.trajectory.state(0.0)))
     rate = (dep_orbit[0].mean_motion - orbit.mean_motion) * HELIO.time if dep_orbit else 0.0   # lead's closing rate
@@ -142,7 +142,7 @@ def slip_search(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, body
     def turned(w: float, arr: Any = orbit) -> tuple[SpatialProblem, np.ndarray, np.ndarray]:
         return _turned(search, departure, Q, w, arr)
 
-    z_free = _via_circle(search, turned, shape, z_circle, (lead + SLIP_BEHIND[0]) / rate)
+    z_free = _via_circle(search, turned, (shape, fraction), z_circle, (lead + SLIP_BEHIND[0]) / rate)
     if z_free is None:
         return None
     w_first, z_free = z_free
@@ -194,20 +194,22 @@ def _turned(search: tuple, departure: Any, Q: np.ndarray, w: float,
     return SpatialProblem(law, a_nd, dep, OrbitArrival(arr), meter=meter), _rot_z(turn), x
 
 
-def _via_circle(search: tuple, turned: Any, shape: Any, z_circle: np.ndarray,
+def _via_circle(search: tuple, turned: Any, shaped: tuple, z_circle: np.ndarray,
                 wait: float) -> tuple[float, np.ndarray] | None:
     """The free-phase extremal leaving ``wait`` later: the departure moved on with the arrival
     orbit a circle (in the turned frame that problem hardly changes with the date: measured, a
     376-day slip on the half-deformed orbit cost 946 residual evaluations), then the circle
-    deformed as far as :data:`.rendezvous.FREE_SHAPE` at the later date: (wait, z turned)."""
-    from .rendezvous import FREE_SHAPE, _march
+    deformed as far as the free-phase orbit at the later date (``shaped`` = (shape, its s)):
+    (wait, z turned)."""
+    from .rendezvous import _march
 
+    shape, fraction = shaped
     law, a_nd, meter, attempts = search
     days = wait * HELIO.time / 86400.0
     z = _march(lambda s: turned(s * wait, shape(0.0))[0], z_circle,
                f"departure slipped {days:.2f} days (arrival circle)", attempts, meter, first=1.0, rescue=True)
-    if z is not None and FREE_SHAPE > 0.0:
-        z = _march(lambda s: turned(wait, shape(s * FREE_SHAPE))[0], z,
+    if z is not None and fraction > 0.0:
+        z = _march(lambda s: turned(wait, shape(s * fraction))[0], z,
                    "then at that date the circle towards the target's orbit", attempts, meter, rescue=True)
     return None if z is None else (wait, z)
 
