@@ -162,12 +162,22 @@ def test_bennu_at_1_mm_s2_on_2032_07_02_converges() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the free-phase extremal's coast entry chatters (the multi-arc structure "
-                   "verifies with 7 arcs, the single shooting's events do not follow it) and the phase stage's "
-                   "smoothed law does not converge from the stall at eps 1e-4 or 1e-3")
-def test_bennu_at_1_mm_s2_on_2033_07_02() -> None:
-    res = body_transfer("earth", "bennu", "2033-07-02", 1.0 * MM_S2)
+@pytest.mark.parametrize("target,a_c,date,shape,low,high", [
+    ("bennu", 1.0, "2033-07-02", "1", 550.0, 650.0),          # measured: 609.51 days
+    ("mars", 0.5, "2001-02-04", "0.25", 900.0, 1000.0),       # measured: 958.26 days, a 31.85-day wait
+])
+def test_a_failed_cold_start_runs_again_with_another_free_phase_orbit(target: str, a_c: float, date: str,
+                                                                     shape: str, low: float, high: float) -> None:
+    """Before: not converged. On Bennu 2033-07-02 the free-phase stage to the orbit half way to
+    Bennu's chatters (see above) and the phase stage fails from its stall; with the orbit all the
+    way it converges. Earth-Mars at 0.5 mm/s^2 on 2001-02-04 fails with 0.5 and 1 and converges
+    with 0.25 of the way."""
+    res = body_transfer("earth", target, date, a_c * MM_S2)
     assert res.success, res.message
+    last = [a.start for a in res.transfer.attempts if a.start.startswith("cold start again")][-1]
+    assert last.startswith(f"cold start again with the free-phase orbit {shape} of")
+    assert low < res.tof / DAY < high
+    assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
 
 
 @pytest.mark.slow
@@ -178,6 +188,6 @@ def test_mercury_at_1_mm_s2_converges_on_the_second_cold_start(date: str) -> Non
     way, converges (measured: 596.93 and 664.60 days)."""
     res = body_transfer("earth", "mercury", date, 1.0 * MM_S2)
     assert res.success, res.message
-    assert any(a.start.startswith("an inner target: again") for a in res.transfer.attempts)
+    assert any(a.start.startswith("cold start again with the free-phase orbit 1 of") for a in res.transfer.attempts)
     assert 550.0 < res.tof / DAY < 700.0
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3

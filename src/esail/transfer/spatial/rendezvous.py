@@ -61,10 +61,12 @@ _L, _V = HELIO.length, HELIO.velocity
 #: residual evaluations; from half way the last stage still converges where from the circle itself
 #: it folded on 2001-02-04 and 2033-01-01 (docs/bodies.md).
 FREE_SHAPE = 0.5
-#: The same for the second cold start of a target inside the departure's orbit: measured on
-#: Earth-Mercury at 1 mm/s^2 (half-yearly 2031-2033), with 0.5 none converged; with 1 five of six
-#: (the stand-in's deformation into the eccentric, inclined body folded from half way).
-INNER_FREE_SHAPE = 1.0
+#: The same for the cold starts tried in turn where the first fails. Measured (half-yearly
+#: 2031-2033): Earth-Mercury at 1 mm/s^2 converged on 1 date of 6 with 0.5, on 5 with 1 (from half
+#: way the stand-in's deformation into the eccentric, inclined body folded); Earth-Bennu at
+#: 1 mm/s^2 on 2033-07-02 fails with 0.5 and converges with 1, 0.75 or 0.25 (609.51 days each);
+#: Earth-Mars at 0.5 mm/s^2 on 2001-02-04 fails with 0.5 and 1, converges with 0.25.
+RETRY_FREE_SHAPES = (1.0, 0.25)
 #: The first step of the phase stage [rad of the target's phase]: the family bends sharply next
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
@@ -331,8 +333,8 @@ def _kepler_at(orbit: Orbit, t_ref: float, mean_ref: float) -> KeplerTrajectory:
 def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any,
                          attempts: list) -> tuple | None:
     """The cold start of a rendezvous or flyby with a moving body from a given state (module docstring);
-    where it fails for a target inside the departure's orbit, again with the free-phase orbit deformed
-    all the way to the target's osculating orbit (:data:`INNER_FREE_SHAPE`).
+    where it fails, again with the free-phase orbit deformed another part of the way to the target's
+    osculating orbit (:data:`RETRY_FREE_SHAPES`, in turn).
 
     Parameters
     ----------
@@ -356,15 +358,13 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
         the departure's orbit-plane frame and the result is rotated back and checked once).
     """
     found = _cold_start(law, a_nd, departure, arrival, meter, attempts, FREE_SHAPE)
-    if found is not None or meter.spent > meter.max_work:
-        return found
-    x = departure.state(np.zeros(0))
-    osc = _elements(arrival.trajectory.state(0.0))
-    if osc is None or osc[0].a >= float(np.linalg.norm(x[:3])) * _L:
-        return None
-    attempts.append(Attempt(f"an inner target: again with the free-phase orbit {INNER_FREE_SHAPE:g} of the way to "
-                            "the target's", False, False, math.inf, math.nan, 0, ""))
-    return _cold_start(law, a_nd, departure, arrival, meter, attempts, INNER_FREE_SHAPE)
+    for shape in RETRY_FREE_SHAPES:
+        if found is not None or meter.spent > meter.max_work:
+            break
+        attempts.append(Attempt(f"cold start again with the free-phase orbit {shape:g} of the way to the target's",
+                                False, False, math.inf, math.nan, 0, ""))
+        found = _cold_start(law, a_nd, departure, arrival, meter, attempts, shape)
+    return found
 
 
 def _cold_start(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any, attempts: list,
@@ -426,11 +426,11 @@ def longer_than_waiting(attempts: list, tof: float) -> str:
     """
     from ...constants import DAY
 
-    bound = [a.tof for a in attempts if a.start == WAITING_BOUND]
-    if not bound or not tof > bound[0]:
+    bound = [a.tof for a in attempts if a.start == WAITING_BOUND]     # the last cold start's (the one that
+    if not bound or not tof > bound[-1]:                              # found the extremal)
         return ""
     return (f"; a local extremal: it is longer than the free-phase time plus one synodic period "
-            f"({bound[0] / DAY:.0f} days), so waiting for the next alignment would be shorter")
+            f"({bound[-1] / DAY:.0f} days), so waiting for the next alignment would be shorter")
 
 
 def _in_ecliptic(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, found: tuple) -> tuple | None:
