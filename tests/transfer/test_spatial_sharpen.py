@@ -130,23 +130,28 @@ def test_bennu_at_1_mm_s2_on_2031_07_02_converges_and_agrees_with_the_direct_met
     """Before the sharpening this date did not converge (the smoothed free-phase march reached its
     end, the sharp law did not); the rendezvous found (measured: 398.26 days) is what the 3-D
     collocation started from it finds too (201 nodes: measured 1.4e-8 relative)."""
-    from esail.bodies import BodyTrajectory, get_body
-    from esail.transfer.spatial.boundary import StateDeparture, TargetArrival
-    from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
-    from esail.transfer.spatial.missions import _Spanned, departure_epoch
-
     res = body_transfer("earth", "bennu", "2031-07-02", 1.0 * MM_S2)
     assert res.success, res.message
     assert any("multi-arc sharpening" in a.note and a.verified for a in res.transfer.attempts)
     assert 300.0 < res.tof / DAY < 500.0
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
-    epoch = departure_epoch("2031-07-02")
+    assert math.isclose(_direct_tof(res, "bennu", "2031-07-02", 201), res.tof, rel_tol=1e-4)
+
+
+def _direct_tof(res, target: str, date: str, nodes: int) -> float:
+    """The flight time [s] of the 3-D collocation started from the rendezvous ``res``."""
+    from esail.bodies import BodyTrajectory, get_body
+    from esail.transfer.spatial.boundary import StateDeparture, TargetArrival
+    from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
+    from esail.transfer.spatial.missions import _Spanned, departure_epoch
+
+    epoch = departure_epoch(date)
     x0 = BodyTrajectory("earth", epoch).state_si(0.0)
     dep = StateDeparture(tuple(x0[:3]), tuple(x0[3:]))
-    arr = TargetArrival(_Spanned(BodyTrajectory(get_body("bennu"), epoch)), "bennu")
-    d = direct_transfer_3d(dep, arr, 1.0 * MM_S2, guess=res.transfer, options=DirectOptions3D(nodes=201))
+    arr = TargetArrival(_Spanned(BodyTrajectory(get_body(target), epoch)), target)
+    d = direct_transfer_3d(dep, arr, res.transfer.a_c, guess=res.transfer, options=DirectOptions3D(nodes=nodes))
     assert d.success, d.message
-    assert math.isclose(d.tof, res.tof, rel_tol=1e-4)
+    return d.tof
 
 
 @pytest.mark.slow
@@ -191,3 +196,12 @@ def test_mercury_at_1_mm_s2_converges_on_the_second_cold_start(date: str) -> Non
     assert any(a.start.startswith("cold start again with the free-phase orbit 1 of") for a in res.transfer.attempts)
     assert 550.0 < res.tof / DAY < 700.0
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
+
+
+@pytest.mark.slow
+def test_mercury_at_1_mm_s2_on_2031_01_01_agrees_with_the_direct_method() -> None:
+    """The second cold start's rendezvous (measured: 596.9300 days) against the 3-D collocation
+    started from it: 596.9302 days on 501 nodes (3.8e-7; on 201 nodes IPOPT does not converge)."""
+    res = body_transfer("earth", "mercury", "2031-01-01", 1.0 * MM_S2)
+    assert res.success, res.message
+    assert math.isclose(_direct_tof(res, "mercury", "2031-01-01", 501), res.tof, rel_tol=1e-4)

@@ -49,8 +49,9 @@ __all__ = ["Structure", "MultiArcSharp", "SharpenStatus", "SharpenResult", "stru
 #: converged grazing coast of 2031-07-02 comes within 1.5e-7 of zero and never crosses it; the
 #: chattering entries of 2032-07-02 were wrong by 3.8e-6, then 4.3e-7, then 7.9e-8.
 SIGN_TOL = 1e-7
-#: Arcs of the smoothed extremal shorter than this fraction of the flight are merged into their
-#: neighbours (a sign change of S inside the smoothing width, not an arc of the sharp law).
+#: Arcs of the smoothed extremal shorter than this fraction of the flight, and at least one of its
+#: 8 SAMPLES samples, are merged into their neighbours (a sign change of S inside the smoothing
+#: width, not an arc of the sharp law).
 MIN_ARC = 1e-4
 #: Switches at most in a structure (more: not a bang-off extremal the sharpening can pose).
 MAX_SWITCHES = 16
