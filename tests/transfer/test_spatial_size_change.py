@@ -122,6 +122,21 @@ def test_an_unconfirmed_shorter_collocation_is_said_in_the_message():
     assert unconfirmed(failed, tof) == ""
 
 
+def test_a_refined_or_confirmed_collocation_is_not_called_unconfirmed():
+    from esail.transfer.results import Attempt
+    from esail.transfer.spatial.polish import unconfirmed
+
+    coarse = Attempt("collocation from the crude guess", True, False, 0.0, 1104.33 * DAY, 0, "shorter")
+    longer = Attempt("collocation from the crude guess, refined on 401 nodes", True, False, 0.0, 1160.15 * DAY, 0, "")
+    assert "1104.33 days" in unconfirmed([coarse], 1159.53 * DAY)
+    assert unconfirmed([coarse, longer], 1159.53 * DAY) == ""          # the refinement counts, not the coarse mesh
+    fine = Attempt("collocation from the crude guess, refined on 401 nodes", True, False, 0.0, 1532.46 * DAY, 0, "")
+    solved = Attempt("the collocation's optimum from the crude guess, refined (costates from its multipliers), "
+                     "homotopy", True, True, 0.0, 1538.34 * DAY, 0, "verified")
+    assert "1532.46 days" in unconfirmed([coarse, fine], 1538.34 * DAY)
+    assert unconfirmed([coarse, fine, solved], 1538.34 * DAY) == ""    # an extremal was verified from it
+
+
 @pytest.mark.slow  # eight phase-fixed continuations and a regula falsi over the phase: 30-90 s
 def test_a_small_inclination_with_a_size_change_converges_through_the_phase_root():
     """1 au -> 1.524 au inclined 1 deg: the free-phase release from the eight phase-fixed extremals

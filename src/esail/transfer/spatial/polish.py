@@ -219,20 +219,29 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         z = None if d is None else _reseed(prob, d, where, attempts, t_best)
         if z is None and d is not None and plane:
             d = collocate(f"{where}, refined on {REFINE[0]} nodes", d, *REFINE)
-            z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best)
+            z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best, homotopy=True)
         if z is not None:
             best, t_best = z, prob.split(z)[2] * HELIO.time
     return None if best is None else (prob, best, np.eye(3))
 
 
-def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t_best: float) -> np.ndarray | None:
+def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t_best: float,
+            homotopy: bool = False) -> np.ndarray | None:
     """The verified extremal shorter than ``t_best`` [s] from a collocation's seeds (multipliers
-    first, then control), or None."""
+    first, then control), or None; with ``homotopy``, where neither converges, each seed again
+    through the Newton homotopy on the smoothed law (:func:`.newton_homotopy.newton_homotopy`)."""
+    from .newton_homotopy import newton_homotopy
     from .solve import _try
 
-    for label, z0 in (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d))):
-        z = None if z0 is None else _try(prob, z0, f"the collocation's optimum {where} (costates from {label})",
-                                         attempts)
+    seeds = [(f"the collocation's optimum {where} (costates from {label})", z0) for label, z0 in
+             (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d)))
+             if z0 is not None]
+    tries = [(_try, label, z0) for label, z0 in seeds]
+    if homotopy:
+        tries += [(lambda p, z0, label, att: newton_homotopy(p, z0, label, att, p.meter), label + ", homotopy", z0)
+                  for label, z0 in seeds]
+    for solve, label, z0 in tries:
+        z = solve(prob, z0, label, attempts)
         if z is not None and prob.split(z)[2] * HELIO.time < t_best:
             return z
     return None
@@ -241,6 +250,12 @@ def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t
 def unconfirmed(attempts: list[Attempt], tof: float) -> str:
     """A note for the result's message where a collocation of the second opinion was shorter than
     the returned extremal by more than :data:`SHORTER` but no extremal converged from it ("" else).
+    A collocation refined on :data:`REFINE` nodes counts by its refinement only (measured: at 90
+    deg and 2 mm/s^2 the crude guess's 101-node optimum, 1104.33 days, is 1160.15 on 401 nodes,
+    against the extremal's 1159.53: the coarse mesh's error, not a shorter family), and one from
+    which an extremal was verified counts not at all (the NLP's optimum and the extremal's may
+    differ: at 45 deg and 1 mm/s^2, 1532.46 against 1538.34 days, and the collocation from that
+    extremal agrees with it to 5e-6).
 
     Parameters
     ----------
@@ -256,7 +271,14 @@ def unconfirmed(attempts: list[Attempt], tof: float) -> str:
     """
     from ...constants import DAY
 
-    short = [a.tof for a in attempts if a.start.startswith("collocation") and a.converged and a.tof < tof * (1 - SHORTER)]
+    def where(a: Attempt) -> str:       # "from the crude guess, refined on 401 nodes" -> "... , refined"
+        return a.start.removeprefix("collocation ").removeprefix("the collocation's optimum ").split(" on ")[0] \
+            .split(" (costates")[0]
+
+    colloc = {where(a): a for a in attempts if a.start.startswith("collocation") and a.converged}
+    solved = {where(a) for a in attempts if a.start.startswith("the collocation's optimum") and a.verified}
+    short = [a.tof for w, a in colloc.items() if f"{w}, refined" not in colloc and w not in solved
+             and a.tof < tof * (1 - SHORTER)]
     if not short:
         return ""
     t = min(short)
