@@ -7,6 +7,8 @@ import pytest
 
 from esail.constants import AU, DEG, MM_S2
 from esail.transfer.spatial import circular_orbit, min_time_transfer_3d
+from esail.transfer.spatial.orbit_search import BUDGET_FACTOR, WalkSettings, plane_change_budget
+from esail.transfer.spatial.solve import DEFAULT_MAX_WORK
 from esail.transfer.spatial.symmetric import Midpoint, bisector_frame
 
 
@@ -32,6 +34,46 @@ def test_plane_change_cold_start(i_deg, a_mm, tof):
     assert abs(res.tof_days - tof) < 0.05
 
 
+def _budget(i_deg, a_mm, departure_nu=None):
+    from esail.scales import HELIO
+    from esail.transfer.hamiltonian import thrust_scale_nd
+    from esail.transfer.spatial.boundary import OrbitArrival, OrbitDeparture
+    from esail.transfer.spatial.laws import spatial_law
+
+    law, a_c = spatial_law("refined", None, a_mm * MM_S2)
+    dep = OrbitDeparture(circular_orbit(AU), departure_nu)
+    arr = OrbitArrival(circular_orbit(AU, i_deg * DEG, 0.3))
+    return plane_change_budget(law, thrust_scale_nd(a_c, law.exponent, HELIO), dep, arr, DEFAULT_MAX_WORK)
+
+
+def test_plane_change_budget_grows_with_edelbaum_revolutions():
+    # 30 deg at 0.3 mm/s^2 (10.3 of Edelbaum's revolutions) keeps the base budget; 45 deg (15.4)
+    # gets (15.4 / 11)^2 of it, 60 deg more, 90 deg the cap; a fixed departure phase is not a
+    # plane change of free phases
+    assert _budget(30, 0.3) == DEFAULT_MAX_WORK == _budget(90, 2.0)
+    grown = [_budget(i, 0.3) / DEFAULT_MAX_WORK for i in (45, 60, 90)]
+    assert grown[0] == pytest.approx((15.4 / 11.0) ** 2, rel=0.01)
+    assert grown[0] < grown[1] < grown[2] == BUDGET_FACTOR
+    assert _budget(90, 0.3, departure_nu=0.0) == DEFAULT_MAX_WORK
+
+
+def test_family_shares_keep_the_halves_of_the_base_budget():
+    from esail.transfer.spatial.orbit_search import _share
+
+    reserve = WalkSettings().family_work
+    # the base budget (twice the reserve or less): the first family half, the second the rest
+    assert _share(2.0e7, 0, reserve) == 1.0e7 and _share(1.3e7, 1, reserve) == 1.3e7
+    # a grown one: the first all but the reserve, the second at most twice the reserve
+    assert _share(1.0e8, 0, reserve) == 9.0e7 and _share(7.0e7, 1, reserve) == 2.0e7
+
+
+def test_explicit_max_work_is_kept_for_a_grown_plane_change():
+    res = min_time_transfer_3d(circular_orbit(AU), circular_orbit(AU, 45 * DEG, 0.3), 0.3 * MM_S2, max_work=2e5)
+    assert not res.success
+    # the work is checked between propagations, so one solve's worth may pass the budget
+    assert res.work < 2e5 + 5e5, res.work
+
+
 GRID_I = (5, 10, 20, 30, 45, 60, 90)
 GRID_A = (0.3, 0.5, 1.0, 2.0)
 
@@ -39,9 +81,9 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 @pytest.mark.slow
 @pytest.mark.parametrize("a_mm", [
     pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 16, open: at 45-90 deg and 0.3 mm/s^2 the walks end on the budget (the smoothed detour passes "
-        "the first kink) or, with 3x the budget, stall at nu1 = 38.6 where a stronger detour gets past; "
-        "docs/transfer.md"))),
+        "issue 16, open: at 0.3 mm/s^2 45 deg converges (5870.87 d, the two-stage detour and the grown "
+        "budget), but the antinode walk toward 90 deg crawls at nu1 = 45.3-45.4 (56-58 deg) through all "
+        "its detours, crosses 60 deg by arclength (9125.97 d) and no further; docs/transfer.md"))),
     *GRID_A[1:]])
 def test_plane_change_grid(a_mm):
     tofs = []
@@ -50,3 +92,56 @@ def test_plane_change_grid(a_mm):
         assert res.success, f"{i_deg} deg, {a_mm} mm/s^2: {res.message}"
         tofs.append(res.tof_days)
     assert all(b > a for a, b in zip(tofs, tofs[1:])), tofs
+
+
+# The antinode walk of 45 deg at 0.3 mm/s^2 stalls here (steps collapsed, hops failed): its last
+# two points (nu1, w = (q, lam_mid, ln tau, i)), as the walk reached them.
+_STALL_NU = 32.58635698490385
+_STALL_W = [1.0599355221162703, -0.9543674984681773, 0.005227487960189149, 0.056792874340874135,
+            -0.27102647697283916, 0.9604664413130135, -0.00815093827415613, 0.026349767556962583,
+            0.007917402999302606, 3.538747804066288, 0.559074091766888]
+
+
+def _stall_walk(settings):
+    from esail.scales import HELIO
+    from esail.transfer.hamiltonian import thrust_scale_nd
+    from esail.transfer.spatial import orbit_search as osr
+    from esail.transfer.spatial.laws import spatial_law
+    from esail.transfer.spatial.solve import relative_elements
+    from esail.transfer.work import WorkMeter
+
+    law, a_c = spatial_law("refined", None, 0.3 * MM_S2)
+    a_nd = thrust_scale_nd(a_c, law.exponent, HELIO)
+    arr = relative_elements(circular_orbit(AU), circular_orbit(AU, 45 * DEG, 0.3))[2]
+    walk = osr._Walk(law, a_nd, arr, "antinode", WorkMeter(1e8, 600.0), settings, None, [])
+    return walk, osr._point(walk, _STALL_NU, np.array(_STALL_W))
+
+
+def test_detour_first_stage_smoothing_has_no_root_at_the_45_deg_stall():
+    """The law smoothed with eps 1e-2 (the first stage's, the only one before the second stage
+    was added) has no Newton root from the stalled point (16 iterations, the first stage's)."""
+    from esail.transfer.spatial import orbit_search as osr
+    from esail.transfer.spatial.shooting import newton_solve
+
+    walk, cur = _stall_walk(WalkSettings())
+    assert cur is not None
+    eps = walk.settings.detour_eps[0]
+    wide = osr.FreeInclination(walk.law.smoothed(eps), walk.a_nd, walk.arr, "antinode", cur.nu, walk.meter)
+    assert not newton_solve(wide, cur.w, 1e-10, 2 * walk.settings.newton_iter)[0]
+
+
+def test_detour_second_stage_passes_the_45_deg_stall_at_0_3_mm_s2():
+    """With eps 1e-3 the smoothed law has a root there, and the sharp law converges from the
+    smoothed walk's first point past the stall (the second stage with its first distance only, to
+    keep the test short)."""
+    from dataclasses import replace
+
+    from esail.transfer.spatial import orbit_detour, orbit_search as osr
+
+    walk, cur = _stall_walk(WalkSettings(sharpen_at=(0.01,)))
+    c = osr._Cursor(cur, None, 1e-3)
+    smooth = replace(walk, law=walk.law.smoothed(walk.settings.detour_eps[1]), found=[], crossings=False)
+    assert orbit_detour._second_stage(walk, smooth, c, [])
+    assert c.cur.nu > _STALL_NU and c.h == walk.settings.sharpen_step
+    prob = osr.FreeInclination(walk.law, walk.a_nd, walk.arr, "antinode", c.cur.nu, walk.meter)
+    assert np.max(np.abs(prob.evaluate(c.cur.w, False)[0])) < 1e-10

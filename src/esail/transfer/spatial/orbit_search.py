@@ -13,14 +13,12 @@ it. The walk steps in nu1 (secant predictor, Newton); where the inclination cros
 the crossing is solved at the target (the half problem, nu1 free), unfolded and verified on the
 full problem, and the shortest crossing is kept.
 
-Walked step by step, a turn of nu1 costs some 80 Newton solves at 0.3 mm/s^2. The family is
-close to periodic in nu1 with period 2 pi (the branches one turn apart are alike: measured at
-0.3 mm/s^2, phase by phase, the inclination rises by 5.9, 5.2, 4.6 deg per turn), so after
-:attr:`WalkSettings.walked_turns` turns the walk leaps: it keeps the solutions at
-:attr:`WalkSettings.samples` anomalies per turn (the rungs), extrapolates each from the last three
-turns (quadratic in the turn number) one or more turns ahead, and corrects it by Newton. It leaps
-while the predicted rungs stay below the target; near it, one turn at a time, and the crossings
-lie between consecutive rungs.
+Walked step by step, a turn of nu1 costs some 80 Newton solves at 0.3 mm/s^2, and each solve's
+integration grows with the flight time, so the work to the target grows as the square of the
+revolutions: the default budget of a pure plane change grows so (:func:`plane_change_budget`), and
+the antinode family, which crosses the steep targets at 0.3 mm/s^2, spends most of it (the node
+family keeps :attr:`WalkSettings.family_work`). Where a coast arc is born the family has a kink;
+the walk detours past it on the smoothed law (:mod:`.orbit_detour`).
 
 At a low a_c and a steep inclination nu1 is not monotone after all: measured at 0.5 mm/s^2, the
 node family folds in nu1 at 20.275 rad, 38.3 deg (di/dnu1 = 115 and growing), and the 45 deg
@@ -33,13 +31,12 @@ of its lengths ahead, was far off) and try Newton before Levenberg-Marquardt.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ...constants import DEG
-from ...errors import InputError
 from ...scales import HELIO
 from ..results import Attempt
 from ..work import WorkMeter
@@ -48,9 +45,11 @@ from .laws import SpatialLaw
 from .orbits import Orbit
 from .shooting import SpatialProblem, newton_solve
 
-__all__ = ["WalkSettings", "FreeInclination", "plane_change_search", "edelbaum_time"]
+__all__ = ["WalkSettings", "FreeInclination", "plane_change_search", "edelbaum_time", "plane_change_budget"]
 
 TOL = 1e-10
+BUDGET_REVS = 11.0      # Edelbaum's revolutions up to which a plane change gets the base budget
+BUDGET_FACTOR = 5.0     # the largest growth of the default budget
 
 
 @dataclass(frozen=True)
@@ -81,13 +80,26 @@ class WalkSettings:
     direct_below_revs : float
         Try the symmetric starts at the target only below this many revolutions (measured: none
         converges from its guesses at 45 deg, 1 mm/s^2, 3.9 revolutions, and they cost 2e6 work).
-    detour_eps, detour_span : float
-        The smoothing width (canonical, :meth:`SpatialLaw.smoothed`) and the length in nu1 [rad] of
-        the detour past a stalled step (:func:`_smoothed_detour`).
+    detour_eps : tuple of float
+        The smoothing widths (canonical, :meth:`SpatialLaw.smoothed`) of the detour past a stalled
+        step (:func:`.orbit_detour.smoothed_detour`): the first stage's, then the second's in turn.
+    detour_spans : tuple of float
+        The length in nu1 [rad] of the first stage's smoothed walk (the first entry).
+    sharpen_at : tuple of float
+        The distances in nu1 [rad] past the stalled point where the second stage solves the
+        sharp law again, in turn.
+    family_work : float
+        The work kept for the node family, which the antinode family's walk leaves (the node
+        family spends at most twice this) [work units]: measured at 0.3 mm/s^2, the antinode
+        family crosses 45 to 90 deg and the node family stalls at a fold first.
     detours : int
         Detours at most per walk.
     detour_step : float
-        The first step in nu1 [rad] on the detour and after it.
+        The first step in nu1 [rad] on the detour, and after the detour's first stage.
+    sharpen_iter : tuple of int
+        Newton and Levenberg-Marquardt iterations of the detour's second stage.
+    sharpen_step : float
+        The first step in nu1 [rad] after the detour's second stage.
     """
 
     step: float = 0.1
@@ -102,10 +114,14 @@ class WalkSettings:
     start_incl: float = 3.0 * DEG
     walk_above_revs: float = 1.25
     direct_below_revs: float = 2.5
-    detour_eps: float = 1e-2
-    detour_span: float = 0.5
+    family_work: float = 1e7
+    detour_eps: tuple = (1e-2, 1e-3)
+    detour_spans: tuple = (0.5,)
+    sharpen_at: tuple = (0.01, 0.1, 0.3, 0.6, 1.0)
     detours: int = 8
     detour_step: float = 0.1
+    sharpen_iter: tuple = (20, 60)
+    sharpen_step: float = 0.02
 
 
 def edelbaum_time(law: SpatialLaw, a_nd: float, radius: float, incl: float) -> float:
@@ -130,6 +146,43 @@ def edelbaum_time(law: SpatialLaw, a_nd: float, radius: float, incl: float) -> f
     """
     a_perp = max(law.transverse_max, 0.05) * a_nd / radius ** law.exponent
     return 0.5 * math.pi * radius ** -0.5 * incl / a_perp
+
+
+def plane_change_budget(law: SpatialLaw, a_nd: float, departure: Any, arrival: Any, base: float) -> float:
+    """The default work budget of a cold start: ``base``, and for a pure plane change (a free
+    phase on a circle to a free phase on an inclined circle of the same size) of more than
+    :data:`BUDGET_REVS` of Edelbaum's revolutions (:func:`edelbaum_time`), ``base`` times
+    (revolutions / :data:`BUDGET_REVS`) squared, at most :data:`BUDGET_FACTOR` times ``base``.
+    A walk's steps along a family grow with its turns in nu1, and each step's integration with
+    the flight time, so the work to the target grows as the square of the revolutions.
+
+    Parameters
+    ----------
+    law : SpatialLaw
+        The law.
+    a_nd : float
+        a_c r_E^n, canonical.
+    departure, arrival : Any
+        The boundaries (:class:`.OrbitDeparture`, :class:`.OrbitArrival` or others).
+    base : float
+        The default budget of other transfers [work units].
+
+    Returns
+    -------
+    float
+        The budget [work units].
+    """
+    from .boundary import OrbitArrival, OrbitDeparture
+
+    if not (isinstance(departure, OrbitDeparture) and isinstance(arrival, OrbitArrival) and departure.nu is None):
+        return base
+    dep, arr = departure.orbit, arrival.orbit
+    if dep.e != 0.0 or arr.e != 0.0 or abs(arr.a / dep.a - 1.0) > 1e-12:
+        return base
+    incl = math.acos(min(max(float(dep.normal @ arr.normal), -1.0), 1.0))
+    radius = dep.a / HELIO.length
+    revs = edelbaum_time(law, a_nd, radius, incl) * radius ** -1.5 / (2.0 * math.pi)
+    return base * min(max(revs / BUDGET_REVS, 1.0) ** 2, BUDGET_FACTOR)
 
 
 class FreeInclination:
@@ -253,11 +306,19 @@ def plane_change_search(law: SpatialLaw, a_nd: float, arr: Orbit, meter: WorkMet
     for j, kind in enumerate(sym.KINDS):      # each family its share of what is left of the budget
         if meter.spent > meter.max_work:
             break
-        cap = meter.spent + (meter.max_work - meter.spent) / (len(sym.KINDS) - j)
+        cap = meter.spent + _share(meter.max_work - meter.spent, j, settings.family_work)
         walk = _Walk(law, a_nd, arr, kind, meter, settings, full, out, min((e[0] for e in out), default=math.inf),
                      cap=cap)
         _walk_family(walk, attempts)
     return sorted(out, key=lambda e: e[0])
+
+
+def _share(left: float, j: int, reserve: float) -> float:
+    """The work family ``j`` of two may spend of the ``left`` of the budget: the first, half of it
+    or all but ``reserve``, the larger; the second, what is left, at most twice ``reserve`` (a
+    budget of up to twice ``reserve`` is shared as halves, the second family getting what the
+    first left)."""
+    return max(0.5 * left, left - reserve) if j == 0 else min(left, 2.0 * reserve)
 
 
 # --------------------------------------------------------------------------------------------
@@ -362,6 +423,7 @@ class _Cursor:
     cur: _Point
     prev: _Point | None
     h: float
+    trail: list | None = None       # every point walked, where kept (the detour's)
 
 
 def _advance(walk: _Walk, c: _Cursor, nu_b: float, attempts: list[Attempt]) -> str:
@@ -390,6 +452,8 @@ def _advance(walk: _Walk, c: _Cursor, nu_b: float, attempts: list[Attempt]) -> s
         _check_crossing(walk, c.cur, p, attempts)
         walk.top = max(walk.top, float(w[10]))
         c.prev, c.cur = c.cur, p
+        if c.trail is not None:
+            c.trail.append(p)
         c.h = min(1.5 * c.h, s.max_step) if it <= 8 else (0.7 * c.h if it > 10 else c.h)
         if walk.done(w):
             return "done"
@@ -408,57 +472,20 @@ def _jump(walk: _Walk, c: _Cursor) -> _Point | None:
     return None
 
 
-def _solve_point(walk: _Walk, nu: float, pred: np.ndarray, newton_iter: int) -> _Point | None:
+def _solve_point(walk: _Walk, nu: float, pred: np.ndarray, newton_iter: int,
+                 lm_iter: int | None = None) -> _Point | None:
     """The walk's point at ``nu`` from ``pred``: Newton (``newton_iter`` iterations), then
-    Levenberg-Marquardt (:attr:`WalkSettings.jump_iter`); None where neither converges."""
+    Levenberg-Marquardt (``lm_iter``, by default :attr:`WalkSettings.jump_iter`); None where
+    neither converges."""
     from ..shooting import lm_solve
 
     prob = FreeInclination(walk.law, walk.a_nd, walk.arr, walk.kind, nu, walk.meter)
     ok, w, _n, _it = newton_solve(prob, pred, TOL, newton_iter)
     if not ok:
-        res = lm_solve(prob, pred, tol=TOL, max_iter=walk.settings.jump_iter, max_step=prob.max_step,
+        res = lm_solve(prob, pred, tol=TOL, max_iter=lm_iter or walk.settings.jump_iter, max_step=prob.max_step,
                        work_limit=walk.meter.max_work)
         ok, w = res.success, res.z
     return _point(walk, nu, w) if ok else None
-
-
-def _smoothed_detour(walk: _Walk, c: _Cursor, attempts: list[Attempt]) -> bool:
-    """Past a stalled step on the law with its switch smoothed (:meth:`SpatialLaw.smoothed`, eps
-    :attr:`WalkSettings.detour_eps`): the stalled point solved there, walked
-    :attr:`WalkSettings.detour_span` further in nu1 without solving crossings, the sharp law
-    solved again there (Newton, then Levenberg-Marquardt) and the cursor moved to it, a crossing
-    between the two solved as the walk's. Whether it got past.
-
-    Measured at 45 deg, 0.3 mm/s^2 (refined, the default budget): the antinode family's steps
-    collapse at nu1 = 34.11 (25.0 deg, where a coast arc is born: the shooting function has a
-    kink, and the hops past it fail); the smoothed point converges in 6 Newton iterations, its
-    walk to 34.61 takes two steps, the sharp law converges there and the walk goes on (the budget
-    then ends it at 36.4 deg). At 45 deg, 0.5 mm/s^2 the walk with the detour crosses at 3612.54
-    days (3874.64 without it) on 6.2e6 work units. Where the smoothed walk stalls too (a fold in
-    nu1) or the sharp law does not converge at its end, the pseudo-arclength takes over as
-    before."""
-    s = walk.settings
-    if walk.spent():
-        return False
-    try:
-        smooth = replace(walk, law=walk.law.smoothed(s.detour_eps), found=[], crossings=False)
-    except InputError:      # a law of more modes than one thrust mode and a coast
-        return False
-    prob = FreeInclination(smooth.law, walk.a_nd, walk.arr, walk.kind, c.cur.nu, walk.meter)
-    ok, w, _n, _it = newton_solve(prob, c.cur.w, TOL, 2 * s.newton_iter)
-    p = _point(smooth, c.cur.nu, w) if ok else None
-    if p is None:
-        return False
-    sc = _Cursor(p, None, s.detour_step)
-    if _advance(smooth, sc, c.cur.nu + s.detour_span, attempts) != "reached":
-        return False
-    p = _solve_point(walk, sc.cur.nu, sc.cur.w, 2 * s.newton_iter)
-    if p is None:
-        return False
-    _check_crossing(walk, c.cur, p, attempts)
-    walk.top = max(walk.top, float(p.w[10]))
-    c.prev, c.cur, c.h = None, p, s.detour_step
-    return True
 
 
 def _check_crossing(walk: _Walk, a: _Point, b: _Point, attempts: list[Attempt], refine: bool = True) -> None:
@@ -548,7 +575,9 @@ def _walk_family(walk: _Walk, attempts: list[Attempt]) -> None:
         c = _Cursor(p0, None, s.step)
         nu_end, detours = nu0 + 2.0 * math.pi * s.max_turns, 0
         why = _advance(walk, c, nu_end, attempts)
-        while why == "stalled" and detours < s.detours and _smoothed_detour(walk, c, attempts):
+        from .orbit_detour import smoothed_detour
+
+        while why == "stalled" and detours < s.detours and smoothed_detour(walk, c, attempts):
             detours += 1            # past a kink on the smoothed law, then on in nu1
             why = _advance(walk, c, nu_end, attempts)
         if why == "stalled":        # a fold in nu1: on by pseudo-arclength

@@ -34,6 +34,7 @@ from ..shooting import lm_solve
 from ..work import SearchTimeout, WorkMeter
 from .boundary import EscapeGoal, OrbitArrival, OrbitDeparture, check_goal
 from .laws import SpatialLaw, spatial_law
+from .orbit_search import plane_change_budget
 from .orbits import Orbit
 from .polish import direct_polish, polishable, unconfirmed
 from .rendezvous import is_moving_target, longer_than_waiting
@@ -83,7 +84,7 @@ def _as_boundaries(departure: Any, arrival: Any) -> tuple[Any, Any]:
 
 
 def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = "refined", *,
-                         alpha_max: float | None = None, guess: Any = None, max_work: float = DEFAULT_MAX_WORK,
+                         alpha_max: float | None = None, guess: Any = None, max_work: float | None = None,
                          time_limit: float = DEFAULT_TIME_LIMIT, samples: int = 801) -> SpatialTransferResult:
     """Minimum-time 3-D transfer of a sail by the indirect method, cold-started.
 
@@ -102,9 +103,9 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     guess : SpatialTransferResult, TransferResult, sequence or None
         A converged neighbour's result (or its canonical unknowns ``z``) to start from; for
         coplanar circles also the planar solver's :class:`~esail.transfer.TransferResult`.
-    max_work : float
-        The search budget in integration work (steps times systems); the same input gives the
-        same answer on any machine.
+    max_work : float or None
+        The search budget in integration work (steps times systems), the same answer on any machine;
+        None: :data:`DEFAULT_MAX_WORK`, more for a long pure plane change (:func:`.plane_change_budget`).
     time_limit : float
         The outer wall-clock guard [s]; the result says so when it fires.
     samples : int
@@ -126,10 +127,11 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
         departure and arrival orbits.
     """
     check_range("a_c", a_c, 0.0, 0.01, lo_open=True, unit="m/s^2")
-    check_range("max_work", max_work, 1.0, lo_open=True)
     departure, arrival = _as_boundaries(departure, arrival)
     law, a_c = spatial_law(model, alpha_max, a_c)
     a_nd = thrust_scale_nd(a_c, law.exponent, HELIO)
+    max_work = plane_change_budget(law, a_nd, departure, arrival, DEFAULT_MAX_WORK) if max_work is None else max_work
+    check_range("max_work", max_work, 1.0, lo_open=True)
     meter = WorkMeter(max_work, time_limit)
     name = model if isinstance(model, str) else model.name
     t0 = time.perf_counter()
