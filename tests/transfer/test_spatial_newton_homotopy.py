@@ -66,3 +66,38 @@ def test_the_plane_change_45_deg_at_1_mm_s2_takes_the_collocations_shorter_famil
     d = direct_transfer_3d(OrbitDeparture(circular_orbit(AU)), OrbitArrival(arr), MM_S2, guess=res,
                            options=DirectOptions3D(nodes=201, max_iter=400))
     assert d.success and abs(d.tof / res.tof - 1.0) < 1e-4
+
+
+def test_a_long_plane_change_off_the_ecliptic_takes_no_neighbour():
+    """The neighbour keeps the target's node only for a departure in the ecliptic: elsewhere it is
+    declined before any work."""
+    from esail.transfer.spatial.polish import _from_neighbour
+
+    law, a_c = spatial_law("refined", None, MM_S2)
+    meter = WorkMeter(1e6, 60.0)
+    prob = SpatialProblem(law, thrust_scale_nd(a_c, law.exponent, HELIO), OrbitDeparture(circular_orbit(AU, 5 * DEG)),
+                          OrbitArrival(circular_orbit(AU, 60 * DEG, 0.3)), meter=meter)
+    assert _from_neighbour(None, prob, "refined", None, 6.5, []) is None and meter.spent == 0.0
+
+
+def _long_plane_change(i_deg):
+    from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
+
+    arr = circular_orbit(AU, i_deg * DEG, 0.3)
+    res = min_time_transfer_3d(circular_orbit(AU), arr, MM_S2)
+    d = direct_transfer_3d(OrbitDeparture(circular_orbit(AU)), OrbitArrival(arr), MM_S2, guess=res,
+                           options=DirectOptions3D(nodes=401, max_iter=400))
+    return res, d
+
+
+@__import__("pytest").mark.slow     # the walk, the neighbour's cold start, the continuation, 3 collocations: 380 s
+def test_the_plane_change_60_deg_at_1_mm_s2_continues_a_neighbours_shorter_family():
+    """The walk crosses 60 deg at 2372.73 days; the neighbour inclined 45.26 deg takes the second
+    opinion (1546.50 days), and its extremal continued in the inclination reaches 1948.61 days,
+    which the collocation from it confirms. The crude guess's collocation is shorter still (1918.44
+    days on 451 nodes) and seeds nothing that converges: the message says this one is local."""
+    res, d = _long_plane_change(60)
+    assert res.success and res.tof_days < 2100.0, res.message
+    assert any("continued in the inclination: the target" in a.start and a.verified for a in res.attempts)
+    assert "local one" in res.message
+    assert d.success and abs(d.tof / res.tof - 1.0) < 1e-4

@@ -78,7 +78,7 @@ def test_a_short_or_very_long_plane_change_takes_no_second_opinion():
     many revolutions: beyond the collocations' meshes."""
     from types import SimpleNamespace
 
-    from esail.transfer.spatial.polish import PLANE_CHANGE_PERIODS, PLANE_CHANGE_PERIODS_MAX, direct_polish
+    from esail.transfer.spatial.polish import PLANE_CHANGE_PERIODS, PLANE_CHANGE_PERIODS_TOP, direct_polish
 
     law, _ = spatial_law("refined", None, MM_S2)
     dep, arr = OrbitDeparture(circular_orbit(AU)), OrbitArrival(circular_orbit(AU, 10 * DEG, 0.3))
@@ -88,7 +88,7 @@ def test_a_short_or_very_long_plane_change_takes_no_second_opinion():
     failed = SimpleNamespace(success=False, tof=math.nan, a_c=MM_S2)
     assert direct_polish(failed, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
     # nor a spiral of many revolutions, which the collocations' meshes do not resolve
-    long = SimpleNamespace(success=True, tof=1.01 * PLANE_CHANGE_PERIODS_MAX * dep.orbit.period, a_c=MM_S2)
+    long = SimpleNamespace(success=True, tof=1.01 * PLANE_CHANGE_PERIODS_TOP * dep.orbit.period, a_c=MM_S2)
     assert direct_polish(long, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
 
 

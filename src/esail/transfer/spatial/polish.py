@@ -20,11 +20,19 @@ transversality condition lam(t0) . dx0/dnu0 = 0 (a linear equation in p'). Measu
 above: from the 462.7-day collocation this seed does not converge (|F| 0.08), but the seed
 from the collocation's multipliers (:func:`seed_from_costates`, a discrete adjoint) does, to a
 verified extremal of 462.0229 days; both seeds are tried, multipliers first.
+
+A pure plane change over more than :data:`PLANE_CHANGE_PERIODS_MAX` periods is too long for those
+seeds and meshes (60 deg at 1 mm/s^2: the homotopy from the 401-node optimum stalls at s = 0.064),
+but its shorter family is reached from a less inclined one: the neighbour's cold start takes
+the second opinion where it works, and its extremal is continued in the inclination to the
+target's (:func:`_from_neighbour`). The crude guess's collocation is still taken (refined on
+nodes sized by the revolutions), so that a shorter optimum the extremal does not reach is told.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -36,7 +44,8 @@ from .laws import SpatialLaw
 from .shooting import SpatialProblem
 
 __all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
-           "PLANE_CHANGE_PERIODS", "PLANE_CHANGE_PERIODS_MAX", "REFINE", "unconfirmed"]
+           "PLANE_CHANGE_PERIODS", "PLANE_CHANGE_PERIODS_MAX", "REFINE", "unconfirmed", "NEIGHBOUR_PERIODS",
+           "REFINE_PER_PERIOD", "PLANE_CHANGE_PERIODS_TOP"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -60,6 +69,21 @@ PLANE_CHANGE_PERIODS_MAX = 6.0
 #: nodes (from itself, IPOPT iterations at most) and seeds again: 201 nodes over three
 #: revolutions were 1.4 % long (1070.57 against 1055.32 days), too far for Newton.
 REFINE = (401, 400)
+#: A longer plane change is not collocated from its extremal (the meshes above are coarse there);
+#: instead the cold start of a neighbour, inclined to last about this many of the walk's periods
+#: (its flight time taken as proportional to the plane change), gets the second opinion, and its
+#: extremal is continued in the inclination to the target's. Measured, 1 au at 1 mm/s^2: from the
+#: verified 45-deg extremal (1538.34 days) continuation reaches 60 deg at 1948.61 days (the walk's
+#: 2372.73; 4.7e5 work units, 7.8 s) and from there 90 deg at 2535.36 (the walk's 3129.48; 4.1e5,
+#: 5.1 s); the collocations started from them agree to 3.3e-5 (60 deg, 401 nodes).
+NEIGHBOUR_PERIODS = 4.9
+#: ... and none beyond this many periods (measured up to 8.6: 90 deg at 1 mm/s^2; a continuation
+#: over more than twice the neighbour's inclination is untried).
+PLANE_CHANGE_PERIODS_TOP = 12.0
+#: The crude guess's collocation of a longer plane change is refined on this many nodes per
+#: departure period of the walk's extremal (at least :data:`REFINE`'s): 60 deg at 1 mm/s^2 (6.5
+#: periods) gave 1922.39 days on 401 nodes, 1920.77 on 601.
+REFINE_PER_PERIOD = 70
 
 
 def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
@@ -164,8 +188,10 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
     found nothing (``res`` not a success), the crude guess's collocation is the rescue. A pure
     plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` to
-    :data:`PLANE_CHANGE_PERIODS_MAX` periods, and a shorter collocation whose seeds fail is
-    refined on :data:`REFINE` nodes first.
+    :data:`PLANE_CHANGE_PERIODS_TOP` periods, and a shorter collocation whose seeds fail is refined on :data:`REFINE` nodes first;
+    beyond :data:`PLANE_CHANGE_PERIODS_MAX` periods a less inclined neighbour's extremal is
+    continued to it first, the collocation from the extremal is skipped, the refinement's nodes
+    grow with the periods (:data:`REFINE_PER_PERIOD`) and its seeds get no homotopy.
 
     Parameters
     ----------
@@ -196,11 +222,16 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     if not dm.available():
         return None
     plane = _plane_change(departure, arrival)
-    if plane and not (res.success and PLANE_CHANGE_PERIODS <= res.tof / departure.orbit.period
-                      <= PLANE_CHANGE_PERIODS_MAX):
+    periods = res.tof / departure.orbit.period if res.success else 0.0
+    if plane and not (res.success and PLANE_CHANGE_PERIODS <= periods <= PLANE_CHANGE_PERIODS_TOP):
         return None
+    long_plane = plane and periods > PLANE_CHANGE_PERIODS_MAX
     prob, best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None
     t_best = res.tof if res.success else math.inf
+    if long_plane:
+        best = _from_neighbour(res, prob, model, alpha_max, periods, attempts)
+        t_best = t_best if best is None else prob.split(best)[2] * HELIO.time
+    refine = (max(REFINE[0], 1 + 10 * round(REFINE_PER_PERIOD * periods / 10)), REFINE[1]) if long_plane else REFINE
 
     def collocate(where: str, guess: Any, nodes: int, iterations: int) -> Any:
         d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=guess,
@@ -213,16 +244,56 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         return d if shorter else None
 
     for where, nodes, iterations in COLLOCATIONS:
-        if where == "from the extremal" and not res.success:
+        if where == "from the extremal" and (not res.success or long_plane):
             continue
         d = collocate(where, res if where == "from the extremal" else None, nodes, iterations)
         z = None if d is None else _reseed(prob, d, where, attempts, t_best)
         if z is None and d is not None and plane:
-            d = collocate(f"{where}, refined on {REFINE[0]} nodes", d, *REFINE)
-            z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best, homotopy=True)
+            d = collocate(f"{where}, refined on {refine[0]} nodes", d, *refine)
+            z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best,
+                                               homotopy=not long_plane)
         if z is not None:
             best, t_best = z, prob.split(z)[2] * HELIO.time
     return None if best is None else (prob, best, np.eye(3))
+
+
+def _from_neighbour(res: Any, prob: SpatialProblem, model: Any, alpha_max: float | None, periods: float,
+                    attempts: list[Attempt]) -> np.ndarray | None:
+    """The verified extremal of a long plane change ``prob`` shorter than ``res``, continued in the
+    inclination from the cold start of a less inclined neighbour (:data:`NEIGHBOUR_PERIODS`), or
+    None. For a departure in the ecliptic only (the neighbour's orbit keeps the target's node)."""
+    from .homotopy import march
+    from .solve import min_time_transfer_3d
+
+    dep, arr, meter = prob.departure.orbit, prob.arrival.orbit, prob.meter
+    if dep.i != 0.0:
+        return None
+    incl = arr.i * NEIGHBOUR_PERIODS / periods
+    left = meter.max_work - meter.spent
+    if not left > 0.0:
+        return None
+    near = min_time_transfer_3d(dep, replace(arr, i=incl), res.a_c, model, alpha_max=alpha_max, max_work=left,
+                                time_limit=max(meter.seconds_left(), 1.0), samples=3)
+    meter.charge(near.work)
+    label = f"the neighbour inclined {math.degrees(incl):.4g} deg"
+    attempts.append(Attempt(f"{label} (cold start)", near.success, near.success, 0.0 if near.success else math.inf,
+                            near.tof, 0, f"{near.message}; {near.tof_days:.6g} days" if near.success else near.message))
+    if not near.success:
+        return None
+
+    def make(u: float) -> SpatialProblem:
+        return replace(prob, arrival=replace(prob.arrival, orbit=replace(arr, i=incl + (arr.i - incl) * u)))
+
+    z0 = np.asarray(near.z, dtype=float)
+    F0 = make(0.0).evaluate(z0, jacobian=False)[0]
+    if F0 is None or np.max(np.abs(F0)) > 1e-8:     # its unknowns are not posed in the ecliptic
+        return None
+    z = march(make, z0, f"{label}, continued in the inclination", attempts, meter, first=0.02, min_step=1e-4)
+    if z is None or prob.split(z)[2] * HELIO.time >= res.tof * (1.0 - SHORTER):
+        return None
+    from .solve import _try
+
+    return _try(prob, z, f"{label}, continued in the inclination: the target", attempts, newton_first=True)
 
 
 def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t_best: float,
