@@ -156,33 +156,51 @@ def _direct_tof(res, target: str, date: str, nodes: int) -> float:
 
 @pytest.mark.slow
 def test_bennu_at_1_mm_s2_on_2032_07_02_converges() -> None:
-    """Before: not converged. The free-phase stage still stalls (its multi-arc structure chatters,
-    see above) and the stand-in starts where it stalled; the phase stage's smoothed rest now starts
-    at eps = EPS_WORK_MIN where EPS_MIN does not converge from the stall (measured: 508.17 days)."""
+    """Before session 8: not converged. The free-phase stage still stalls (its multi-arc structure
+    chatters, see above) and the stand-in starts where it stalled. With the stand-in on the orbit
+    0.99 of the march's way (0.49 of the way to Bennu's, where its unknowns were solved), the
+    phase stage's smoothed rest had to start at eps = EPS_WORK_MIN; on the orbit 0.49 of the way
+    the phase stage converges as it is (measured: 508.17 days both ways)."""
     res = body_transfer("earth", "bennu", "2032-07-02", 1.0 * MM_S2)
     assert res.success, res.message
-    assert any("smoothed" in a.start and "eps 0.001 ->" in a.start and a.verified for a in res.transfer.attempts)
+    assert any("orbit reached 0.49 of the way" in a.start for a in res.transfer.attempts)
+    assert any(a.start.startswith("target's phase moved") and a.verified for a in res.transfer.attempts)
     assert 400.0 < res.tof / DAY < 600.0
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target,a_c,date,shape,low,high", [
-    ("bennu", 1.0, "2033-07-02", "1", 550.0, 650.0),          # measured: 609.51 days
-    ("mars", 0.5, "2001-02-04", "0.25", 900.0, 1000.0),       # measured: 958.26 days, a 31.85-day wait
+@pytest.mark.parametrize("date,low,high", [
+    ("2001-02-04", 900.0, 1000.0),       # measured: 958.26 days, a 31.85-day wait (the third cold start)
+    ("2031-01-01", 950.0, 1100.0),       # measured: 1005.35 days, a 39.84-day wait (the long way round: 2116.85)
+    ("2033-01-01", 950.0, 1100.0),       # measured: 988.26 days, a 74.60-day wait (the long way round: 2055.44)
 ])
-def test_a_failed_cold_start_runs_again_with_another_free_phase_orbit(target: str, a_c: float, date: str,
-                                                                     shape: str, low: float, high: float) -> None:
-    """Before: not converged. On Bennu 2033-07-02 the free-phase stage to the orbit half way to
-    Bennu's chatters (see above) and the phase stage fails from its stall; with the orbit all the
-    way it converges. Earth-Mars at 0.5 mm/s^2 on 2001-02-04 fails with 0.5 and 1 and converges
-    with 0.25 of the way."""
-    res = body_transfer("earth", target, date, a_c * MM_S2)
+def test_a_cold_start_longer_than_waiting_runs_again_with_another_free_phase_orbit(date: str, low: float,
+                                                                                  high: float) -> None:
+    """Earth-Mars at 0.5 mm/s^2: the first cold start takes Mars the long way round, longer than
+    the free-phase time plus a synodic period (before session 8 that extremal was returned,
+    flagged local; on 2001-02-04 the first cold start failed); the cold starts with the
+    free-phase orbit all and a quarter of the way find the slipped departure."""
+    res = body_transfer("earth", "mars", date, 0.5 * MM_S2)
     assert res.success, res.message
-    last = [a.start for a in res.transfer.attempts if a.start.startswith("cold start again")][-1]
-    assert last.startswith(f"cold start again with the free-phase orbit {shape} of")
-    assert low < res.tof / DAY < high
+    again = [a.start for a in res.transfer.attempts if a.start.startswith("cold start again")]
+    assert again and "longer than waiting" in again[0]
+    assert low < res.tof / DAY < high and "local extremal" not in res.message
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
+
+
+@pytest.mark.slow
+def test_the_stand_in_starts_on_the_orbit_its_unknowns_were_solved_on() -> None:
+    """Bennu at 1 mm/s^2 on 2033-07-02: the free-phase march towards the orbit half way to Bennu's
+    stalls at 0.99 of its way (0.50 of the way to Bennu's orbit). The stand-in used to start on the
+    orbit 0.99 of the way with the unknowns of 0.50, and the first cold start failed (the second,
+    with the free-phase orbit all the way, gave 609.51 days); on the orbit its unknowns were solved
+    on, the first cold start converges to the same extremal."""
+    res = body_transfer("earth", "bennu", "2033-07-02", 1.0 * MM_S2)
+    assert res.success, res.message
+    assert any("orbit reached 0.50 of the way" in a.start for a in res.transfer.attempts)
+    assert not any(a.start.startswith("cold start again") for a in res.transfer.attempts)
+    assert 600.0 < res.tof / DAY < 620.0
 
 
 @pytest.mark.slow

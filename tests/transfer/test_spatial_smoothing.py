@@ -104,7 +104,7 @@ def test_a_neighbouring_date_is_continued_in_the_departure_date() -> None:
 
 def test_the_waiting_bound_flags_only_longer_extremals() -> None:
     from esail.transfer.results import Attempt
-    from esail.transfer.spatial.rendezvous import WAITING_BOUND, longer_than_waiting
+    from esail.transfer.spatial.waiting import WAITING_BOUND, longer_than_waiting
 
     attempts = [Attempt("planar solver", True, True, 0.0, 400 * DAY, 0, ""),
                 Attempt(WAITING_BOUND, False, False, math.inf, 1000 * DAY, 0, "")]
@@ -112,14 +112,3 @@ def test_the_waiting_bound_flags_only_longer_extremals() -> None:
     note = longer_than_waiting(attempts, 1001 * DAY)
     assert "local extremal" in note and "1000 days" in note
     assert longer_than_waiting(attempts[:1], 5000 * DAY) == ""      # no cold start, no bound
-
-
-@pytest.mark.slow
-def test_a_long_way_round_is_flagged_as_local() -> None:
-    """Earth-Mars at 0.5 mm/s^2 on 2031-01-01: the slip fails and the long way round (2116.85 days)
-    is longer than the free-phase time plus a synodic period; the message says so."""
-    res = body_transfer("earth", "mars", "2031-01-01", 0.5 * MM_S2)
-    assert res.success, res.message
-    assert "waiting for the next alignment would be shorter" in res.message
-    ok = body_transfer("earth", "mars", "2031-01-01", 1.0 * MM_S2)        # the slipped one is not flagged
-    assert ok.success and "local extremal" not in ok.message

@@ -49,9 +49,9 @@ from .kernels import SpatialPropagator
 from .orbits import Orbit, kepler_true_anomaly
 from .homotopy import march as _march
 from .shooting import SpatialProblem
+from .waiting import WAITING_BOUND, found_tof, last_bound
 
-__all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame",
-           "longer_than_waiting", "WAITING_BOUND"]
+__all__ = ["HyperbolicDeparture", "FlybyArrival", "moving_target_search", "rotate_costates", "plane_frame"]
 
 _L, _V = HELIO.length, HELIO.velocity
 #: How far the free-phase stage deforms the arrival circle towards the target's osculating orbit
@@ -71,10 +71,6 @@ RETRY_FREE_SHAPES = (1.0, 0.25)
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
 PHASE_FIRST = math.radians(4.0)
-#: The attempt that records the free-phase time plus one synodic period (:func:`longer_than_waiting`).
-WAITING_BOUND = "waiting bound"
-
-
 @dataclass(frozen=True)
 class HyperbolicDeparture:
     """Leave a body's heliocentric state [m, m/s] with excess speed ``v_inf`` [m/s], direction optimal.
@@ -333,8 +329,9 @@ def _kepler_at(orbit: Orbit, t_ref: float, mean_ref: float) -> KeplerTrajectory:
 def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any,
                          attempts: list) -> tuple | None:
     """The cold start of a rendezvous or flyby with a moving body from a given state (module docstring);
-    where it fails, again with the free-phase orbit deformed another part of the way to the target's
-    osculating orbit (:data:`RETRY_FREE_SHAPES`, in turn).
+    where it fails, or finds an extremal longer than waiting for the next alignment
+    (:func:`.waiting.longer_than_waiting`), again with the free-phase orbit deformed another part of the way
+    to the target's osculating orbit (:data:`RETRY_FREE_SHAPES`, in turn), the shortest kept.
 
     Parameters
     ----------
@@ -358,12 +355,19 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
         the departure's orbit-plane frame and the result is rotated back and checked once).
     """
     found = _cold_start(law, a_nd, departure, arrival, meter, attempts, FREE_SHAPE)
+    bound = last_bound(attempts)
     for shape in RETRY_FREE_SHAPES:
-        if found is not None or meter.spent > meter.max_work:
+        local = found is not None and bound is not None and found_tof(found) > bound.tof
+        if (found is not None and not local) or meter.spent > meter.max_work:
             break
-        attempts.append(Attempt(f"cold start again with the free-phase orbit {shape:g} of the way to the target's",
-                                False, False, math.inf, math.nan, 0, ""))
-        found = _cold_start(law, a_nd, departure, arrival, meter, attempts, shape)
+        why = "the extremal found is longer than waiting" if local else "the cold start failed"
+        attempts.append(Attempt(f"cold start again with the free-phase orbit {shape:g} of the way to the target's "
+                                f"({why})", False, False, math.inf, math.nan, 0, ""))
+        again = _cold_start(law, a_nd, departure, arrival, meter, attempts, shape)
+        if again is not None and (found is None or found_tof(again) < found_tof(found)):
+            found, bound = again, last_bound(attempts)
+    if bound is not None and last_bound(attempts) is not bound:      # the bound of the cold start that
+        attempts.append(bound)                                        # found the extremal, last
     return found
 
 
@@ -403,34 +407,6 @@ def _cold_start(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any,
     lead = gap if gap <= 0.0 else gap - 2.0 * math.pi
     best = _phase_family(search, real_dep, arrival, body, (orbit, t_star, m_star), lead, z_free[:7])
     return None if best is None else _in_ecliptic(search, departure, arrival, Q, (0.0, None, best))
-
-
-def longer_than_waiting(attempts: list, tof: float) -> str:
-    """A note for the result's message where the extremal found is longer than the free-phase time
-    plus one synodic period ("" else): then waiting for the next alignment and flying about the
-    free-phase time would be shorter, so the extremal is a local one (measured: Earth-Mars at
-    0.5 mm/s^2 on 2031-01-01 went the long way round, 2116.85 days, where this bound is about
-    1780 days).
-
-    Parameters
-    ----------
-    attempts : list of Attempt
-        The search's attempts.
-    tof : float
-        The returned extremal's flight time [s].
-
-    Returns
-    -------
-    str
-        The note (starting with "; "), or "".
-    """
-    from ...constants import DAY
-
-    bound = [a.tof for a in attempts if a.start == WAITING_BOUND]     # the last cold start's (the one that
-    if not bound or not tof > bound[-1]:                              # found the extremal)
-        return ""
-    return (f"; a local extremal: it is longer than the free-phase time plus one synodic period "
-            f"({bound[-1] / DAY:.0f} days), so waiting for the next alignment would be shorter")
 
 
 def _in_ecliptic(search: tuple, departure: Any, arrival: Any, Q: np.ndarray, found: tuple) -> tuple | None:
@@ -520,10 +496,12 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
     if reached[0] < 0.5:
         return None
     # the free-phase extremal jumps to another arrival phase near there (a fold): the stand-in of
-    # the next stages starts on the orbit reached, and the last stage deforms it into the body
-    attempts.append(Attempt(f"the target's orbit reached {reached[0]:.2f} of the way: the stand-in starts there",
+    # the next stages starts on the orbit reached (the march's s is s * free_shape of the way), and
+    # the last stage deforms it into the body
+    part = reached[0] * free_shape
+    attempts.append(Attempt(f"the target's orbit reached {part:.2f} of the way: the stand-in starts there",
                             True, True, 0.0, math.exp(reached[1][6]) * HELIO.time, 0, ""))
-    return shape(reached[0]), reached[1], (shape, z_circle, free_shape)
+    return shape(part), reached[1], (shape, z_circle, part)
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,

@@ -37,10 +37,11 @@ from .laws import SpatialLaw, spatial_law
 from .orbit_search import plane_change_budget
 from .orbits import Orbit
 from .polish import direct_polish, polishable, unconfirmed
-from .rendezvous import is_moving_target, longer_than_waiting
+from .rendezvous import is_moving_target
 from .results import SpatialTransferResult
 from .shooting import SpatialProblem, newton_solve
 from .verify import build_result
+from .waiting import longer_than_waiting
 
 __all__ = ["min_time_transfer_3d", "relative_elements"]
 
