@@ -88,7 +88,9 @@ class TransferSpec(ScenarioModel):
     effort : str
         ``"quick"``, ``"normal"`` (default) or ``"thorough"``.
     max_work : float
-        Budget of the search in work units (integration steps), (0, 1e12]; default 3e7.
+        Budget of the search in work units (integration steps), (0, 1e12]; default 3e7, and for a
+        3-D transfer the 3-D solver's own default (2e7, more for a long pure plane change:
+        :func:`esail.transfer.spatial.orbit_search.plane_change_budget`).
     time_limit_s : float
         Outer wall-clock guard of the search [s], (0, 3600]; default 1800.
     """
