@@ -75,7 +75,11 @@ REFINE = (401, 400)
 #: extremal is continued in the inclination to the target's. Measured, 1 au at 1 mm/s^2: from the
 #: verified 45-deg extremal (1538.34 days) continuation reaches 60 deg at 1948.61 days (the walk's
 #: 2372.73; 4.7e5 work units, 7.8 s) and from there 90 deg at 2535.36 (the walk's 3129.48; 4.1e5,
-#: 5.1 s); the collocations started from them agree to 3.3e-5 (60 deg, 401 nodes).
+#: 5.1 s); the collocations started from them agree to 3.3e-5 (60 deg, 401 nodes). In the cold
+#: start: 60 deg takes the neighbour at 45.26 deg (1546.50 days) to 1948.61; 90 deg takes 51.47
+#: deg, whose own second opinion fails (its walk's 2097.02 days stands, the collocation 1708.51),
+#: and the walk's 3129.48 stands with the note (the 601-node collocation: 2458.70 days); a chain
+#: through 60 deg reached 1948.61 there but spent the budget before the continuation (2.04e7).
 NEIGHBOUR_PERIODS = 4.9
 #: ... and none beyond this many periods (measured up to 8.6: 90 deg at 1 mm/s^2; a continuation
 #: over more than twice the neighbour's inclination is untried).
