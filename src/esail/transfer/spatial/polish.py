@@ -45,7 +45,7 @@ from .shooting import SpatialProblem
 
 __all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
            "PLANE_CHANGE_PERIODS", "PLANE_CHANGE_PERIODS_MAX", "REFINE", "unconfirmed", "NEIGHBOUR_PERIODS",
-           "REFINE_PER_PERIOD", "PLANE_CHANGE_PERIODS_TOP"]
+           "REFINE_PER_PERIOD", "PLANE_CHANGE_PERIODS_TOP", "NEIGHBOUR_PERIODS_TOP"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -84,6 +84,10 @@ NEIGHBOUR_PERIODS = 4.9
 #: ... and none beyond this many periods (measured up to 8.6: 90 deg at 1 mm/s^2; a continuation
 #: over more than twice the neighbour's inclination is untried).
 PLANE_CHANGE_PERIODS_TOP = 12.0
+#: ... and the neighbour only up to this many (beyond, only the crude guess's collocation, for the
+#: message): at 90 deg and 1 mm/s^2 (8.6 periods) the neighbour's cold start and continuation cost
+#: 1.33e7 work units and 600 s of CPU and gave nothing shorter.
+NEIGHBOUR_PERIODS_TOP = 7.5
 #: The crude guess's collocation of a longer plane change is refined on this many nodes per
 #: departure period of the walk's extremal (at least :data:`REFINE`'s): 60 deg at 1 mm/s^2 (6.5
 #: periods) gave 1922.39 days on 401 nodes, 1920.77 on 601.
@@ -192,10 +196,11 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
     found nothing (``res`` not a success), the crude guess's collocation is the rescue. A pure
     plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` to
-    :data:`PLANE_CHANGE_PERIODS_TOP` periods, and a shorter collocation whose seeds fail is refined on :data:`REFINE` nodes first;
-    beyond :data:`PLANE_CHANGE_PERIODS_MAX` periods a less inclined neighbour's extremal is
-    continued to it first, the collocation from the extremal is skipped, the refinement's nodes
-    grow with the periods (:data:`REFINE_PER_PERIOD`) and its seeds get no homotopy.
+    :data:`PLANE_CHANGE_PERIODS_TOP` periods, and a shorter collocation whose seeds fail is
+    refined on :data:`REFINE` nodes first; beyond :data:`PLANE_CHANGE_PERIODS_MAX` periods a less
+    inclined neighbour's extremal is continued to it first (up to :data:`NEIGHBOUR_PERIODS_TOP`
+    periods), the collocation from the extremal is skipped, the refinement's nodes grow with the
+    periods (:data:`REFINE_PER_PERIOD`) and its seeds get no homotopy.
 
     Parameters
     ----------
@@ -232,7 +237,7 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     long_plane = plane and periods > PLANE_CHANGE_PERIODS_MAX
     prob, best = SpatialProblem(law, a_nd, departure, arrival, meter=meter), None
     t_best = res.tof if res.success else math.inf
-    if long_plane:
+    if long_plane and periods <= NEIGHBOUR_PERIODS_TOP:
         best = _from_neighbour(res, prob, model, alpha_max, periods, attempts)
         t_best = t_best if best is None else prob.split(best)[2] * HELIO.time
     refine = (max(REFINE[0], 1 + 10 * round(REFINE_PER_PERIOD * periods / 10)), REFINE[1]) if long_plane else REFINE
