@@ -38,7 +38,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..attitude.averaged import AveragedSail, averaged_sail, pointing_angle
+from ..attitude.averaged import AveragedSail, averaged_sail
 from ..attitude.sail import SpinningSail
 from ..attitude.steering import SteeringLaw, steer
 from ..constants import AU, GM_SUN
@@ -203,15 +203,21 @@ class _Flight:
         """(pointing error [rad], m, m requested, m needed on the command, alpha_n actual [rad], sigma level)."""
         rh, s, n_c, nd, r = self.command(t, y)
         H = y[6:9]
-        k = H / np.linalg.norm(H)
-        err = float(pointing_angle(k, np.array(n_c)))
-        alpha = math.acos(min(1.0, abs(float(np.dot(k, rh)))))
+        # the sums written out in the compiled kernel's order: np.dot and np.linalg.norm of
+        # 3-vectors go to BLAS, whose kernels round differently by CPU (an AVX-512 host's OpenBLAS
+        # differed by up to 1e-11 relative here)
+        h = math.sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2])
+        kx, ky, kz = H[0] / h, H[1] / h, H[2] / h
+        n0, n1, n2 = n_c
+        cx, cy, cz = ky * n2 - kz * n1, kz * n0 - kx * n2, kx * n1 - ky * n0
+        err = math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), abs(kx * n0 + ky * n1 + kz * n2))
+        alpha = math.acos(min(1.0, abs(kx * rh[0] + ky * rh[1] + kz * rh[2])))
         level = 1.0 if self.arc.on else self.coast_level
         if level == 0.0:
             return err, 0.0, 0.0, 0.0, alpha, 0.0
         _, m, m_req, _ = steer(self.avg, self.law, H, rh, s * level, n_c, nd)
-        nc = np.array(n_c) * (1.0 if np.dot(n_c, k) >= 0 else -1.0)
-        _, _, m_need, _ = steer(self.avg, self.law, np.linalg.norm(H) * nc, rh, s * level, tuple(nc), nd)
+        nc = np.array(n_c) * (1.0 if n0 * kx + n1 * ky + n2 * kz >= 0 else -1.0)
+        _, _, m_need, _ = steer(self.avg, self.law, h * nc, rh, s * level, tuple(nc), nd)
         return err, m, m_req, m_need, alpha, level
 
 
