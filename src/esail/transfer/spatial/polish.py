@@ -316,14 +316,12 @@ def _reseed(prob: SpatialProblem, d: Any, where: str, attempts: list[Attempt], t
     seeds = [(f"the collocation's optimum {where} (costates from {label})", z0) for label, z0 in
              (("its multipliers", seed_from_costates(prob, d)), ("its control", seed_from_direct(prob, d)))
              if z0 is not None]
-    tries = [(_try, label, z0) for label, z0 in seeds]
-    if homotopy:
-        tries += [(lambda p, z0, label, att: newton_homotopy(p, z0, label, att, p.meter), label + ", homotopy", z0)
-                  for label, z0 in seeds]
-    for solve, label, z0 in tries:
-        z = solve(prob, z0, label, attempts)
-        if z is not None and prob.split(z)[2] * HELIO.time < t_best:
-            return z
+    for through_homotopy in (False, True) if homotopy else (False,):
+        for label, z0 in seeds:
+            z = (newton_homotopy(prob, z0, label + ", homotopy", attempts, prob.meter) if through_homotopy
+                 else _try(prob, z0, label, attempts))
+            if z is not None and prob.split(z)[2] * HELIO.time < t_best:
+                return z
     return None
 
 
