@@ -140,6 +140,39 @@ def test_3d_non_convergence_is_reported_with_exit_1(tmp_path, capsys, monkeypatc
     assert not out.exists()
 
 
+@pytest.mark.parametrize("extra, expected", [
+    ("", {"max_work": None, "time_limit": None}),
+    ("max_work = 5e6\ntime_limit_s = 7200.0\n", {"max_work": 5e6, "time_limit": 7200.0}),
+])
+def test_3d_scenario_budget_and_guard_default_to_the_solvers(tmp_path, monkeypatch, extra, expected):
+    # unset keys reach the 3-D solver as None (its own defaults, which grow with a long plane
+    # change), set ones as given; the call is stopped at its first step
+    import esail.transfer.spatial.solve as solve
+
+    seen = {}
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(solve, "min_time_transfer_3d", spy)
+    text = (EXAMPLES / "transfer_plane_change.toml").read_text().replace("[departure]", extra + "\n[departure]", 1)
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    from esail.transfer.analysis import run
+
+    with pytest.raises(KeyboardInterrupt):
+        run(load_scenario(path))
+    assert {k: seen[k] for k in expected} == expected
+
+
+def test_default_guard_grows_with_the_3d_budget():
+    from esail.transfer.spatial.solve import DEFAULT_MAX_WORK, DEFAULT_TIME_LIMIT, default_guard
+
+    assert default_guard(DEFAULT_MAX_WORK) == DEFAULT_TIME_LIMIT == default_guard(1e5)
+    assert default_guard(5 * DEFAULT_MAX_WORK) == pytest.approx(5 * DEFAULT_TIME_LIMIT)
+
+
 def test_sweep_target_transfer3d_chains_in_inclination(tmp_path):
     from esail.sweep import read_table
 

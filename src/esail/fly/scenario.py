@@ -51,7 +51,7 @@ class FlyTransferSpec(ScenarioModel):
     max_work : float
         Budget of the search in work units (integration steps), (0, 1e12]; default 3e7.
     time_limit_s : float
-        Outer wall-clock guard of the search [s], (0, 3600]; default 1800.
+        Outer wall-clock guard of the search [s], (0, 86400]; default 1800.
     """
 
     r0_au: _T["r0_au"].field() = 1.0

@@ -100,9 +100,11 @@ def _spatial(spec: Any, direct: bool) -> Any:
         raise InputError("--direct: the direct cross-check solves planar transfers only")
     t = spec.transfer
     departure, arrival = spec.boundaries()
-    max_work = t.max_work if "max_work" in t.model_fields_set else None     # None: the 3-D solver's default
+    given = t.model_fields_set     # what the scenario does not set takes the 3-D solver's defaults (None)
+    max_work = t.max_work if "max_work" in given else None
+    time_limit = t.search_seconds if "time_limit_s" in given else None
     return min_time_transfer_3d(departure, arrival, t.a_c_mm_s2 * MM_S2, t.model, alpha_max=_alpha_max(t),
-                                max_work=max_work, time_limit=t.search_seconds)
+                                max_work=max_work, time_limit=time_limit)
 
 
 def run(spec: Any, *, direct: bool = False) -> TransferRun:

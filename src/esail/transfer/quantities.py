@@ -43,7 +43,7 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     Quantity("max_work", 1.0, 0.0, 1e12, "work units", lo_open=True, key="max_work",
              doc="Budget of the search in work units (integration steps)"),
     # only an outer guard: a search cut short by it is reported with its own status
-    Quantity("time_limit", 1.0, 0.0, 3600.0, "s", lo_open=True, key="time_limit_s",
+    Quantity("time_limit", 1.0, 0.0, 86400.0, "s", lo_open=True, key="time_limit_s",
              doc="Outer wall-clock guard of the search"),
 )}
 

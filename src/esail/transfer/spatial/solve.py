@@ -43,11 +43,30 @@ from .shooting import SpatialProblem, newton_solve
 from .verify import build_result
 from .waiting import longer_than_waiting
 
-__all__ = ["min_time_transfer_3d", "relative_elements"]
+__all__ = ["min_time_transfer_3d", "relative_elements", "default_guard"]
 
 DEFAULT_MAX_WORK = 2.0e7      # integration steps x systems: ~20-60 s of shooting on one core
-DEFAULT_TIME_LIMIT = 1800.0   # s, the outer wall-clock guard only
+DEFAULT_TIME_LIMIT = 1800.0   # s, the outer wall-clock guard only, per DEFAULT_MAX_WORK units of budget
 TOL = 1e-10
+
+
+def default_guard(max_work: float) -> float:
+    """The default outer wall-clock guard [s] of a search with budget ``max_work`` [work units]:
+    :data:`DEFAULT_TIME_LIMIT` per :data:`DEFAULT_MAX_WORK` units, at least :data:`DEFAULT_TIME_LIMIT`,
+    so a grown plane-change budget gets a guard grown alike (60 deg at 0.3 mm/s^2: 6.9e7 units, 1615 s of
+    wall time at load 3, near a fixed 1800-s guard).
+
+    Parameters
+    ----------
+    max_work : float
+        The search budget [work units].
+
+    Returns
+    -------
+    float
+        The guard [s].
+    """
+    return DEFAULT_TIME_LIMIT * max(1.0, max_work / DEFAULT_MAX_WORK)
 
 
 def relative_elements(departure: Orbit, arrival: Orbit) -> tuple[np.ndarray, Orbit, Orbit]:
@@ -86,7 +105,7 @@ def _as_boundaries(departure: Any, arrival: Any) -> tuple[Any, Any]:
 
 def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = "refined", *,
                          alpha_max: float | None = None, guess: Any = None, max_work: float | None = None,
-                         time_limit: float = DEFAULT_TIME_LIMIT, samples: int = 801) -> SpatialTransferResult:
+                         time_limit: float | None = None, samples: int = 801) -> SpatialTransferResult:
     """Minimum-time 3-D transfer of a sail by the indirect method, cold-started.
 
     Parameters
@@ -107,8 +126,9 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     max_work : float or None
         The search budget in integration work (steps times systems), the same answer on any machine;
         None: :data:`DEFAULT_MAX_WORK`, more for a long pure plane change (:func:`.plane_change_budget`).
-    time_limit : float
-        The outer wall-clock guard [s]; the result says so when it fires.
+    time_limit : float or None
+        The outer wall-clock guard [s]; the result says so when it fires. None: grown with the budget
+        (:func:`default_guard`).
     samples : int
         Samples of the history.
 
@@ -133,9 +153,9 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     a_nd = thrust_scale_nd(a_c, law.exponent, HELIO)
     max_work = plane_change_budget(law, a_nd, departure, arrival, DEFAULT_MAX_WORK) if max_work is None else max_work
     check_range("max_work", max_work, 1.0, lo_open=True)
+    time_limit = default_guard(max_work) if time_limit is None else time_limit
     meter = WorkMeter(max_work, time_limit)
-    name = model if isinstance(model, str) else model.name
-    t0 = time.perf_counter()
+    name, t0 = (model if isinstance(model, str) else model.name), time.perf_counter()
     attempts: list[Attempt] = []
     from .escape_route import bounded_transfer, is_bounded_escape
 
@@ -157,7 +177,6 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
         if res.success:
             res = replace(res, message=res.message + unconfirmed(attempts, res.tof))
     if res.success and is_moving_target(arrival):      # the cold start recorded its waiting bound
-
         res = replace(res, message=res.message + longer_than_waiting(attempts, res.tof))
     if res.success and isinstance(arrival, EscapeGoal) and arrival.min_radius is None:
         res = replace(res, message=f"{res.message}: a local extremal, never inside {res.min_radius / AU:.4g} au; "
