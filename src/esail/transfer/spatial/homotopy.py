@@ -22,7 +22,10 @@ With ``rescue``, a stall is handed on, in turn, to:
    switching surface), the smoothed extremal's bang-off structure is solved with its switch times
    as unknowns (:mod:`.sharpen`). This is the smoothing homotopy of
    Bertrand & Epenoy (2002) with a hyperbolic instead of a logarithmic barrier; the planar
-   solver's spiral seed smooths its switch the same way (:mod:`esail.transfer.spiral_seed`).
+   solver's spiral seed smooths its switch the same way (:mod:`esail.transfer.spiral_seed`);
+3. with ``rescue`` :attr:`Rescue.WALK`: :func:`.fold_walk.walked_rest`, the same on the smoothed law
+   followed by pseudo-arclength, through the folds where the smoothed march stalls (measured:
+   Earth-Mercury at 0.5 mm/s^2, the stand-in's deformation into the body folds twice).
 
 The end is checked lightly (:func:`light_accept`); the whole extremal is checked once afterwards
 by the caller.
@@ -32,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from enum import IntEnum
 from typing import Any, Callable
 
 import numpy as np
@@ -41,8 +45,16 @@ from ...scales import HELIO
 from ..results import Attempt
 from .shooting import SpatialProblem, chord_solve, newton_solve
 
-__all__ = ["march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS",
+__all__ = ["Rescue", "march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS",
            "SMOOTH_MIN_STEP", "EPS_WORK_MIN"]
+
+class Rescue(IntEnum):
+    """How far :func:`march` goes to rescue a stall (False and True are NONE and SMOOTHED)."""
+
+    NONE = 0        #: none: the stall is the answer
+    SMOOTHED = 1    #: a leap, then the smoothed rest
+    WALK = 2        #: those, then the walk through folds on the smoothed law (:mod:`.fold_walk`)
+
 
 #: Levenberg-Marquardt iterations of a leap to a stalled continuation's end: measured, 25 on
 #: Earth-Venus at 0.5 mm/s^2 (2032-01-01, the phase stage).
@@ -65,7 +77,7 @@ SMOOTH_MIN_STEP = 1.0 / 2048.0
 
 def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, attempts: list, meter: Any,
           first: float = 0.25, min_step: float = 1.0 / 1024.0, reached: list | None = None, chord: bool = True,
-          rescue: bool = False) -> np.ndarray | None:
+          rescue: int = False) -> np.ndarray | None:
     """Continue the solution ``z0`` of make(0) to make(1) by chord steps (:func:`.shooting.chord_solve`;
     Newton's with ``chord`` False) from secant predictions (grown by 1.5 on success, at most 0.5;
     halved on failure), the end checked by :func:`light_accept`.
@@ -96,8 +108,10 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
         Updated to [s, z] of the last solved step.
     chord : bool
         Chord steps (True) or Newton's.
-    rescue : bool
-        Hand a stall on to :func:`leap`, then to :func:`smoothed_rest` (module docstring).
+    rescue : bool or Rescue
+        Hand a stall on to :func:`leap`, then to :func:`smoothed_rest` (module docstring; True is
+        :attr:`Rescue.SMOOTHED`); :attr:`Rescue.WALK`: a stall that :func:`smoothed_rest` does not
+        pass is then walked through its folds on the smoothed law (:func:`.fold_walk.walked_rest`).
 
     Returns
     -------
@@ -127,6 +141,10 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
             saved = leap(make, s_cur, z_cur, label, attempts)
             if saved is None:
                 saved = smoothed_rest(make, s_cur, z_cur, label, attempts, meter)
+            if saved is None and rescue >= Rescue.WALK:
+                from .fold_walk import walked_rest
+
+                saved = walked_rest(make, s_cur, z_cur, label, attempts, meter)
             if saved is not None:
                 return saved
         why = f" (last: {verdict[1]})" if verdict[1] else ""

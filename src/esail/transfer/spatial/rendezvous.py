@@ -13,7 +13,8 @@ Boundary conditions (canonical units inside, SI in the constructors; Bryson & Ho
 
 The cold start (:func:`moving_target_search`) needs no guess; it works in the departure's
 orbit-plane frame, each homotopy by :func:`.homotopy.march` (secant-predicted chord steps,
-halved on failure; a stall rescued by a leap, then by the smoothed law):
+halved on failure; a stall rescued by a leap, then by the smoothed law, in the last retries
+walked through its folds by :mod:`.fold_walk`):
 
 1. *free phase*: the planar solver's circle-to-circle extremal (departure radius to the target's
    semi-major axis) with the departure state deformed into the real one and the arrival circle
@@ -47,7 +48,7 @@ from ..results import Attempt
 from .boundary import KeplerTrajectory, OrbitArrival, StateDeparture, TargetArrival, orbit_state_nd
 from .kernels import SpatialPropagator
 from .orbits import Orbit, kepler_true_anomaly
-from .homotopy import march as _march
+from .homotopy import Rescue, march as _march
 from .shooting import SpatialProblem
 from .waiting import WAITING_BOUND, found_tof, last_bound
 
@@ -67,6 +68,10 @@ FREE_SHAPE = 0.5
 #: 1 mm/s^2 on 2033-07-02 fails with 0.5 and converges with 1, 0.75 or 0.25 (609.51 days each);
 #: Earth-Mars at 0.5 mm/s^2 on 2001-02-04 fails with 0.5 and 1, converges with 0.25.
 RETRY_FREE_SHAPES = (1.0, 0.25)
+#: Where every one of those fails, each again (in this order) with its stalls that the smoothed rest does
+#: not pass walked through their folds (:mod:`.fold_walk`). Measured: Earth-Mercury at 0.5 mm/s^2 on
+#: 2031-01-01, the stand-in's deformation into the body from a quarter of the way (docs/transfer.md).
+WALK_FREE_SHAPES = (FREE_SHAPE, *RETRY_FREE_SHAPES)
 #: The first step of the phase stage [rad of the target's phase]: the family bends sharply next
 #: to the free-phase extremal (it folds a fraction of a degree ahead of it), so larger first steps
 #: failed (measured: 27 deg, 13 and 7 deg failed, 3.4 deg converged, at 109 deg behind).
@@ -331,7 +336,8 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     """The cold start of a rendezvous or flyby with a moving body from a given state (module docstring);
     where it fails, or finds an extremal longer than waiting for the next alignment
     (:func:`.waiting.longer_than_waiting`), again with the free-phase orbit deformed another part of the way
-    to the target's osculating orbit (:data:`RETRY_FREE_SHAPES`, in turn), the shortest kept.
+    to the target's osculating orbit (:data:`RETRY_FREE_SHAPES`, in turn), the shortest kept; where all
+    fail, each again with its stalls walked through their folds (:data:`WALK_FREE_SHAPES`).
 
     Parameters
     ----------
@@ -356,31 +362,45 @@ def moving_target_search(law: Any, a_nd: float, departure: Any, arrival: Any, me
     """
     found = _cold_start(law, a_nd, departure, arrival, meter, attempts, FREE_SHAPE)
     bound = last_bound(attempts)
-    for shape in RETRY_FREE_SHAPES:
-        local = found is not None and bound is not None and found_tof(found) > bound.tof
-        if (found is not None and not local) or meter.spent > meter.max_work:
-            break
-        why = "the extremal found is longer than waiting" if local else "the cold start failed"
-        attempts.append(Attempt(f"cold start again with the free-phase orbit {shape:g} of the way to the target's "
-                                f"({why})", False, False, math.inf, math.nan, 0, ""))
-        again = _cold_start(law, a_nd, departure, arrival, meter, attempts, shape)
-        if again is not None and (found is None or found_tof(again) < found_tof(found)):
-            found, bound = again, last_bound(attempts)
+    search = (law, a_nd, meter, attempts)
+    found, bound = _again(search, departure, arrival, RETRY_FREE_SHAPES, False, (found, bound))
+    if found is None:        # the walks only where every cold start failed: a converging case is unchanged
+        found, bound = _again(search, departure, arrival, WALK_FREE_SHAPES, True, (None, bound))
     if bound is not None and last_bound(attempts) is not bound:      # the bound of the cold start that
         attempts.append(bound)                                        # found the extremal, last
     return found
 
 
+def _again(search: tuple, departure: Any, arrival: Any, shapes: tuple, walk: bool, best: tuple) -> tuple:
+    """The cold start again with each free-phase orbit of ``shapes`` in turn, until one finds an
+    extremal not longer than waiting; ``best`` and the result are (the shortest extremal found or
+    None, the waiting bound of the cold start that found it)."""
+    law, a_nd, meter, attempts = search
+    found, bound = best
+    for shape in shapes:
+        local = found is not None and bound is not None and found_tof(found) > bound.tof
+        if (found is not None and not local) or meter.spent > meter.max_work:
+            break
+        why = "the extremal found is longer than waiting" if local else "the cold start failed"
+        how = ", its stalls walked through their folds" if walk else ""
+        attempts.append(Attempt(f"cold start again with the free-phase orbit {shape:g} of the way to the target's"
+                                f"{how} ({why})", False, False, math.inf, math.nan, 0, ""))
+        again = _cold_start(law, a_nd, departure, arrival, meter, attempts, shape, walk)
+        if again is not None and (found is None or found_tof(again) < found_tof(found)):
+            found, bound = again, last_bound(attempts)
+    return found, bound
+
+
 def _cold_start(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any, attempts: list,
-                free_shape: float) -> tuple | None:
+                free_shape: float, walk: bool = False) -> tuple | None:
     """:func:`moving_target_search` with the free-phase orbit ``free_shape`` of the way from the
-    arrival circle to the target's osculating orbit."""
+    arrival circle to the target's osculating orbit; ``walk``: stalls walked (:func:`.homotopy.march`)."""
     x_ecl = departure.state(np.zeros(0))
     Q = plane_frame(x_ecl)
     x_dep = np.concatenate([Q.T @ x_ecl[:3], Q.T @ x_ecl[3:]])
     v_inf = float(getattr(departure, "v_inf", 0.0))
     body = _Rotated(arrival.trajectory, Q.T)
-    free = _free_phase(law, a_nd, departure, x_dep, v_inf, body, meter, attempts, free_shape)
+    free = _free_phase(law, a_nd, departure, x_dep, v_inf, body, meter, attempts, (free_shape, walk))
     if free is None:
         return None
     orbit, z_free, circle = free
@@ -405,7 +425,7 @@ def _cold_start(law: Any, a_nd: float, departure: Any, arrival: Any, meter: Any,
         if slipped is not None and slipped[2] is not None:
             return _in_ecliptic(search, departure, arrival, Q, slipped)
     lead = gap if gap <= 0.0 else gap - 2.0 * math.pi
-    best = _phase_family(search, real_dep, arrival, body, (orbit, t_star, m_star), lead, z_free[:7])
+    best = _phase_family(search, real_dep, arrival, body, (orbit, t_star, m_star), lead, z_free[:7], walk=walk)
     return None if best is None else _in_ecliptic(search, departure, arrival, Q, (0.0, None, best))
 
 
@@ -448,11 +468,13 @@ def rotate_costates(z: np.ndarray, M: np.ndarray) -> np.ndarray:
 
 
 def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf: float, body: Any, meter: Any,
-                attempts: list, free_shape: float) -> tuple[Orbit, np.ndarray, tuple] | None:
+                attempts: list, how: tuple) -> tuple[Orbit, np.ndarray, tuple] | None:
     """The minimum time from the departure state to the target's osculating orbit (arrival phase free):
-    the coplanar circle-to-circle seed with the departure and the orbit deformed into the real ones."""
+    the coplanar circle-to-circle seed with the departure and the orbit deformed into the real ones;
+    ``how`` is (the free-phase shape, whether stalls are walked)."""
     from .starts import coplanar_seed
 
+    free_shape, walk = how
     r0 = float(np.linalg.norm(x_dep[:3]))
     osc = _elements(body.state(0.0))
     if osc is None:
@@ -481,7 +503,8 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
 
     real_dep = _departure_at(departure, x_dep, v_inf)
     z0 = np.concatenate([lam0, [math.log(t1), theta1 - orbit.raan - orbit.argp]])
-    z = _march(to_departure, z0, "coplanar seed deformed into the departure state", attempts, meter, rescue=True)
+    rescue = Rescue.WALK if walk else Rescue.SMOOTHED
+    z = _march(to_departure, z0, "coplanar seed deformed into the departure state", attempts, meter, rescue=rescue)
     if z is None:
         return None
     reached: list = [0.0, z]
@@ -489,7 +512,7 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
     if free_shape > 0.0:
         z = _march(lambda s: SpatialProblem(law, a_nd, real_dep, OrbitArrival(shape(s * free_shape)), meter=meter),
                    z, "then the arrival circle towards the target's orbit (arrival phase free)", attempts, meter,
-                   reached=reached, rescue=True)
+                   reached=reached, rescue=rescue)
     circle = (shape, z_circle, free_shape)
     if z is not None:
         return shape(free_shape), z, circle
@@ -505,12 +528,13 @@ def _free_phase(law: Any, a_nd: float, departure: Any, x_dep: np.ndarray, v_inf:
 
 
 def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: tuple, lead: float,
-                  z0: np.ndarray, min_step: float = 1.0 / 1024.0, rescue: bool = True) -> np.ndarray | None:
+                  z0: np.ndarray, min_step: float = 1.0 / 1024.0, rescue: bool = True,
+                  walk: bool = False) -> np.ndarray | None:
     """From the free-phase extremal (a Keplerian stand-in at the arrival point at T*) the stand-in's
     phase moved by ``lead`` to the real body's, then the stand-in deformed into the real body.
     ``search`` is (law, a_nd, meter, attempts), ``free`` (orbit, T*, M*); ``rescue``: a stalled
     stage is rescued (:func:`.homotopy.march`), not where a stall is the expected answer (the slip
-    tries another margin then)."""
+    tries another margin then); ``walk``: a stall the smoothed rest does not pass is walked."""
 
     law, a_nd, meter, attempts = search
     orbit, t_star, m_star = free
@@ -524,6 +548,7 @@ def _phase_family(search: tuple, real_dep: Any, arrival: Any, body: Any, free: t
 
     z = np.array(z0, float)
     side = "ahead" if lead > 0.0 else "behind"
+    rescue = Rescue.WALK if rescue and walk else rescue
     if isinstance(arrival, FlybyArrival):     # the rendezvous extremal first, its arrival velocity released
         z = _march(lambda w: problem(0.0, 0.0, w), z, "arrival velocity released", attempts, meter,
                    chord=False)     # measured: the chord iteration stalls there (2031-01-01), Newton does not
