@@ -90,3 +90,18 @@ def test_mercury_converges_by_the_walk_where_every_cold_start_failed(date: str, 
     assert "local extremal" not in res.message
     assert low < res.tof / DAY < high
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3
+
+
+@pytest.mark.slow
+def test_mercury_at_1_mm_s2_on_2033_07_02_agrees_with_the_direct_method() -> None:
+    """The walked rendezvous (measured: 672.0608 days) against the 3-D collocation started from it:
+    672.0927 days on 501 nodes (4.7e-5; at 0.5 mm/s^2 on 2031-01-01 IPOPT does not converge on
+    501 nodes in its 3000 iterations)."""
+    import math
+
+    from esail.transfer.spatial.missions import body_transfer
+    from test_spatial_sharpen import _direct_tof
+
+    res = body_transfer("earth", "mercury", "2033-07-02", 1.0 * MM_S2)
+    assert res.success, res.message
+    assert math.isclose(_direct_tof(res, "mercury", "2033-07-02", 501), res.tof, rel_tol=1e-4)

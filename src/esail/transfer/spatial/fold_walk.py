@@ -44,7 +44,7 @@ class WalkSettings:
     newton_iter : int
         Newton iterations of one correction.
     max_points : int
-        Points walked at most in one leg.
+        Steps tried at most in one leg (a step halved after a failed correction counts again).
     fd_step : float
         The central-difference step of dF/dp [-].
     """
