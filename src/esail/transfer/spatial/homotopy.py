@@ -48,6 +48,7 @@ from .shooting import SpatialProblem, chord_solve, newton_solve
 __all__ = ["Rescue", "march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS",
            "SMOOTH_MIN_STEP", "EPS_WORK_MIN"]
 
+
 class Rescue(IntEnum):
     """How far :func:`march` goes to rescue a stall (False and True are NONE and SMOOTHED)."""
 
