@@ -81,9 +81,10 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 @pytest.mark.slow
 @pytest.mark.parametrize("a_mm", [
     pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 16, open: at 0.3 mm/s^2 45 deg converges (5870.87 d, the two-stage detour and the grown "
-        "budget), but the antinode walk toward 90 deg crawls at nu1 = 45.3-45.4 (56-58 deg) through all "
-        "its detours, crosses 60 deg by arclength (9125.97 d) and no further; docs/transfer.md"))),
+        "issue 16, open: at 0.3 mm/s^2 45 and 60 deg converge (5870.87 and 9125.97 d), but the antinode "
+        "walk toward 90 deg, on the smoothed law past its crawling detours (orbit_smooth_walk), reaches "
+        "75.2 deg at 6.57e7 work units with steps of 1e-3 and does not get to 90 within the budget; "
+        "docs/transfer.md"))),
     *GRID_A[1:]])
 def test_plane_change_grid(a_mm):
     tofs = []
@@ -145,3 +146,70 @@ def test_detour_second_stage_passes_the_45_deg_stall_at_0_3_mm_s2():
     assert c.cur.nu > _STALL_NU and c.h == walk.settings.sharpen_step
     prob = osr.FreeInclination(walk.law, walk.a_nd, walk.arr, "antinode", c.cur.nu, walk.meter)
     assert np.max(np.abs(prob.evaluate(c.cur.w, False)[0])) < 1e-10
+
+
+def test_smoothed_walk_crossing_is_sharpened_and_verified():
+    """The smoothed walk's crossing (orbit_smooth_walk): from the 45-deg stall, walked on the law
+    smoothed with eps 1e-3 past the 33-deg crossing, solved there on the smoothed law, eps down to
+    1e-5, the sharp law solved and the root unfolded and verified on the full problem."""
+    from dataclasses import replace
+
+    from esail.scales import HELIO
+    from esail.transfer.spatial import orbit_detour, orbit_search as osr, orbit_smooth_walk as osw
+    from esail.transfer.spatial.boundary import OrbitArrival, OrbitDeparture
+    from esail.transfer.spatial.orbits import Orbit
+    from esail.transfer.spatial.shooting import SpatialProblem
+    from esail.transfer.spatial.solve import relative_elements
+
+    walk, cur = _stall_walk(WalkSettings())
+    arr = relative_elements(circular_orbit(AU), circular_orbit(AU, 33 * DEG, 0.3))[2]
+    full = SpatialProblem(walk.law, walk.a_nd, OrbitDeparture(Orbit(arr.a, 0.0)), OrbitArrival(arr), meter=walk.meter)
+    walk = replace(walk, arr=arr, full=full)
+    smooth = replace(walk, law=walk.law.smoothed(osw.WALK_EPS[0]), crossings=False)
+    p = orbit_detour._smooth_start(smooth, osr._Cursor(cur, None, 1e-3))
+    assert p is not None and p.w[10] < arr.i
+    sc = osr._Cursor(p, None, 0.02, trail=[p])
+    assert osr._advance(smooth, sc, _STALL_NU + 0.06, []) == "reached"
+    a, b = next((a, b) for a, b in zip(sc.trail, sc.trail[1:]) if a.w[10] < arr.i <= b.w[10])
+    f = (arr.i - a.w[10]) / (b.w[10] - a.w[10])     # the guess: linear between the two points
+    attempts = []
+    assert osw.sharp_crossing(walk, smooth, a.nu + f * (b.nu - a.nu), a.w + f * (b.w - a.w), attempts), attempts
+    t1, _label, z = walk.found[0]
+    assert attempts[-1].verified and a.nu < z[-1] < b.nu + 0.01
+    # the flight time between the smoothed points' (the family's time grows with its inclination here)
+    assert 2.0 * math.exp(a.w[9]) < t1 < 2.0 * math.exp(b.w[9]), (t1 * HELIO.time / 86400.0)
+
+
+@pytest.mark.parametrize("gain, smoothed, ends", [(0.02, True, "done"), (0.2, False, "done"),
+                                                 (0.02, True, "stopped at a crossing")])
+def test_crawling_detours_hand_the_walk_to_the_smoothed_law(monkeypatch, gain, smoothed, ends):
+    """past_kinks: detours that each get less than CRAWL on, CRAWL_DETOURS in a row, hand the walk
+    to the smoothed law; detours that get further keep the sharp walk (up to the detour limit),
+    then the arclength ("stalled"); a smoothed walk stopped at a crossing it could not solve, with
+    none found, goes back to the sharp arclength too."""
+    from types import SimpleNamespace
+
+    from esail.transfer.spatial import orbit_detour, orbit_search as osr, orbit_smooth_walk as osw
+
+    calls = {"detours": 0, "smoothed": []}
+
+    def detour(walk, c, attempts):
+        calls["detours"] += 1
+        c.cur = SimpleNamespace(nu=c.cur.nu + 0.01)
+        return True
+
+    def advance(walk, c, nu_b, attempts):       # the sharp walk stalls again, gain past the stall
+        c.cur = SimpleNamespace(nu=c.cur.nu + gain - 0.01)
+        return "stalled"
+
+    monkeypatch.setattr(orbit_detour, "smoothed_detour", detour)
+    monkeypatch.setattr(osr, "_advance", advance)
+    monkeypatch.setattr(osw, "smoothed_walk", lambda walk, c, attempts, eps: calls["smoothed"].append(eps)
+                        or f"on the law smoothed: {ends}")
+    walk = SimpleNamespace(settings=WalkSettings(), found=[])
+    why = osw.past_kinks(walk, osr._Cursor(SimpleNamespace(nu=45.0), None, 1e-3), 100.0, [])
+    if smoothed:
+        assert calls["detours"] == osw.CRAWL_DETOURS and calls["smoothed"] == [osw.WALK_EPS[0]]
+        assert why.endswith("done") if ends == "done" else why == "stalled"
+    else:
+        assert calls["detours"] == WalkSettings().detours and not calls["smoothed"] and why == "stalled"

@@ -14,7 +14,7 @@ turn back. Every crossing of the target inclination between two points is solved
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -89,11 +89,12 @@ def _correct(walk: Any, xp: np.ndarray, t: np.ndarray, max_iter: int) -> tuple[A
     return None, None, max_iter
 
 
-def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSettings = ArcSettings()) -> str:
+def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSettings = ArcSettings(),
+                   crossing: Callable[[np.ndarray, np.ndarray], bool] | None = None) -> str:
     """Walk the family from the walk's point ``cur`` (a :class:`.orbit_search._Point`: the
     direction is its tangent's, forward in nu1) by pseudo-arclength, solving every crossing of the
     target inclination on the way: "done" (past the target and slower than the best crossing),
-    "stalled", "spent" or "points walked".
+    "stalled", "spent", "points walked" or "stopped at a crossing".
 
     Parameters
     ----------
@@ -105,6 +106,10 @@ def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSe
         Appended with every crossing tried.
     settings : ArcSettings
         The tuning.
+    crossing : callable or None
+        (x_a, x_b) -> stop, called for each pair of consecutive points (x = (w, nu1)) instead of
+        solving their crossing of the target here (the smoothed walk of :mod:`.orbit_smooth_walk`
+        solves it on the sharp law); the walk ends where it returns True.
 
     Returns
     -------
@@ -127,7 +132,10 @@ def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSe
                 return "stalled"
             continue
         b = _Arc(xn, Jn, _tangent(Jn, a.t))
-        _check_arc_crossing(walk, a.x, b.x, attempts)
+        if crossing is None:
+            _check_arc_crossing(walk, a.x, b.x, attempts)
+        elif crossing(a.x, b.x):
+            return "stopped at a crossing"
         walk.top = max(walk.top, float(xn[10]))
         if walk.done(xn[:11]):
             return "done"

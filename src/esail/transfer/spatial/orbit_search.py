@@ -18,7 +18,8 @@ integration grows with the flight time, so the work to the target grows as the s
 revolutions: the default budget of a pure plane change grows so (:func:`plane_change_budget`), and
 the antinode family, which crosses the steep targets at 0.3 mm/s^2, spends most of it (the node
 family keeps :attr:`WalkSettings.family_work`). Where a coast arc is born the family has a kink;
-the walk detours past it on the smoothed law (:mod:`.orbit_detour`).
+the walk detours past it on the smoothed law (:mod:`.orbit_detour`), and where the detours crawl
+(dense kinks, tens of revolutions) goes on on the smoothed law (:mod:`.orbit_smooth_walk`).
 
 At a low a_c and a steep inclination nu1 is not monotone after all: measured at 0.5 mm/s^2, the
 node family folds in nu1 at 20.275 rad, 38.3 deg (di/dnu1 = 115 and growing), and the 45 deg
@@ -573,13 +574,12 @@ def _walk_family(walk: _Walk, attempts: list[Attempt]) -> None:
         why = "started at the target"
     elif p0 is not None:
         c = _Cursor(p0, None, s.step)
-        nu_end, detours = nu0 + 2.0 * math.pi * s.max_turns, 0
+        nu_end = nu0 + 2.0 * math.pi * s.max_turns
         why = _advance(walk, c, nu_end, attempts)
-        from .orbit_detour import smoothed_detour
+        if why == "stalled":        # past kinks by detours, where they crawl on the smoothed law
+            from .orbit_smooth_walk import past_kinks
 
-        while why == "stalled" and detours < s.detours and smoothed_detour(walk, c, attempts):
-            detours += 1            # past a kink on the smoothed law, then on in nu1
-            why = _advance(walk, c, nu_end, attempts)
+            why = past_kinks(walk, c, nu_end, attempts)
         if why == "stalled":        # a fold in nu1: on by pseudo-arclength
             from .family_arclength import arclength_walk
 
