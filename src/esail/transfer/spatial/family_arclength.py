@@ -37,6 +37,12 @@ class ArcSettings:
         Newton iterations per step.
     max_points : int
         Points walked at most.
+    quadratic : bool
+        Predict along the quadratic through the last three points (in their chord length) instead
+        of along the tangent, once three are known. Measured on the smoothed family at 90 deg,
+        0.3 mm/s^2 (75.17 deg): the tangent's prediction 1e-3 ahead is 2.75e-4 off (the null
+        vector of the forward-differenced Jacobian is poor there) and 3.8e-3 ahead does not
+        converge; the quadratic's is 3.1e-10 off at 1e-3, 5.3e-5 at 0.1, which converges in 7.
     """
 
     step: float = 0.01
@@ -44,6 +50,7 @@ class ArcSettings:
     min_step: float = 1e-5
     newton_iter: int = 8
     max_points: int = 400
+    quadratic: bool = False
 
 
 @dataclass
@@ -121,11 +128,12 @@ def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSe
     if F is None:
         return "stalled"
     t = _tangent(J, np.concatenate([cur.t, [1.0]]))
-    a, h = _Arc(x, J, t), settings.step
+    a, h, last = _Arc(x, J, t), settings.step, [x]
     for _ in range(settings.max_points):
         if walk.spent():
             return "spent"
-        xn, Jn, it = _correct(walk, a.x + h * a.t, a.t, settings.newton_iter)
+        xp = _quadratic(last, h) if settings.quadratic and len(last) == 3 else a.x + h * a.t
+        xn, Jn, it = _correct(walk, xp, a.t, settings.newton_iter)
         if xn is None:
             h *= 0.5
             if h < settings.min_step:
@@ -139,9 +147,18 @@ def arclength_walk(walk: Any, cur: Any, attempts: list[Attempt], settings: ArcSe
         walk.top = max(walk.top, float(xn[10]))
         if walk.done(xn[:11]):
             return "done"
-        a = b
+        a, last = b, (last + [xn])[-3:]
         h = min(1.5 * h, settings.max_step) if it <= 3 else (0.7 * h if it > 5 else h)
     return "points walked"
+
+
+def _quadratic(last: list, h: float) -> np.ndarray:
+    """The quadratic through the three points ``last`` (Lagrange, in their chord length),
+    ``h`` past the last."""
+    s1 = -float(np.linalg.norm(last[2] - last[1]))
+    s0 = s1 - float(np.linalg.norm(last[1] - last[0]))
+    return (last[0] * (h - s1) * h / ((s0 - s1) * s0) + last[1] * (h - s0) * h / ((s1 - s0) * s1)
+            + last[2] * (h - s0) * (h - s1) / (s0 * s1))
 
 
 def _check_arc_crossing(walk: Any, a: Any, b: Any, attempts: list[Attempt]) -> None:

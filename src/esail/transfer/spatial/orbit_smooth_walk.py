@@ -157,7 +157,7 @@ def smoothed_walk(walk: Any, c: Any, attempts: list[Attempt], eps: float) -> str
         smooth.best = walk.best
         return not good
 
-    why = arclength_walk(smooth, p, attempts, ArcSettings(max_points=ARC_POINTS), crossing)
+    why = arclength_walk(smooth, p, attempts, ArcSettings(max_points=ARC_POINTS, quadratic=True), crossing)
     walk.top = max(walk.top, smooth.top)
     return f"on the law smoothed with eps {eps:g} from nu1 = {c.cur.nu:.4g} by arclength: {why}"
 
