@@ -169,8 +169,10 @@ def test_3d_scenario_budget_and_guard_default_to_the_solvers(tmp_path, monkeypat
 def test_default_guard_grows_with_the_3d_budget():
     from esail.transfer.spatial.solve import DEFAULT_MAX_WORK, DEFAULT_TIME_LIMIT, default_guard
 
-    assert default_guard(DEFAULT_MAX_WORK) == DEFAULT_TIME_LIMIT == default_guard(1e5)
-    assert default_guard(5 * DEFAULT_MAX_WORK) == pytest.approx(5 * DEFAULT_TIME_LIMIT)
+    # the least guard for a small budget; proportional beyond (3600 s for the default 2e7, 5x for 5x)
+    assert default_guard(1e5) == DEFAULT_TIME_LIMIT
+    assert default_guard(DEFAULT_MAX_WORK) == pytest.approx(3600.0)
+    assert default_guard(5 * DEFAULT_MAX_WORK) == pytest.approx(5 * 3600.0)
 
 
 def test_sweep_target_transfer3d_chains_in_inclination(tmp_path):

@@ -51,7 +51,7 @@ def _spec(scenario: Path | None, case: str | None, options: dict[str, Any]) -> A
               help="With --theta1-deg: the target moves on the final orbit (rendezvous); theta1 is its angle at t0.")
 @Q["effort"].option(default_text="normal")
 @Q["max_work"].option(default_text="3e7 (3-D: the 3-D solver's default, 2e7 or more); the same search on any machine")
-@Q["time_limit_s"].option(default_text="1800 (3-D: 1800 per 2e7 units of budget); cut short by it: exit 1, status 4")
+@Q["time_limit_s"].option(default_text="1800 (3-D: 1.8e-4 s a unit of budget); cut short by it: exit 1, status 4")
 @click.option("--direct/--no-direct", "direct", default=False, show_default=True,
               help="Also solve by direct collocation (CasADi/IPOPT) and compare the flight times.")
 @click.option("--out", type=click.Path(path_type=Path), default=Path("esail-transfer"), show_default=True,

@@ -92,8 +92,8 @@ class TransferSpec(ScenarioModel):
         3-D transfer the 3-D solver's own default (2e7, more for a long pure plane change:
         :func:`esail.transfer.spatial.orbit_search.plane_change_budget`).
     time_limit_s : float
-        Outer wall-clock guard of the search [s], (0, 86400]; default 1800, and for a 3-D transfer 1800
-        per 2e7 units of its budget (at least 1800).
+        Outer wall-clock guard of the search [s], (0, 86400]; default 1800, and for a 3-D transfer 1.8e-4 s
+        a unit of its budget (3600 s for 2e7, at least 1800).
     """
 
     r0_au: _Q["r0_au"].field() = 1.0

@@ -46,15 +46,18 @@ from .waiting import longer_than_waiting
 __all__ = ["min_time_transfer_3d", "relative_elements", "default_guard"]
 
 DEFAULT_MAX_WORK = 2.0e7      # integration steps x systems: ~20-60 s of shooting on one core
-DEFAULT_TIME_LIMIT = 1800.0   # s, the outer wall-clock guard only, per DEFAULT_MAX_WORK units of budget
+DEFAULT_TIME_LIMIT = 1800.0   # s, the outer wall-clock guard only: the least default_guard gives
+#: The default guard's allowance [s of wall time a work unit]: measured, a long plane change took 6.1e-5
+#: (90 deg at 0.5 mm/s^2: 3.75e7 units, 2297 s at load 2-3), so about three times that.
+GUARD_PER_WORK = 1.8e-4
 TOL = 1e-10
 
 
 def default_guard(max_work: float) -> float:
     """The default outer wall-clock guard [s] of a search with budget ``max_work`` [work units]:
-    :data:`DEFAULT_TIME_LIMIT` per :data:`DEFAULT_MAX_WORK` units, at least :data:`DEFAULT_TIME_LIMIT`,
-    so a grown plane-change budget gets a guard grown alike (60 deg at 0.3 mm/s^2: 6.9e7 units, 1615 s of
-    wall time at load 3, near a fixed 1800-s guard).
+    :data:`GUARD_PER_WORK` a unit (3600 s for the default 2e7), at least :data:`DEFAULT_TIME_LIMIT`, so a
+    grown plane-change budget gets a guard grown alike (90 deg at 0.5 mm/s^2: 3.75e7 units in 2297 s of
+    wall time at load 2-3, past a fixed 1800-s guard).
 
     Parameters
     ----------
@@ -66,7 +69,7 @@ def default_guard(max_work: float) -> float:
     float
         The guard [s].
     """
-    return DEFAULT_TIME_LIMIT * max(1.0, max_work / DEFAULT_MAX_WORK)
+    return max(DEFAULT_TIME_LIMIT, GUARD_PER_WORK * max_work)
 
 
 def relative_elements(departure: Orbit, arrival: Orbit) -> tuple[np.ndarray, Orbit, Orbit]:
