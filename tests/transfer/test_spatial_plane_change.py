@@ -83,8 +83,8 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
     pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
         "issue 16, open: at 0.3 mm/s^2 45 and 60 deg converge (5870.87 and 9125.97 d), but the antinode "
         "walk toward 90 deg, on the smoothed law past its crawling detours (orbit_smooth_walk), reaches "
-        "75.2 deg at 6.57e7 work units with steps of 1e-3 and does not get to 90 within the budget; "
-        "docs/transfer.md"))),
+        "(from a saved stall) the 90-deg crossing, whose sharp half-problem root (14611.68 d) unfolds with a full-problem "
+        "boundary residual of 4.5e-5 the polish does not remove (not verified); docs/transfer.md"))),
     *GRID_A[1:]])
 def test_plane_change_grid(a_mm):
     tofs = []

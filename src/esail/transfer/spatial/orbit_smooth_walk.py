@@ -22,10 +22,13 @@ getting 0.02-0.03 rad on; the smoothed walk (eps 1e-3) starts at nu1 = 45.342 (5
 4.30e7 work units. Its family folds in the inclination too (63.45 deg at nu1 = 45.39, back to
 59.6 deg at nu1 = 45.11, then up again) and crosses 60 deg at nu1 = 45.433, where the crossing
 solved on the sharp law is the 9125.97-day extremal the sharp arclength found (1.1e5 work units
-for the eps ladder and the sharp solve). From 74 deg on its steps shrink to about 1e-3 in
-(w, nu1) (a prediction 3.8e-3 ahead does not converge in 8 Newton iterations) and it gains about
-0.25 deg per 1e6 units: at 75.17 deg it had spent 6.57e7 units, so the antinode family's share
-of the 1e8 budget ends short of 90 deg.
+for the eps ladder and the sharp solve). Along the tangent its steps shrank to about 1e-3 in
+(w, nu1) from 74 deg on (75.17 deg after 6.57e7 units in all); along the quadratic through the
+last three points (:attr:`.ArcSettings.quadratic`) it goes from the stall at nu1 = 45.300
+(55.2 deg) to the 90-deg crossing at nu1 = 45.0996 in 2.33e7 units (662 s of CPU at load 3):
+there the sharp half problem converges (14611.68 days, |F| 4.8e-11) but its unfolding leaves a
+boundary residual of 4.5e-5 on the full problem that the polish does not remove, so the crossing
+is not verified and 90 deg is still open.
 """
 
 from __future__ import annotations
