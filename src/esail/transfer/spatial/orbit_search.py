@@ -541,7 +541,8 @@ def solve_crossing(walk: _Walk, nu: float, w: np.ndarray, attempts: list[Attempt
 
 def _verify(full: SpatialProblem, zf: np.ndarray) -> tuple[bool, np.ndarray, str]:
     """Accept the unfolded root on the full problem, after a Newton polish when only its boundary
-    residual fails (the unfolding of a long half arc loses a digit or two)."""
+    residual fails (the unfolding of a long half arc loses a digit or two), then, where that
+    fails, :func:`.orbit_smooth_walk.plain_polish`."""
     from .verify import accept
 
     good, note = accept(full, zf)
@@ -550,6 +551,10 @@ def _verify(full: SpatialProblem, zf: np.ndarray) -> tuple[bool, np.ndarray, str
         if ok:
             good, note = accept(full, z)
             zf = z if good else zf
+    if not good and note.startswith("boundary residual"):      # a long arc: 90 deg at 0.3 mm/s^2
+        from .orbit_smooth_walk import plain_polish
+
+        good, zf, note = plain_polish(full, zf, note)
     return good, zf, note
 
 

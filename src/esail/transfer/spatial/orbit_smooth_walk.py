@@ -27,8 +27,8 @@ for the eps ladder and the sharp solve). Along the tangent its steps shrank to a
 last three points (:attr:`.ArcSettings.quadratic`) it goes from the stall at nu1 = 45.300
 (55.2 deg) to the 90-deg crossing at nu1 = 45.0996 in 2.33e7 units (662 s of CPU at load 3):
 there the sharp half problem converges (14611.68 days, |F| 4.8e-11) but its unfolding leaves a
-boundary residual of 4.5e-5 on the full problem that the polish does not remove, so the crossing
-is not verified and 90 deg is still open.
+boundary residual of 4.5e-5 on the full problem that the 6-iteration polish does not remove
+(:func:`plain_polish` does: the crossing verifies, 14611.6725 days).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ from ...errors import InputError
 from ..results import Attempt
 from .shooting import newton_solve
 
-__all__ = ["past_kinks", "smoothed_walk", "sharp_crossing", "EPS_SHARP", "CRAWL", "CRAWL_DETOURS", "WALK_EPS"]
+__all__ = ["past_kinks", "smoothed_walk", "sharp_crossing", "plain_polish", "EPS_SHARP", "CRAWL", "CRAWL_DETOURS", "WALK_EPS"]
 
 TOL = 1e-10
 #: The smallest smoothing width of the continuation down in eps at the target; the sharp law is
@@ -58,6 +58,10 @@ ARC_POINTS = 2000
 CRAWL = 0.05
 #: After this many crawling detours in a row the walk goes on on the smoothed law.
 CRAWL_DETOURS = 3
+#: Newton iterations at most of :func:`plain_polish` (measured: 9 at the 90-deg crossing).
+POLISH_ITER = 20
+#: Steps at most of :func:`plain_polish` on the plain propagator's residual (measured: 1 there).
+PLAIN_STEPS = 3
 #: The smoothing widths of the smoothed walk, tried in turn where the stalled point has no root.
 WALK_EPS = (1e-3, 1e-2)
 
@@ -258,3 +262,56 @@ def _sharp(half: Any, z: np.ndarray, walk: Any) -> tuple[np.ndarray | None, str]
         return res.z, ""
     mult = sharpen(sharp, half(EPS_SHARP), z)
     return (mult.z, "") if mult.success else (None, mult.message)
+
+
+def plain_polish(full: Any, z0: np.ndarray, note: str) -> tuple[bool, np.ndarray, str]:
+    """The fallback of :func:`.orbit_search._verify` where its polish leaves a boundary residual:
+    Newton on the full problem (:data:`POLISH_ITER` iterations at most), then at most
+    :data:`PLAIN_STEPS` Newton steps on the residual of the propagator without the tangents (the
+    one :func:`.verify.accept` checks), each with the Jacobian of the one with them, until
+    ``accept`` verifies. On a long arc the two propagators' step sequences differ, and so do
+    their residuals by more than :data:`.verify.RESIDUAL_TOL`.
+
+    Measured at the 90-deg crossing of the plane change at 0.3 mm/s^2 (refined; 33 revolutions,
+    14611.67 days): the unfolded half root leaves 4.46e-5 (the arrival's match and transversality;
+    the same at rtol 1e-11 and 1e-13, so not integration error); the full Jacobian's condition is
+    7.8e8 (singular values 6.7e6 to 8.6e-3). Newton reaches 3.6e-10 in 6 iterations and 4.1e-11
+    in 9, 1.0e-9 from the start, but there the plain residual is 6.1e-8; one step on it gives
+    1.9e-9 and the crossing verifies (H, structure), the flight time unchanged to 4e-14, for
+    7.8e4 work units (1 s of CPU) in all. Levenberg-Marquardt (60 iterations, weak or relative
+    damping) and Newton with its steps scaled by 0.5 or 0.25 (40 iterations) stop at 1e-10 to
+    5e-8 on the tangent propagator's residual.
+
+    Parameters
+    ----------
+    full : SpatialProblem
+        The full problem.
+    z0 : numpy.ndarray
+        The unfolded root.
+    note : str
+        Why it was not verified so far.
+
+    Returns
+    -------
+    tuple
+        (verified, the unknowns (``z0`` where not verified), note).
+    """
+    from .verify import accept
+
+    ok, z, _n, _it = newton_solve(full, z0, TOL, POLISH_ITER)
+    if not ok:
+        return False, z0, note
+    for _ in range(PLAIN_STEPS):
+        good, note = accept(full, z)
+        if good:
+            return True, z, note
+        spent = full.meter is not None and full.meter.spent > full.meter.max_work
+        if spent or not note.startswith("boundary residual"):
+            break
+        F = full.evaluate(z, jacobian=False)[0]
+        J = full.evaluate(z)[1]
+        if F is None or J is None:
+            break
+        z = full.clip(z + np.linalg.lstsq(J, -F, rcond=None)[0])
+    good, note = accept(full, z)
+    return (True, z, note) if good else (False, z0, note)
