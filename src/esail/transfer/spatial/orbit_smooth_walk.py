@@ -7,9 +7,10 @@ then stall at every piece's end, and each detour of :mod:`.orbit_detour` gets a 
 a radian on. On the law with its thrust-coast switch smoothed (:meth:`.SpatialLaw.smoothed`) the
 family is smooth but for genuine folds, so here the walk goes on there by pseudo-arclength
 (:func:`.family_arclength.arclength_walk`: measured, the steps in nu1 stall on the smoothed law
-too, where the family turns steeply in nu1); each crossing of the target inclination is solved on the smoothed law (the half problem at the
-target, nu1 free), the smoothing width continued down to :data:`EPS_SHARP` at the target
-(a geometric ladder of widths, Newton from the last, the step halved where it fails), the sharp
+too, where the family turns steeply in nu1); each crossing of the target inclination is solved on
+the smoothed law (the half problem at the target, nu1 free), the smoothing width continued down
+to :data:`EPS_SHARP` at the target (a geometric ladder of widths, Newton from the last, the step
+halved where it fails), the sharp
 law solved from there (Newton, Levenberg-Marquardt, then the multi-arc sharpening of
 :mod:`.sharpen` with the smoothed extremal's switches as unknowns), and the sharp root unfolded
 and verified on the full problem as every crossing is (:func:`.orbit_search.solve_crossing`).
@@ -43,7 +44,8 @@ from ...errors import InputError
 from ..results import Attempt
 from .shooting import newton_solve
 
-__all__ = ["past_kinks", "smoothed_walk", "sharp_crossing", "plain_polish", "EPS_SHARP", "CRAWL", "CRAWL_DETOURS", "WALK_EPS"]
+__all__ = ["past_kinks", "smoothed_walk", "sharp_crossing", "plain_polish", "EPS_SHARP", "CRAWL", "CRAWL_DETOURS",
+           "WALK_EPS"]
 
 TOL = 1e-10
 #: The smallest smoothing width of the continuation down in eps at the target; the sharp law is
