@@ -78,14 +78,10 @@ GRID_I = (5, 10, 20, 30, 45, 60, 90)
 GRID_A = (0.3, 0.5, 1.0, 2.0)
 
 
+# each row is long (0.3 mm/s^2: 5-90 deg measured one by one, about 1.5 h on one core; 90 deg alone
+# 9.54e7 work units, 2106 s of CPU in session 9)
 @pytest.mark.slow
-@pytest.mark.parametrize("a_mm", [
-    pytest.param(0.3, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 16, open: at 0.3 mm/s^2 45 and 60 deg converge (5870.87 and 9125.97 d), but the antinode "
-        "walk toward 90 deg, on the smoothed law past its crawling detours (orbit_smooth_walk), reaches "
-        "(from a saved stall) the 90-deg crossing, whose sharp half-problem root (14611.68 d) unfolds with a full-problem "
-        "boundary residual of 4.5e-5 the polish does not remove (not verified); docs/transfer.md"))),
-    *GRID_A[1:]])
+@pytest.mark.parametrize("a_mm", GRID_A)
 def test_plane_change_grid(a_mm):
     tofs = []
     for i_deg in GRID_I:
