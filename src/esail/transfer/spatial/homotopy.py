@@ -78,7 +78,7 @@ SMOOTH_MIN_STEP = 1.0 / 2048.0
 
 def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, attempts: list, meter: Any,
           first: float = 0.25, min_step: float = 1.0 / 1024.0, reached: list | None = None, chord: bool = True,
-          rescue: int = False) -> np.ndarray | None:
+          rescue: bool | Rescue = False) -> np.ndarray | None:
     """Continue the solution ``z0`` of make(0) to make(1) by chord steps (:func:`.shooting.chord_solve`;
     Newton's with ``chord`` False) from secant predictions (grown by 1.5 on success, at most 0.5;
     halved on failure), the end checked by :func:`light_accept`.
