@@ -1,6 +1,7 @@
 """Cold starts of the 3-D pure plane change (1 au circular -> 1 au circular inclined)."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -82,10 +83,16 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 # 9.54e7 work units, 2106 s of CPU in session 9)
 @pytest.mark.slow
 @pytest.mark.parametrize("a_mm", GRID_A)
-def test_plane_change_grid(a_mm):
+def test_plane_change_grid(a_mm, record_property):
+    # each cell's numbers go to the report (junitxml, or stdout with -s -n0) for the docs' table
     tofs = []
     for i_deg in GRID_I:
+        cpu = time.process_time()
         res = _solve(i_deg, a_mm)
+        cpu = time.process_time() - cpu
+        cell = f"{res.tof_days:.2f} d, {res.work:.4g} units, {cpu:.0f} s CPU, {res.seconds:.0f} s wall: {res.message}"
+        record_property(f"{i_deg} deg", cell)
+        print(f"{i_deg} deg, {a_mm} mm/s^2: {cell}", flush=True)
         assert res.success, f"{i_deg} deg, {a_mm} mm/s^2: {res.message}"
         tofs.append(res.tof_days)
     assert all(b > a for a, b in zip(tofs, tofs[1:])), tofs
