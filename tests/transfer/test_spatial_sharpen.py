@@ -12,7 +12,7 @@ import pytest
 from esail.constants import DAY, MM_S2
 from esail.scales import HELIO
 from esail.transfer.spatial.boundary import OrbitArrival
-from esail.transfer.spatial.homotopy import EPS_MIN, _sharpen, light_accept
+from esail.transfer.spatial.homotopy import EPS_MIN, newton_lm, light_accept
 from esail.transfer.spatial.kernels import primer_angle
 from esail.transfer.spatial.laws import spatial_law
 from esail.transfer.spatial.missions import body_transfer
@@ -77,7 +77,7 @@ def test_bennu_grazing_coast_is_sharpened_by_its_switch_times() -> None:
     unknowns, converges, keeps the switching function's sign on every arc, and the single shooting
     with events accepts its unknowns."""
     prob, smooth, z = _bennu_free_phase()
-    z_old, ok, _norm, _it = _sharpen(prob, z)
+    z_old, ok, _norm, _it = newton_lm(prob, z)
     assert not (ok and light_accept(prob, z_old)[0])
     res = sharpen(prob, smooth, z)
     assert res.success and res.status == SharpenStatus.OK, res.message

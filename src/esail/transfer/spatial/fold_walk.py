@@ -191,7 +191,7 @@ def walked_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np
         The sharp solution at s = 1 (checked by :func:`.homotopy.light_accept`), or None; None at
         once for a law that cannot be smoothed.
     """
-    from .homotopy import EPS_MIN, _multi_arc, _sharpen, light_accept
+    from .homotopy import EPS_MIN, newton_lm, sharp_end
 
     try:
         make(s_cur).law.smoothed(settings.eps)
@@ -203,7 +203,7 @@ def walked_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np
         return replace(prob, law=prob.law.smoothed(eps))
 
     eps, where = settings.eps, f"{label}: walked from {s_cur:.4f} of the way"
-    z, ok, norm, it = _sharpen(smooth(s_cur, EPS_MIN), z_cur)
+    z, ok, norm, it = newton_lm(smooth(s_cur, EPS_MIN), z_cur)
     if not ok:
         attempts.append(Attempt(where, False, False, norm, math.nan, it, "the smoothed law did not converge"))
     legs = ((lambda u: smooth(s_cur, EPS_MIN * (eps / EPS_MIN) ** u), f"eps {EPS_MIN:g} -> {eps:g}"),
@@ -214,14 +214,4 @@ def walked_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np
             break
         z = walk(leg, z, f"{where}, {name}", attempts, meter, settings)
         ok = z is not None
-    if not ok:
-        return None
-    prob, z_smooth = make(1.0), z
-    z, ok, norm, it = _sharpen(prob, z)
-    verdict = light_accept(prob, z) if ok else (False, "Newton and Levenberg-Marquardt did not converge")
-    if not verdict[0]:
-        z, verdict, it, norm = _multi_arc(prob, smooth(1.0, EPS_MIN), z_smooth, it, verdict[1], norm)
-    attempts.append(Attempt(f"{where}: the sharp law", verdict[0], verdict[0], norm,
-                            math.exp(z[6]) * HELIO.time if verdict[0] else math.nan, it,
-                            "verified" if verdict[0] else verdict[1]))
-    return z if verdict[0] else None
+    return sharp_end(make(1.0), smooth(1.0, EPS_MIN), z, where, attempts) if ok else None

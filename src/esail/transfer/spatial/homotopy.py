@@ -45,8 +45,8 @@ from ...scales import HELIO
 from ..results import Attempt
 from .shooting import SpatialProblem, chord_solve, newton_solve
 
-__all__ = ["Rescue", "march", "leap", "smoothed_rest", "light_accept", "EPS_START", "EPS_MIN", "LEAP_ITERATIONS",
-           "SMOOTH_MIN_STEP", "EPS_WORK_MIN"]
+__all__ = ["Rescue", "march", "leap", "smoothed_rest", "light_accept", "sharp_end", "newton_lm", "EPS_START",
+           "EPS_MIN", "LEAP_ITERATIONS", "SMOOTH_MIN_STEP", "EPS_WORK_MIN"]
 
 
 class Rescue(IntEnum):
@@ -232,7 +232,7 @@ def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: 
 
     where = f"{label}: smoothed from {s_cur:.4f} of the way"
     for eps_lo in (EPS_MIN, EPS_WORK_MIN):      # a wider smoothing where the narrow one fails from the stall
-        z, ok, norm, it = _sharpen(smooth(s_cur, eps_lo), z_cur)
+        z, ok, norm, it = newton_lm(smooth(s_cur, eps_lo), z_cur)
         if ok:
             break
     if not ok:
@@ -250,24 +250,61 @@ def smoothed_rest(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: 
     if z is not None:
         z = march(lambda u: smooth(1.0, eps * (EPS_MIN / eps) ** u), z,
                   f"{where}: eps {eps:.3g} -> {EPS_MIN:g}", attempts, meter, first=0.1, min_step=SMOOTH_MIN_STEP)
-    if z is None:
-        return None
-    prob = make(1.0)
-    z_smooth = z
-    z, ok, norm, it = _sharpen(prob, z)
+    return None if z is None else sharp_end(make(1.0), smooth(1.0, EPS_MIN), z, where, attempts)
+
+
+def sharp_end(prob: SpatialProblem, smooth: SpatialProblem, z_smooth: np.ndarray, where: str,
+              attempts: list) -> np.ndarray | None:
+    """The sharp law's extremal from the end of a march on the smoothed law: Newton, then LM
+    (:func:`newton_lm`); where that fails or is not accepted (:func:`light_accept`), the smoothed
+    extremal's arcs with their switch times as unknowns (:func:`.sharpen.sharpen`).
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The problem on the sharp law.
+    smooth : SpatialProblem
+        The same on the smoothed law at :data:`EPS_MIN`, where ``z_smooth`` solves it.
+    z_smooth : numpy.ndarray
+        The smoothed extremal's unknowns.
+    where : str
+        The stage's name; the attempt is recorded as "WHERE: the sharp law".
+    attempts : list of Attempt
+        Appended with the outcome.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The accepted sharp solution, or None.
+    """
+    z, ok, norm, it = newton_lm(prob, z_smooth)
     verdict = light_accept(prob, z) if ok else (False, "Newton and Levenberg-Marquardt did not converge")
     if not verdict[0]:
-        z, verdict, it, norm = _multi_arc(prob, smooth(1.0, EPS_MIN), z_smooth, it, verdict[1], norm)
+        z, verdict, it, norm = _multi_arc(prob, smooth, z_smooth, it, verdict[1], norm)
     attempts.append(Attempt(f"{where}: the sharp law", ok or verdict[0], verdict[0], norm,
                             math.exp(z[6]) * HELIO.time if verdict[0] else math.nan, it,
                             ("verified" if ok else f"verified ({verdict[1]})") if verdict[0] else verdict[1]))
     return z if verdict[0] else None
 
 
-def _sharpen(prob: SpatialProblem, z0: np.ndarray) -> tuple[np.ndarray, bool, float, int]:
-    """Newton from z0, then Levenberg-Marquardt if it fails: between the sharp law and the
-    smoothed one at eps_min a short arc's ends move, and LM is more patient there (measured:
-    Earth-Venus at 0.5 mm/s^2 on 2031-01-01, Newton diverged and LM converged in 52 iterations)."""
+def newton_lm(prob: SpatialProblem, z0: np.ndarray) -> tuple[np.ndarray, bool, float, int]:
+    """Newton from z0 (20 iterations), then Levenberg-Marquardt (:data:`LEAP_ITERATIONS`) if it
+    fails: between the sharp law and the smoothed one at eps_min a short arc's ends move, and LM is
+    more patient there (measured: Earth-Venus at 0.5 mm/s^2 on 2031-01-01, Newton diverged and LM
+    converged in 52 iterations).
+
+    Parameters
+    ----------
+    prob : SpatialProblem
+        The problem.
+    z0 : numpy.ndarray
+        The start.
+
+    Returns
+    -------
+    tuple
+        (z, converged, residual norm, iterations of both solvers).
+    """
     from .solve import _solve
 
     ok, z, norm, it = newton_solve(prob, z0, 1e-10, 20)
