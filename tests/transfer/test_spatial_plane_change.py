@@ -79,13 +79,15 @@ GRID_I = (5, 10, 20, 30, 45, 60, 90)
 GRID_A = (0.3, 0.5, 1.0, 2.0)
 
 
-# each row is long (0.3 mm/s^2: 5-90 deg measured one by one, about 1.5 h on one core; 90 deg alone
-# 9.54e7 work units, 2106 s of CPU in session 9)
+# each row is long: 0.3 mm/s^2 measured as a whole in session 10, about 1.5 h on one core (90 deg
+# alone 9.54e7 work units, 2106 s of CPU in session 9), so its hang guard is raised (a slow busy
+# machine takes longer; what the solver does depends on its inputs only)
 @pytest.mark.slow
+@pytest.mark.hang_guard_s(6 * 3600)
 @pytest.mark.parametrize("a_mm", GRID_A)
 def test_plane_change_grid(a_mm, record_property):
-    # each cell's numbers go to the report (junitxml, or stdout with -s -n0) for the docs' table
-    tofs = []
+    # every cell is solved and reported (junitxml property, stdout with -s -n0) before the checks
+    tofs, failed = [], []
     for i_deg in GRID_I:
         cpu = time.process_time()
         res = _solve(i_deg, a_mm)
@@ -93,8 +95,10 @@ def test_plane_change_grid(a_mm, record_property):
         cell = f"{res.tof_days:.2f} d, {res.work:.4g} units, {cpu:.0f} s CPU, {res.seconds:.0f} s wall: {res.message}"
         record_property(f"{i_deg} deg", cell)
         print(f"{i_deg} deg, {a_mm} mm/s^2: {cell}", flush=True)
-        assert res.success, f"{i_deg} deg, {a_mm} mm/s^2: {res.message}"
         tofs.append(res.tof_days)
+        if not res.success:
+            failed.append(f"{i_deg} deg: {res.message}")
+    assert not failed, f"{a_mm} mm/s^2: {failed}"
     assert all(b > a for a, b in zip(tofs, tofs[1:])), tofs
 
 
