@@ -85,15 +85,14 @@ GRID_A = (0.3, 0.5, 1.0, 2.0)
 @pytest.mark.slow
 @pytest.mark.hang_guard_s(6 * 3600)
 @pytest.mark.parametrize("a_mm", GRID_A)
-def test_plane_change_grid(a_mm, record_property):
-    # every cell is solved and reported (junitxml property, stdout with -s -n0) before the checks
+def test_plane_change_grid(a_mm):
+    # every cell is solved and reported (stdout: with -s -n0 as it runs) before the checks
     tofs, failed = [], []
     for i_deg in GRID_I:
         cpu = time.process_time()
         res = _solve(i_deg, a_mm)
         cpu = time.process_time() - cpu
         cell = f"{res.tof_days:.2f} d, {res.work:.4g} units, {cpu:.0f} s CPU, {res.seconds:.0f} s wall: {res.message}"
-        record_property(f"{i_deg} deg", cell)
         print(f"{i_deg} deg, {a_mm} mm/s^2: {cell}", flush=True)
         tofs.append(res.tof_days)
         if not res.success:
