@@ -79,9 +79,9 @@ GRID_I = (5, 10, 20, 30, 45, 60, 90)
 GRID_A = (0.3, 0.5, 1.0, 2.0)
 
 
-# each row is long: 0.3 mm/s^2 measured as a whole in session 10, about 1.5 h on one core (90 deg
-# alone 9.54e7 work units, 2106 s of CPU in session 9), so its hang guard is raised (a slow busy
-# machine takes longer; what the solver does depends on its inputs only)
+# each row is long (session 10, the rows two or three at a time on 2 cores: 0.3 mm/s^2 4783 s,
+# 0.5 2986 s, 1 1300 s, 2 437 s; 90 deg at 0.3 alone 9.54e7 work units, 2086 s of CPU), so the hang
+# guard is raised (a slow busy machine takes longer; what the solver does depends on its inputs only)
 @pytest.mark.slow
 @pytest.mark.hang_guard_s(6 * 3600)
 @pytest.mark.parametrize("a_mm", GRID_A)

@@ -12,7 +12,7 @@ import pytest
 from esail.constants import DAY, MM_S2
 from esail.scales import HELIO
 from esail.transfer.spatial.boundary import OrbitArrival
-from esail.transfer.spatial.homotopy import EPS_MIN, newton_lm, light_accept
+from esail.transfer.spatial.homotopy import EPS_MIN, light_accept, newton_lm
 from esail.transfer.spatial.kernels import primer_angle
 from esail.transfer.spatial.laws import spatial_law
 from esail.transfer.spatial.missions import body_transfer
