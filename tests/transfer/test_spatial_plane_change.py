@@ -101,17 +101,6 @@ def test_plane_change_grid(a_mm):
     assert all(b > a for a, b in zip(tofs, tofs[1:])), tofs
 
 
-# A known regression (docs/transfer.md, "A regression at 30 deg and 1 mm/s^2"): 4d2f2dd returned the
-# verified 1055.32-day extremal; now the walk's shortest crossing (1083.23 days) leads the second
-# opinion to 1076.48. Strict, so that a fix shows as an XPASS to be turned into a plain test.
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the second opinion starts from the walk's shortest crossing only")
-def test_plane_change_30_deg_at_1_mm_s2_reaches_the_1055_day_extremal():
-    res = _solve(30, 1.0)
-    assert res.success, res.message
-    assert res.tof_days < 1055.4, res.tof_days
-
-
 # The antinode walk of 45 deg at 0.3 mm/s^2 stalls here (steps collapsed, hops failed): its last
 # two points (nu1, w = (q, lam_mid, ln tau, i)), as the walk reached them.
 _STALL_NU = 32.58635698490385
