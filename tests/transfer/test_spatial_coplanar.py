@@ -118,3 +118,27 @@ def test_quarta2016_fig15_whole_grid_3d_gives_the_planar_time():
 
     study = transfer_study("a_c", AC15 * MM_S2, r1=R_MARS * AU, workers=None)
     assert _grid_mismatches(study) == []
+
+
+def test_a_short_coast_from_a_start_on_its_exit_surface_is_not_run_through():
+    """A perturbed-start extremal of the Fig. 15 point 1.524 au, a_c = 0.3 mm/s^2 (the unknowns as
+    the shooting converged to them): its 0.17-unit coast starts on the coast's exit surface, where
+    heyoka missed the coast's end within its first step and the plain re-integration ran on coasting
+    (modes [0, 1], boundary residual 2.69) while the tangent one switched back. With the start
+    window as a leg of its own (esail.core.propagate.lead_in_edges) both integrations agree."""
+    from esail.scales import HELIO
+    from esail.transfer.hamiltonian import thrust_scale_nd
+    from esail.transfer.spatial.boundary import OrbitArrival, OrbitDeparture
+    from esail.transfer.spatial.laws import spatial_law
+    from esail.transfer.spatial.shooting import SpatialProblem
+
+    law, a_c = spatial_law("refined", None, 0.0002999999999999999)
+    prob = SpatialProblem(law, thrust_scale_nd(a_c, law.exponent, HELIO), OrbitDeparture(circular_orbit(AU), nu=0.0),
+                          OrbitArrival(circular_orbit(227987154946.80002)))
+    z = np.array([0.8024416842420908, 0.006124842239608277, -1.8973926179239384e-23, 0.006124842263293364,
+                  0.9999812429777626, 1.613946951744567e-22, 2.9432634073991095, 12.54237748420776])
+    F0, _, plain = prob.evaluate(z, jacobian=False)
+    F1, _, tangent = prob.evaluate(z, jacobian=True)
+    assert plain.modes == tangent.modes == [0, 1, 0]
+    assert 0.17 < plain.switch_t[1] - plain.switch_t[0] < 0.171
+    assert np.max(np.abs(F0)) < 1e-9 and np.max(np.abs(F1)) < 1e-9

@@ -51,14 +51,17 @@ def test_smoothed_law_has_one_mode_that_never_exits_and_refuses_other_laws() -> 
         law.smoothed(0.0)
 
 
-def test_earth_venus_at_half_a_mm_s2_needs_the_smoothed_rest() -> None:
-    """On 2031-07-02 the phase stage stalls at its first step and the leap fails; the smoothed law
-    carries it to a verified rendezvous (before: not converged on all six half-yearly dates)."""
+def test_earth_venus_at_half_a_mm_s2_no_longer_needs_the_smoothed_rest() -> None:
+    """On 2031-07-02 the phase stage used to stall at its first step, the leap failed and the smoothed
+    law carried it to the rendezvous (662.50 days, 1.4e5 work units). The stall was heyoka missing
+    switches on arcs that start exactly on their exit surface (tests/core/test_heyoka_zero_start.py);
+    with the start window integrated as a leg of its own the sharp law's phase stage converges by
+    itself to the same extremal, for about half the work (measured 662.5004 days, 7.5e4 units)."""
     res = body_transfer("earth", "venus", "2031-07-02", 0.5 * MM_S2)
     assert res.success, res.message
     notes = [a.start for a in res.transfer.attempts]
-    assert any("smoothed" in n and "the sharp law" in n for n in notes), notes
-    assert 500.0 < res.tof / DAY < 800.0
+    assert not any("smoothed" in n for n in notes), notes
+    assert res.tof / DAY == pytest.approx(662.5004, abs=1e-3)     # the smoothed route's time
     assert res.transfer.wait == 0.0
     # the arrival meets Venus
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3

@@ -22,7 +22,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..core.propagate import Event, OdeSystem, Propagator
+from ..core.propagate import Event, OdeSystem, Propagator, lead_in_edges
 from ..core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .hamiltonian import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, ControlLaw, hamiltonian
 from . import work
@@ -270,10 +270,7 @@ class ExtremalPropagator:
         n_steps = 0
         stalls = 0
         while True:
-            if dense:
-                res = self.prop.propagate(ya, t, t1, self._pars[mode], dense=True)
-            else:  # the residual's inner loop: inputs are float arrays of fixed shapes here
-                res = self.prop.advance(ya, t, t1, self._pars[mode])
+            res = self._arc(ya, t, t1, mode, dense)
             n_steps += res.n_steps
             if dense and res.dense is not None:
                 arcs.append((t, res.t_final, res.dense))
@@ -301,6 +298,21 @@ class ExtremalPropagator:
             modes.append(mode)
         w = ya[N_STATE:].reshape(k, N_STATE).T.copy() if k else None
         return Extremal(True, "reached t1", t1, ya[:N_STATE].copy(), w, switch_t, modes, arcs, n_steps)
+
+    def _arc(self, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts on its exit
+        surface (the state of the zero the previous arc stopped at) first crosses the start window
+        as a leg of its own, else heyoka misses an exit inside the first step
+        (:func:`~esail.core.propagate.lead_in_edges`)."""
+        p = self._pars[mode]
+        lam_u, lam_v = float(ya[6]), float(ya[7])
+        lam = math.hypot(lam_u, lam_v)
+        on = abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE * lam
+        edges = lead_in_edges(t, t1, self.rtol) if on else None
+        if edges is None:   # the residual's inner loop: inputs are float arrays of fixed shapes here
+            return self.prop.propagate(ya, t, t1, p, dense=True) if dense else self.prop.advance(ya, t, t1, p)
+        legs = np.stack((p, p))
+        return self.prop.propagate_legs(ya, edges, legs, dense=True) if dense else self.prop.advance_legs(ya, edges, legs)
 
     def _saltation(self, ya: np.ndarray, old: int, new: int) -> None:
         """w+ = w- + (f+ - f-) (grad g . w-) / (grad g . f-) at a switch on the exit surface
@@ -374,6 +386,11 @@ def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
 # steps of one arc at most: a legitimate arc takes ~100 steps a revolution (a 100-year spiral
 # at 0.3 au: ~2e5); a trial shot that dives at the Sun would otherwise take minutes of tiny steps
 MAX_STEPS_PER_ARC = 500_000
+
+#: An arc starts on its exit surface when |g| <= ON_SURFACE |lam| there: heyoka's first Taylor
+#: coefficient of g is its own rounding of the same expression, so the test keeps a margin of a few
+#: hundred ulps (a start off the surface that it catches only adds one tiny leg).
+ON_SURFACE = 1e-13
 
 
 def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka") -> Propagator:

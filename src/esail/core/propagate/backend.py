@@ -24,6 +24,8 @@ __all__ = [
     "Backend",
     "Run",
     "Span",
+    "start_window",
+    "lead_in_edges",
     "BACKENDS",
     "backend_names",
     "get_backend",
@@ -57,6 +59,54 @@ class Span:
 
     def __init__(self, t_end: float, grid: np.ndarray | None, pars: np.ndarray) -> None:
         self.t_end, self.grid, self.pars = t_end, grid, pars
+
+
+def start_window(t0: float, rtol: float) -> float:
+    """The start window of a run from ``t0``: zeros of an event within it of ``t0`` (or of the
+    event's previous zero) are not reported (:class:`Run`).
+
+    Parameters
+    ----------
+    t0 : float
+        The run's start time.
+    rtol : float
+        The propagator's tolerance.
+
+    Returns
+    -------
+    float
+        ``10 rtol max(1, |t0|)``.
+    """
+    return 10.0 * rtol * max(1.0, abs(t0))
+
+
+def lead_in_edges(t0: float, t1: float, rtol: float) -> np.ndarray | None:
+    """The leg edges ``[t0, t0 +- w, t1]`` (w the :func:`start_window`) of a run whose initial
+    state lies exactly on the surface of a directed event (the event function exactly 0 there,
+    as at the state of the zero the previous arc stopped at).
+
+    heyoka (7.13.2, measured on a two-state example: tests/core/test_heyoka_zero_start.py) misses
+    every zero inside the first step when a directed event is exactly 0 at the step's start. A
+    caller that starts an arc on a surface integrates the start window as a leg of its own
+    (``advance_legs`` / ``propagate_legs`` with the same parameters on both legs): no zero in the
+    window is reported anyway, and the second leg starts off the surface.
+
+    Parameters
+    ----------
+    t0, t1 : float
+        The run's start and end times.
+    rtol : float
+        The propagator's tolerance.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        ``(3,)`` edges, or None when the run is no longer than the window (nothing to split).
+    """
+    w = start_window(t0, rtol)
+    if abs(t1 - t0) <= w:
+        return None
+    return np.array((t0, t0 + math.copysign(w, t1 - t0), t1))
 
 
 class Run:
@@ -97,7 +147,7 @@ class Run:
         self.message = ""
         self.terminal: str | None = None
         self.last_good: tuple[float, np.ndarray] | None = None
-        self.window = 10.0 * rtol * max(1.0, abs(t0))
+        self.window = start_window(t0, rtol)
         self.last = [t0] * len(events)     # last reported time of each event
 
     def add_grid(self, ts: np.ndarray, ys: np.ndarray) -> None:

@@ -19,10 +19,10 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ...core.propagate import NUMPY_OPS, Event, OdeSystem, Propagator
+from ...core.propagate import NUMPY_OPS, Event, OdeSystem, Propagator, lead_in_edges
 from ...core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .. import work
-from ..kernels import Extremal
+from ..kernels import ON_SURFACE, Extremal
 from ..work import WorkMeter
 from .laws import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, SpatialLaw, exit_event, primer_split, spatial_hamiltonian
 
@@ -337,12 +337,9 @@ class SpatialPropagator:
         while True:
             prop = self._props[law.modes[mode].system]
             ya = np.concatenate([y, w.T.ravel()]) if k else y
-            if dense:
-                res = prop.propagate(ya, t, t1, self._pars[mode], dense=True)
-                if res.dense is not None:
-                    arcs.append((t, res.t_final, res.dense))
-            else:
-                res = prop.advance(ya, t, t1, self._pars[mode])
+            res = self._arc(prop, ya, t, t1, mode, dense)
+            if dense and res.dense is not None:
+                arcs.append((t, res.t_final, res.dense))
             n_steps += res.n_steps
             if not res.success:
                 return SpatialExtremal(False, f"integration failed at t = {res.t_final:.6g}: {res.message}", t1,
@@ -366,6 +363,21 @@ class SpatialPropagator:
             switch_t.append(t_s)
             modes.append(mode)
         return SpatialExtremal(True, "reached t1", t1, y, w, switch_t, modes, arcs, n_steps)
+
+    def _arc(self, prop: Propagator, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts exactly on its exit
+        surface (the state of the zero the previous arc stopped at) first crosses the start window as
+        a leg of its own, else heyoka misses an exit inside the first step
+        (:func:`~esail.core.propagate.lead_in_edges`)."""
+        pars = self._pars[mode]
+        m = self.law.modes[mode]
+        g = exit_event(ya[:N_STATE], pars, NUMPY_OPS, m.perp_event)
+        on = abs(g) <= ON_SURFACE * math.sqrt(float(ya[9] ** 2 + ya[10] ** 2 + ya[11] ** 2))
+        edges = lead_in_edges(t, t1, self.rtol) if on else None
+        if edges is None:
+            return prop.propagate(ya, t, t1, pars, dense=True) if dense else prop.advance(ya, t, t1, pars)
+        legs = np.stack((pars, pars))
+        return prop.propagate_legs(ya, edges, legs, dense=True) if dense else prop.advance_legs(ya, edges, legs)
 
     def event_gradient(self, y: np.ndarray, mode: int) -> np.ndarray:
         """The gradient (12,) of ``mode``'s exit event at ``y``.
