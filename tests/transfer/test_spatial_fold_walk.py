@@ -69,14 +69,17 @@ def test_the_walk_reports_a_budget_spent() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("date,a_c_mm_s2,low,high", [
-    ("2031-01-01", 0.5, 1100.0, 1250.0),     # measured: 1157.31 days (free-phase orbit 0.25 of the way)
-    ("2031-07-02", 0.5, 1200.0, 1350.0),     # measured: 1280.59 days (the orbit all the way)
-    ("2033-07-02", 0.5, 1150.0, 1300.0),     # measured: 1231.26 days (half way)
-    ("2033-07-02", 1.0, 620.0, 720.0),       # measured: 672.06 days (half way)
+@pytest.mark.parametrize("date,a_c_mm_s2,low,high,walked", [
+    # measured: 1157.31 days (free-phase orbit 0.25 of the way); since the lead-in legs of session 11
+    # (docs/design.md, "Arcs that start on their exit surface") the plain third cold start gets the same
+    # 1157.31 days without the walk
+    ("2031-01-01", 0.5, 1100.0, 1250.0, False),
+    ("2031-07-02", 0.5, 1200.0, 1350.0, True),     # measured: 1280.59 days (the orbit all the way)
+    ("2033-07-02", 0.5, 1150.0, 1300.0, True),     # measured: 1231.26 days (half way)
+    ("2033-07-02", 1.0, 620.0, 720.0, True),       # measured: 672.06 days (half way)
 ])
 def test_mercury_converges_by_the_walk_where_every_cold_start_failed(date: str, a_c_mm_s2: float, low: float,
-                                                                     high: float) -> None:
+                                                                     high: float, walked: bool) -> None:
     """Before: not converged after three cold starts (the stand-in's deformation into Mercury, or
     on 2031-07-02 the phase stage, stalls, and the smoothed rest too). With the stalls walked the
     stand-in's deformation passes two folds on the smoothed law; the result is not longer than
@@ -85,8 +88,10 @@ def test_mercury_converges_by_the_walk_where_every_cold_start_failed(date: str, 
 
     res = body_transfer("earth", "mercury", date, a_c_mm_s2 * MM_S2)
     assert res.success, res.message
-    assert any("walked through their folds" in a.start for a in res.transfer.attempts)
-    assert any("fold(s) passed" in a.note and a.verified for a in res.transfer.attempts)
+    starts = [a.start for a in res.transfer.attempts]
+    assert any("walked through their folds" in n for n in starts) == walked, starts
+    if walked:
+        assert any("fold(s) passed" in a.note and a.verified for a in res.transfer.attempts)
     assert "local extremal" not in res.message
     assert low < res.tof / DAY < high
     assert np.linalg.norm(res.transfer.history.position[-1] - res.target_state[:3]) < 1e3

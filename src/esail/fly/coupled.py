@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -241,26 +241,41 @@ def _check(transfer: Any, sail: Any, law: Any) -> tuple[AttitudeSchedule, Averag
     return sched, averaged_sail(sail, m_max=law.m_max, r_min=r_min), law
 
 
+def _pieces(arcs: Sequence[Any], t_end: float) -> list[tuple[Any, float, float, bool]]:
+    """(arc, start, end, last piece) of each integration: the arcs, the last one to ``t_end``; where
+    ``t_end`` is beyond the last arc's end, its held pitch (rate 0) from there is a piece of its own,
+    so that no step straddles the kink of the command (a sample at the end was off by 5e-8 rad)."""
+    out = [(arc, arc.t0, arc.t1, False) for arc in arcs[:-1]]
+    last = arcs[-1]
+    if last.t0 < last.t1 < t_end:
+        return out + [(last, last.t0, last.t1, False), (last, last.t1, t_end, True)]
+    return out + [(last, last.t0, t_end, True)]
+
+
+def _joined(a: Callable, b: Callable, t_split: float) -> Callable:
+    """The dense output ``a`` up to ``t_split`` and ``b`` after it."""
+    return lambda t: a(t) if t <= t_split else b(t)
+
+
 def _propagate(fl: _Flight, y0: np.ndarray, grid: np.ndarray, t_end: float, rtol: float) -> dict[str, Any]:
     """Arc by arc to ``t_end`` (the last arc extended with its pitch held); samples on ``grid``."""
     from scipy.integrate import solve_ivp
 
     sched = fl.sched
     scale = np.array([sched.r0] * 3 + [math.sqrt(GM_SUN / sched.r0)] * 3 + [fl.avg.H0] * 3)
-    ts, ys, ons, dense, nfev, y = [], [], [], [], 0, y0
+    ts, ys, ons, dense, nfev, y = [], [], [], None, 0, y0
     ok, msg = True, ""
     starts = []
-    for i, arc in enumerate(sched.arcs):
-        last = i == len(sched.arcs) - 1
-        t0, t1 = arc.t0, (t_end if last else arc.t1)
+    for arc, t0, t1, last in _pieces(sched.arcs, t_end):
         if t1 <= t0:
             continue
         fun = fl.arc_rhs(arc)
-        starts.append((t0, y.copy()))
+        if t0 == arc.t0:
+            starts.append((t0, y.copy()))
         sel = grid[(grid >= t0) & ((grid <= t1) if last else (grid < t1))]
         extra = not (len(sel) and sel[-1] == t1)
         sol = solve_ivp(fun, (t0, t1), y, method="DOP853", rtol=rtol, atol=rtol * scale,
-                        t_eval=np.append(sel, t1) if extra else sel, dense_output=last)
+                        t_eval=np.append(sel, t1) if extra else sel, dense_output=arc is sched.arcs[-1])
         nfev += sol.nfev
         if not sol.success:
             ok, msg = False, f"integration failed at t = {sol.t[-1] / 86400.0:.6g} days: {sol.message}"
@@ -269,7 +284,7 @@ def _propagate(fl: _Flight, y0: np.ndarray, grid: np.ndarray, t_end: float, rtol
         ts.append(sol.t[:n])
         ys.append(sol.y.T[:n])
         ons.append(np.full(n, arc.on))
-        dense, y = sol.sol, sol.y[:, -1]
+        dense, y = _joined(dense, sol.sol, t0) if t0 > arc.t0 else sol.sol, sol.y[:, -1]
     return {"t": np.concatenate(ts) if ts else np.zeros(0), "y": np.vstack(ys) if ys else np.zeros((0, 9)),
             "on": np.concatenate(ons) if ons else np.zeros(0, bool), "dense": dense, "nfev": nfev, "ok": ok,
             "message": msg, "starts": starts}

@@ -300,19 +300,19 @@ class ExtremalPropagator:
         return Extremal(True, "reached t1", t1, ya[:N_STATE].copy(), w, switch_t, modes, arcs, n_steps)
 
     def _arc(self, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
-        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts on its exit
-        surface (the state of the zero the previous arc stopped at) first crosses the start window
-        as a leg of its own, else heyoka misses an exit inside the first step
-        (:func:`~esail.core.propagate.lead_in_edges`)."""
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc whose exit event is exactly 0
+        where it starts (:data:`ON_SURFACE`) first crosses the start window as a leg of its own,
+        else heyoka misses an exit inside the first step (:func:`~esail.core.propagate.lead_in_edges`)."""
         p = self._pars[mode]
         lam_u, lam_v = float(ya[6]), float(ya[7])
         lam = math.hypot(lam_u, lam_v)
-        on = abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE * lam
+        on = abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE
         edges = lead_in_edges(t, t1, self.rtol) if on else None
         if edges is None:   # the residual's inner loop: inputs are float arrays of fixed shapes here
             return self.prop.propagate(ya, t, t1, p, dense=True) if dense else self.prop.advance(ya, t, t1, p)
         legs = np.stack((p, p))
-        return self.prop.propagate_legs(ya, edges, legs, dense=True) if dense else self.prop.advance_legs(ya, edges, legs)
+        prop = self.prop
+        return prop.propagate_legs(ya, edges, legs, dense=True) if dense else prop.advance_legs(ya, edges, legs)
 
     def _saltation(self, ya: np.ndarray, old: int, new: int) -> None:
         """w+ = w- + (f+ - f-) (grad g . w-) / (grad g . f-) at a switch on the exit surface
@@ -387,10 +387,13 @@ def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
 # at 0.3 au: ~2e5); a trial shot that dives at the Sun would otherwise take minutes of tiny steps
 MAX_STEPS_PER_ARC = 500_000
 
-#: An arc starts on its exit surface when |g| <= ON_SURFACE |lam| there: heyoka's first Taylor
-#: coefficient of g is its own rounding of the same expression, so the test keeps a margin of a few
-#: hundred ulps (a start off the surface that it catches only adds one tiny leg).
-ON_SURFACE = 1e-13
+#: Where an arc's exit event g is exactly 0.0 at its start, the arc first crosses the start window as a
+#: leg of its own (heyoka misses every zero of the first step from g == 0: ``lead_in_edges``). The test
+#: is exact on purpose: heyoka's first Taylor coefficient of g is the same expression in the same order
+#: (both 0.0 where it was measured), and a margin (|g| <= 1e-13 |lam|, tried in session 11) puts a
+#: lead-in after every switch, which moved fragile searches onto other extremals (Earth to Mars's
+#: mean orbit: 575 days instead of 463).
+ON_SURFACE = 0.0
 
 
 def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka") -> Propagator:

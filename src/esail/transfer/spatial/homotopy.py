@@ -74,6 +74,13 @@ EPS_WORK_MIN = 1e-3
 #: 2032-01-01, the free-phase stage's eps continuation down stalled with 1/128 and took 43 steps
 #: with 1/2048; where a stall is the expected answer, no rescue is asked for).
 SMOOTH_MIN_STEP = 1.0 / 2048.0
+#: How far back the last rescue of a stall starts (the smoothed rest from the last solved point at
+#: least this much short of the stall, when the leap, the smoothed rest and the walk from the stall
+#: all failed). Measured on Earth-Mercury at 0.5 mm/s^2 from 2031-07-02: the phase stage stalled at
+#: 0.9583 of the way, where the smoothed law does not converge; from 0.9054 its rest gives the
+#: 1280.59-day rendezvous (before the lead-in legs of session 11 the stall was at 0.8751, where the
+#: smoothed rest worked).
+BACK_OFF = 0.05
 
 
 def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, attempts: list, meter: Any,
@@ -113,6 +120,8 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
         Hand a stall on to :func:`leap`, then to :func:`smoothed_rest` (module docstring; True is
         :attr:`Rescue.SMOOTHED`); :attr:`Rescue.WALK`: a stall that :func:`smoothed_rest` does not
         pass is then walked through its folds on the smoothed law (:func:`.fold_walk.walked_rest`).
+        Where all of them fail, :func:`smoothed_rest` from the last solved point at least
+        :data:`BACK_OFF` short of the stall.
 
     Returns
     -------
@@ -120,6 +129,7 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
         The solution at s = 1, or None.
     """
     s_cur, z_cur, prev, h, steps = 0.0, np.asarray(z0, float), None, first, 0
+    history: list = []
     while s_cur < 1.0:
         if meter.spent > meter.max_work:
             attempts.append(Attempt(label, False, False, math.inf, math.nan, steps, "work budget spent"))
@@ -132,28 +142,38 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
         verdict = light_accept(prob, z) if ok and s_new >= 1.0 else (ok, "")
         if verdict[0]:
             prev, s_cur, z_cur, h = (s_cur, z_cur), s_new, z, min(0.5, 1.5 * h)
+            history.append((s_cur, z_cur))
             if reached is not None:
                 reached[:] = [s_cur, z_cur]
             continue
         h *= 0.5
         if h >= min_step:
             continue
-        if rescue:
-            saved = leap(make, s_cur, z_cur, label, attempts)
-            if saved is None:
-                saved = smoothed_rest(make, s_cur, z_cur, label, attempts, meter)
-            if saved is None and rescue >= Rescue.WALK:
-                from .fold_walk import walked_rest
-
-                saved = walked_rest(make, s_cur, z_cur, label, attempts, meter)
-            if saved is not None:
-                return saved
+        saved = _rescued(make, s_cur, z_cur, history, label, attempts, meter, rescue) if rescue else None
+        if saved is not None:
+            return saved
         why = f" (last: {verdict[1]})" if verdict[1] else ""
         attempts.append(Attempt(label, False, False, norm, math.nan, steps,
                                 f"continuation stalled at {s_cur:.4f} of the way{why}"))
         return None
     attempts.append(Attempt(label, True, True, 0.0, math.exp(z_cur[6]) * HELIO.time, steps, "verified"))
     return z_cur
+
+
+def _rescued(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.ndarray, history: list, label: str,
+             attempts: list, meter: Any, rescue: bool | Rescue) -> np.ndarray | None:
+    """The rescues of a stall at ``s_cur`` in :func:`march`'s order; the solution at s = 1, or None."""
+    saved = leap(make, s_cur, z_cur, label, attempts)
+    if saved is None:
+        saved = smoothed_rest(make, s_cur, z_cur, label, attempts, meter)
+    if saved is None and rescue >= Rescue.WALK:
+        from .fold_walk import walked_rest
+
+        saved = walked_rest(make, s_cur, z_cur, label, attempts, meter)
+    back = [p for p in history if p[0] <= s_cur - BACK_OFF]
+    if saved is None and back:      # the smoothed rest from further back
+        saved = smoothed_rest(make, back[-1][0], back[-1][1], label, attempts, meter)
+    return saved
 
 
 def leap(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.ndarray, label: str,

@@ -365,14 +365,14 @@ class SpatialPropagator:
         return SpatialExtremal(True, "reached t1", t1, y, w, switch_t, modes, arcs, n_steps)
 
     def _arc(self, prop: Propagator, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
-        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts exactly on its exit
-        surface (the state of the zero the previous arc stopped at) first crosses the start window as
-        a leg of its own, else heyoka misses an exit inside the first step
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc whose exit event is exactly 0 where
+        it starts (:data:`~esail.transfer.kernels.ON_SURFACE`) first crosses the start window as a leg
+        of its own, else heyoka misses an exit inside the first step
         (:func:`~esail.core.propagate.lead_in_edges`)."""
         pars = self._pars[mode]
         m = self.law.modes[mode]
         g = exit_event(ya[:N_STATE], pars, NUMPY_OPS, m.perp_event)
-        on = abs(g) <= ON_SURFACE * math.sqrt(float(ya[9] ** 2 + ya[10] ** 2 + ya[11] ** 2))
+        on = abs(g) <= ON_SURFACE
         edges = lead_in_edges(t, t1, self.rtol) if on else None
         if edges is None:
             return prop.propagate(ya, t, t1, pars, dense=True) if dense else prop.advance(ya, t, t1, pars)

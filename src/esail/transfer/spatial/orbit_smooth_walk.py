@@ -282,7 +282,10 @@ def plain_polish(full: Any, z0: np.ndarray, note: str) -> tuple[bool, np.ndarray
     1.9e-9 and the crossing verifies (H, structure), the flight time unchanged to 4e-14, for
     7.8e4 work units (1 s of CPU) in all. Levenberg-Marquardt (60 iterations, weak or relative
     damping) and Newton with its steps scaled by 0.5 or 0.25 (40 iterations) stop at 1e-10 to
-    5e-8 on the tangent propagator's residual.
+    5e-8 on the tangent propagator's residual. Since the lead-in legs of session 11
+    (:func:`~esail.core.propagate.lead_in_edges`) Newton no longer reaches TOL there: 4.1e-10 after
+    12 iterations, 1.3e-9 after 20 (the plain residual 6.4e-8, as before); so the plain steps start
+    from any Newton end below :data:`.verify.RESIDUAL_TOL`, and ``accept`` still decides.
 
     Parameters
     ----------
@@ -300,8 +303,10 @@ def plain_polish(full: Any, z0: np.ndarray, note: str) -> tuple[bool, np.ndarray
     """
     from .verify import accept
 
-    ok, z, _n, _it = newton_solve(full, z0, TOL, POLISH_ITER)
-    if not ok:
+    from .verify import RESIDUAL_TOL
+
+    ok, z, n, _it = newton_solve(full, z0, TOL, POLISH_ITER)
+    if not (ok or n < RESIDUAL_TOL):    # short of TOL, but where the plain steps can still verify
         return False, z0, note
     for _ in range(PLAIN_STEPS):
         good, note = accept(full, z)
