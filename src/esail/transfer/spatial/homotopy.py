@@ -79,7 +79,9 @@ SMOOTH_MIN_STEP = 1.0 / 2048.0
 #: all failed). Measured on Earth-Mercury at 0.5 mm/s^2 from 2031-07-02: the phase stage stalled at
 #: 0.9583 of the way, where the smoothed law does not converge; from 0.9054 its rest gives the
 #: 1280.59-day rendezvous (before the lead-in legs of session 11 the stall was at 0.8751, where the
-#: smoothed rest worked).
+#: smoothed rest worked). Only in a start that walks its stalls (:attr:`Rescue.WALK`, the last cold
+#: starts): in an earlier start it ended the search on a longer extremal (Earth-Mercury at 1 mm/s^2 from
+#: 2033-07-02: 703.23 days in the second cold start, where the half-way walked start gives 672.06).
 BACK_OFF = 0.05
 
 
@@ -120,8 +122,8 @@ def march(make: Callable[[float], SpatialProblem], z0: np.ndarray, label: str, a
         Hand a stall on to :func:`leap`, then to :func:`smoothed_rest` (module docstring; True is
         :attr:`Rescue.SMOOTHED`); :attr:`Rescue.WALK`: a stall that :func:`smoothed_rest` does not
         pass is then walked through its folds on the smoothed law (:func:`.fold_walk.walked_rest`).
-        Where all of them fail, :func:`smoothed_rest` from the last solved point at least
-        :data:`BACK_OFF` short of the stall.
+        Where all of them fail (:attr:`Rescue.WALK` only), :func:`smoothed_rest` from the last solved
+        point at least :data:`BACK_OFF` short of the stall.
 
     Returns
     -------
@@ -170,8 +172,8 @@ def _rescued(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.nd
         from .fold_walk import walked_rest
 
         saved = walked_rest(make, s_cur, z_cur, label, attempts, meter)
-    back = [p for p in history if p[0] <= s_cur - BACK_OFF]
-    if saved is None and back:      # the smoothed rest from further back
+    back = [p for p in history if p[0] <= s_cur - BACK_OFF] if rescue >= Rescue.WALK else []
+    if saved is None and back:      # the smoothed rest from further back (a walked start only)
         saved = smoothed_rest(make, back[-1][0], back[-1][1], label, attempts, meter)
     return saved
 
