@@ -22,7 +22,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..core.propagate import Event, OdeSystem, Propagator, lead_in_edges
+from ..core.propagate import Event, OdeSystem, Propagator
 from ..core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .hamiltonian import N_PAR, N_STATE, PAR_NAMES, STATE_NAMES, ControlLaw, hamiltonian
 from . import work
@@ -307,12 +307,10 @@ class ExtremalPropagator:
         lam_u, lam_v = float(ya[6]), float(ya[7])
         lam = math.hypot(lam_u, lam_v)
         on = abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE
-        edges = lead_in_edges(t, t1, self.rtol) if on else None
-        if edges is None:   # the residual's inner loop: inputs are float arrays of fixed shapes here
-            return self.prop.propagate(ya, t, t1, p, dense=True) if dense else self.prop.advance(ya, t, t1, p)
-        legs = np.stack((p, p))
-        prop = self.prop
-        return prop.propagate_legs(ya, edges, legs, dense=True) if dense else prop.advance_legs(ya, edges, legs)
+        if on:
+            return self.prop.advance_from_surface(ya, t, t1, p, dense)
+        # the residual's inner loop: inputs are float arrays of fixed shapes here
+        return self.prop.propagate(ya, t, t1, p, dense=True) if dense else self.prop.advance(ya, t, t1, p)
 
     def _saltation(self, ya: np.ndarray, old: int, new: int) -> None:
         """w+ = w- + (f+ - f-) (grad g . w-) / (grad g . f-) at a switch on the exit surface

@@ -16,7 +16,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ...errors import InputError, check_finite, check_range
-from .backend import Backend, Run, Span, get_backend
+from .backend import Backend, Run, Span, get_backend, lead_in_edges
 from .results import STATUS_SUCCESS, DenseOutput, PropagationResult
 from .systems import Event, OdeSystem
 
@@ -237,6 +237,34 @@ class Propagator:
             if res is not None:
                 return res
         return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, bool(dense))
+
+    def advance_from_surface(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
+                             dense: bool = False) -> PropagationResult:
+        """:meth:`advance` of a run whose initial state lies exactly on a directed event's surface:
+        the start window is a leg of its own (:func:`~esail.core.propagate.lead_in_edges`; heyoka
+        misses every zero of the first step of a directed event that starts at exactly 0).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` float initial state.
+        t0, t1 : float
+            Initial and final time.
+        pars : numpy.ndarray
+            ``(n_par,)`` float parameters (both legs).
+        dense : bool, optional
+            Also return a continuous output (default False).
+
+        Returns
+        -------
+        PropagationResult
+            The run, as :meth:`advance` gives it.
+        """
+        edges = lead_in_edges(t0, t1, self.rtol)
+        if edges is None:
+            return self.propagate(y0, t0, t1, pars, dense=True) if dense else self.advance(y0, t0, t1, pars)
+        legs = np.stack((pars, pars))
+        return self.propagate_legs(y0, edges, legs, dense=True) if dense else self.advance_legs(y0, edges, legs)
 
     def advance_legs(self, y0: np.ndarray, t_edges: np.ndarray, pars_per_leg: np.ndarray,
                      t_eval: np.ndarray | None = None) -> PropagationResult:

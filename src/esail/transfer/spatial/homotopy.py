@@ -172,10 +172,10 @@ def _rescued(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.nd
         from .fold_walk import walked_rest
 
         saved = walked_rest(make, s_cur, z_cur, label, attempts, meter)
-    back = [p for p in history if p[0] <= s_cur - BACK_OFF] if rescue >= Rescue.WALK else []
-    if saved is None and back:      # the smoothed rest from further back (a walked start only)
-        saved = smoothed_rest(make, back[-1][0], back[-1][1], label, attempts, meter)
-    return saved
+    if saved is not None or rescue < Rescue.WALK:
+        return saved
+    back = [p for p in history if p[0] <= s_cur - BACK_OFF]     # the smoothed rest from further back
+    return smoothed_rest(make, back[-1][0], back[-1][1], label, attempts, meter) if back else None
 
 
 def leap(make: Callable[[float], SpatialProblem], s_cur: float, z_cur: np.ndarray, label: str,

@@ -19,7 +19,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ...core.propagate import NUMPY_OPS, Event, OdeSystem, Propagator, lead_in_edges
+from ...core.propagate import NUMPY_OPS, Event, OdeSystem, Propagator
 from ...core.propagate.dual import Dual, DualOps, gradient, new_tag
 from .. import work
 from ..kernels import ON_SURFACE, Extremal
@@ -372,12 +372,9 @@ class SpatialPropagator:
         pars = self._pars[mode]
         m = self.law.modes[mode]
         g = exit_event(ya[:N_STATE], pars, NUMPY_OPS, m.perp_event)
-        on = abs(g) <= ON_SURFACE
-        edges = lead_in_edges(t, t1, self.rtol) if on else None
-        if edges is None:
-            return prop.propagate(ya, t, t1, pars, dense=True) if dense else prop.advance(ya, t, t1, pars)
-        legs = np.stack((pars, pars))
-        return prop.propagate_legs(ya, edges, legs, dense=True) if dense else prop.advance_legs(ya, edges, legs)
+        if abs(g) <= ON_SURFACE:
+            return prop.advance_from_surface(ya, t, t1, pars, dense)
+        return prop.propagate(ya, t, t1, pars, dense=True) if dense else prop.advance(ya, t, t1, pars)
 
     def event_gradient(self, y: np.ndarray, mode: int) -> np.ndarray:
         """The gradient (12,) of ``mode``'s exit event at ``y``.

@@ -301,9 +301,7 @@ def plain_polish(full: Any, z0: np.ndarray, note: str) -> tuple[bool, np.ndarray
     tuple
         (verified, the unknowns (``z0`` where not verified), note).
     """
-    from .verify import accept
-
-    from .verify import RESIDUAL_TOL
+    from .verify import RESIDUAL_TOL, accept
 
     ok, z, n, _it = newton_solve(full, z0, TOL, POLISH_ITER)
     if not (ok or n < RESIDUAL_TOL):    # short of TOL, but where the plain steps can still verify
