@@ -15,7 +15,7 @@ from esail.transfer.spatial.boundary import OrbitArrival, OrbitDeparture
 from esail.transfer.spatial.direct import DirectOptions3D, direct_transfer_3d
 from esail.transfer.spatial.laws import spatial_law
 from esail.transfer.spatial.orbits import circular_orbit, planet_orbit
-from esail.transfer.spatial.polish import polishable, seed_from_costates, seed_from_direct
+from esail.transfer.spatial.polish import REFINE, polishable, seed_from_costates, seed_from_direct
 from esail.transfer.spatial.shooting import SpatialProblem
 from esail.constants import AU, DEG
 
@@ -43,12 +43,15 @@ def test_which_transfers_get_the_second_opinion():
     assert not polishable(photon, dep, OrbitArrival(planet_orbit("mars")))
 
 
-@pytest.mark.slow  # a collocation and two shootings: 20-60 s on two cores
+@pytest.mark.slow  # two collocations and two shootings: 1-2 min on two cores
 def test_the_collocation_s_multipliers_seed_the_shorter_extremal():
     arr = planet_orbit("mars")
     law, _ = spatial_law("refined", None, MM_S2)
     prob = SpatialProblem(law, thrust_scale_nd(MM_S2, law.exponent, HELIO), OrbitDeparture(EARTH), OrbitArrival(arr))
-    d = direct_transfer_3d(EARTH, arr, MM_S2)                 # the crude guess
+    crude = direct_transfer_3d(EARTH, arr, MM_S2)             # the crude guess
+    # refined as the second opinion does where the crude optimum's seeds fail (polish.REFINE)
+    d = direct_transfer_3d(EARTH, arr, MM_S2, guess=crude,
+                           options=DirectOptions3D(nodes=REFINE[0], max_iter=REFINE[1]))
     assert d.success and d.costates_nd.shape == (6, d.nodes - 1)
     z0 = seed_from_costates(prob, d)
     assert np.linalg.norm(z0[4:7]) == pytest.approx(1.0) and z0[4:7] @ d.direction[0] > 0

@@ -237,6 +237,7 @@ def _direct_fine(s: Search, prev: Any, goal: tuple[float, float, float], limit: 
     coarse, fine = st.direct_segments
     _, target, rate = goal
     refined = isinstance(s.law, CircleLaw)
+    prev = _pmp_corrected(s, prev, goal, coarse, limit)
     # the coarse solution's structure and multipliers are often enough for the multi-arc shooting
     if refined and singular_extremal(s, prev, direct_checks(s.law, prev, prev, st), (target, rate), limit,
                                      label + f" ({coarse} segments)"):
@@ -265,6 +266,33 @@ def _direct_fine(s: Search, prev: Any, goal: tuple[float, float, float], limit: 
     s.attempts.append(Attempt(label, True, ok, dc["residual"], df.tof, df.iterations, note))
     if ok:
         s.found_direct.append(DirectCandidate(df.tof, df, prev, label))
+
+
+def _pmp_corrected(s: Search, d: Any, goal: tuple[float, float, float], segments: int, limit: float) -> Any:
+    """The coarse solution, or the same mesh solved again from its throttle set by its own multipliers
+    where they disagree with it (the switching function beyond the margin of ``direct_checks``), when
+    that gives a shorter flight.
+
+    The fixed-angle NLP has local optima: at the Earth-Mars point 0.2 rad behind the free optimum at
+    1 mm/s^2 a continuation reached a coast of 3 segments where its multipliers' switching function
+    was positive (thrust) throughout, 4.6e-5 longer than the optimum, and the multi-arc shooting from
+    its structure stalled (session 12)."""
+    from dataclasses import replace
+
+    if d.lam_nd is None or s.spent >= limit:
+        return d
+    st = s.settings
+    lam = d.lam_nd
+    sw = s.law.controls(np.arctan2(lam[3], lam[2]))["switching"]
+    margin = 0.05 * float(np.max(np.abs(sw)))
+    tau = np.array(d.tau, dtype=float)
+    wrong_off = (sw > margin) & (tau < 1.0 - st.singular_tau)
+    wrong_on = (sw < -margin) & (tau > st.singular_tau)
+    if not np.any((wrong_off | wrong_on)[1:-1]):
+        return d
+    tau[wrong_off], tau[wrong_on] = 1.0, 0.0
+    again = _direct_solve(s, goal, goal[1], segments, 1e-8, 800, limit, replace(d, tau=tau))
+    return again if again.success and again.tof < d.tof else d
 
 
 def singular_extremal(s: Search, df: Any, dc: dict[str, Any], goal: tuple[float, float], limit: float,

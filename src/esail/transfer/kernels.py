@@ -230,6 +230,8 @@ class ExtremalPropagator:
         self.rtol = float(rtol)
         self.max_switches = int(max_switches)
         self.prop = propagator_for(self.k, law.exponent, rtol, backend)
+        # answers whether an arc starts on its exit surface as heyoka sees it (ON_SURFACE)
+        self._surface = propagator_for(0, law.exponent, rtol, backend)
         self._f = rhs_function(law.exponent, backend)
         self._pars = [np.array(m.pars(self.a_c_nd)) for m in law.modes]
         # _pairs[a, b]: the rhs parameters of modes a and b as two columns, for one batch call of
@@ -300,14 +302,14 @@ class ExtremalPropagator:
         return Extremal(True, "reached t1", t1, ya[:N_STATE].copy(), w, switch_t, modes, arcs, n_steps)
 
     def _arc(self, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
-        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc whose exit event is exactly 0
-        where it starts (:data:`ON_SURFACE`) first crosses the start window as a leg of its own,
-        else heyoka misses an exit inside the first step (:func:`~esail.core.propagate.lead_in_edges`)."""
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts on its exit
+        surface (:data:`ON_SURFACE`) first crosses the start window as a leg of its own, else
+        heyoka misses an exit inside the first step (:func:`~esail.core.propagate.lead_in_edges`)."""
         p = self._pars[mode]
         lam_u, lam_v = float(ya[6]), float(ya[7])
         lam = math.hypot(lam_u, lam_v)
-        on = abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE
-        if on:
+        if abs(p[4] * lam_u + p[5] * lam_v - p[6] * lam) <= ON_SURFACE * lam and \
+                self._surface.event_zero(ya[:N_STATE], t, p):
             return self.prop.advance_from_surface(ya, t, t1, p, dense)
         # the residual's inner loop: inputs are float arrays of fixed shapes here
         return self.prop.propagate(ya, t, t1, p, dense=True) if dense else self.prop.advance(ya, t, t1, p)
@@ -385,13 +387,15 @@ def rhs_function(exponent: float = 1.0, backend: str = "heyoka"):
 # at 0.3 au: ~2e5); a trial shot that dives at the Sun would otherwise take minutes of tiny steps
 MAX_STEPS_PER_ARC = 500_000
 
-#: Where an arc's exit event g is exactly 0.0 at its start, the arc first crosses the start window as a
-#: leg of its own (heyoka misses every zero of the first step from g == 0: ``lead_in_edges``). The test
-#: is exact on purpose: heyoka's first Taylor coefficient of g is the same expression in the same order
-#: (both 0.0 where it was measured), and a margin (|g| <= 1e-13 |lam|, tried in session 11) puts a
-#: lead-in after every switch, which moved fragile searches onto other extremals (Earth to Mars's
-#: mean orbit: 575 days instead of 463).
-ON_SURFACE = 0.0
+#: An arc starts on its exit surface where heyoka's own value of the exit event g there is exactly
+#: 0.0 (``Propagator.event_zero``, asked of the kernel without tangents: its event is the same
+#: expression of the same states, and gave the same answer as the k-tangent systems' on every arc
+#: start measured); then it first crosses the start window as a leg of its own (heyoka misses every
+#: zero of the first step from g == 0: ``lead_in_edges``). Only a start with |g| <= ON_SURFACE |lam|
+#: by numpy is asked (heyoka's and numpy's g differ in the last bits only). The numpy test alone
+#: (session 11) missed a third of heyoka's zeros and flagged as many starts heyoka does not see on the
+#: surface (measured on the 3-D kernels, docs/design.md "Arcs that start on their exit surface").
+ON_SURFACE = 1e-12
 
 
 def propagator_for(k: int, exponent: float, rtol: float, backend: str = "heyoka") -> Propagator:

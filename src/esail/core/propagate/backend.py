@@ -17,6 +17,7 @@ from typing import Any, Callable, ClassVar, Sequence
 import numpy as np
 
 from ...errors import InputError, check_choice
+from .ops import NUMPY_OPS
 from .results import STATUS_SUCCESS, STATUS_TERMINAL_EVENT, PropagationResult, PropagationStatus
 from .systems import Event, OdeSystem
 
@@ -378,6 +379,28 @@ class Backend(abc.ABC):
         tuple of (float, numpy.ndarray)
             The final time and ``(n_state,)`` state.
         """
+
+    def event_zero(self, y0: np.ndarray, t0: float, pars: np.ndarray, k: int) -> bool:
+        """Whether event ``k``'s function is exactly 0 at ``(t0, y0)``, as this backend evaluates
+        it (:meth:`Propagator.event_zero`). The default evaluates the event with numpy.
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` state.
+        t0 : float
+            Time.
+        pars : numpy.ndarray
+            ``(n_par,)`` parameters.
+        k : int
+            The event's index.
+
+        Returns
+        -------
+        bool
+            True where the value is exactly 0.0.
+        """
+        return float(self.events[k].fn(t0, y0, pars, NUMPY_OPS)) == 0.0
 
     def clone(self) -> "Backend":
         """A copy for another thread (only used when ``threads`` is True).

@@ -181,6 +181,7 @@ class HeyokaBackend(FastPaths, Backend):
         # its events -> the names of the esail events that event reports, in order
         self._ev_names = tuple(ev.name for ev in self.events)
         self._fast: dict[int, tuple[str, ...]] | None = None
+        self._twin: tuple[Any, dict[int, list[int]]] | None = None    # for event_zero, built on first use
         if all(ev.terminal for ev in self.events):
             if not _HY_OK:
                 _hy_ok_outcomes(hy())
@@ -198,7 +199,46 @@ class HeyokaBackend(FastPaths, Backend):
         """
         other = copy.copy(self)
         other.ta = copy.deepcopy(self.ta)
+        other._twin = copy.deepcopy(self._twin)
         return other
+
+    def event_zero(self, y0: np.ndarray, t0: float, pars: np.ndarray, k: int) -> bool:
+        """Whether heyoka's own value of event ``k`` at ``(t0, y0)`` (the constant term of the
+        event's Taylor polynomial) is exactly 0 (see :meth:`Propagator.event_zero`).
+
+        Asked of a twin integrator (the same system and event expressions, compiled once, every
+        event undirected): one step from ``(t0, y0)`` stops at the zero at the step's very start,
+        a step of exactly 0, only where that constant term is 0 (a zero 1e-17 later gives a step
+        of 1e-17, whatever ``t0``).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` state.
+        t0 : float
+            Time.
+        pars : numpy.ndarray
+            ``(n_par,)`` parameters.
+        k : int
+            The event's index.
+
+        Returns
+        -------
+        bool
+            True where heyoka's value is exactly 0.0.
+        """
+        if self._twin is None:
+            undirected = [Event(ev.name, ev.fn, terminal=True, direction=0) for ev in self.events]
+            ta, _, members = _get_integrator(self.system, undirected, self.rtol, self.options)
+            self._twin = (ta, {i: m for i, m in enumerate(members)})
+        ta, members = self._twin
+        ta.time = t0
+        ta.state[:] = y0
+        ta.pars[:] = pars
+        ta.reset_cooldowns()
+        outcome, h = ta.step(max_delta_t=1.0)
+        code = int(outcome)
+        return h == 0.0 and code < 0 and -code - 1 in members and k in members[-code - 1]
 
     def integrate(self, run: Run, y0: np.ndarray, t0: float, spans: list[Span],
                   dense: bool) -> tuple[float, np.ndarray]:

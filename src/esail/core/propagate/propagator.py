@@ -238,6 +238,35 @@ class Propagator:
                 return res
         return self._run(self._integrator, y0, t0, [Span(t1, t_eval, pars)], t_eval, bool(dense))
 
+    def event_zero(self, y0: np.ndarray, t0: float, pars: np.ndarray, event: int = 0) -> bool:
+        """Whether an event's function is exactly 0 at ``(t0, y0)`` as the backend itself
+        evaluates it: for heyoka the constant term of the event's Taylor polynomial, which can
+        differ in the last bit from the same expression evaluated with numpy (measured: on
+        ~1500 arc starts of the 3-D transfer kernels, a third of heyoka's zeros were not numpy
+        zeros and as many numpy zeros were not heyoka's).
+
+        A run from a state where a directed event is exactly 0 to heyoka misses that event's
+        zeros in the first step (:func:`~esail.core.propagate.lead_in_edges`; then run it with
+        :meth:`advance_from_surface`). Costs one step of a twin integrator (compiled on first use).
+
+        Parameters
+        ----------
+        y0 : numpy.ndarray
+            ``(n_state,)`` float state (not checked).
+        t0 : float
+            Time.
+        pars : numpy.ndarray
+            ``(n_par,)`` float parameters (not checked).
+        event : int, optional
+            The event's index in ``events`` (default 0).
+
+        Returns
+        -------
+        bool
+            True where the backend's value is exactly 0.0.
+        """
+        return self._integrator.event_zero(y0, t0, pars, event)
+
     def advance_from_surface(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
                              dense: bool = False) -> PropagationResult:
         """:meth:`advance` of a run whose initial state lies exactly on a directed event's surface:

@@ -279,6 +279,9 @@ class SpatialPropagator:
         self._props = {m.system: _propagator(self.k, law.exponent, m.kind, m.perp_event, rtol, backend)
                        for m in law.modes}
         self._fs = {m.kind: rhs_function(law.exponent, m.kind, backend) for m in law.modes}
+        # the kernels without tangents answer whether an arc starts on its exit surface (ON_SURFACE)
+        self._surface = {m.system: _propagator(0, law.exponent, m.kind, m.perp_event, rtol, backend)
+                         for m in law.modes}
 
     def f(self, y: np.ndarray, mode: int) -> np.ndarray:
         """dy/dt (12,) on ``mode`` at ``y``.
@@ -365,14 +368,16 @@ class SpatialPropagator:
         return SpatialExtremal(True, "reached t1", t1, y, w, switch_t, modes, arcs, n_steps)
 
     def _arc(self, prop: Propagator, ya: np.ndarray, t: float, t1: float, mode: int, dense: bool) -> Any:
-        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc whose exit event is exactly 0 where
-        it starts (:data:`~esail.transfer.kernels.ON_SURFACE`) first crosses the start window as a leg
+        """One arc on ``mode`` from (t, ya) to t1 or its exit; an arc that starts on its exit surface as
+        heyoka sees it (:data:`~esail.transfer.kernels.ON_SURFACE`) first crosses the start window as a leg
         of its own, else heyoka misses an exit inside the first step
         (:func:`~esail.core.propagate.lead_in_edges`)."""
         pars = self._pars[mode]
         m = self.law.modes[mode]
-        g = exit_event(ya[:N_STATE], pars, NUMPY_OPS, m.perp_event)
-        if abs(g) <= ON_SURFACE:
+        y = ya[:N_STATE]
+        g = exit_event(y, pars, NUMPY_OPS, m.perp_event)
+        if abs(g) <= ON_SURFACE * math.sqrt(y[9] * y[9] + y[10] * y[10] + y[11] * y[11]) and \
+                self._surface[m.system].event_zero(y, t, pars):
             return prop.advance_from_surface(ya, t, t1, pars, dense)
         return prop.propagate(ya, t, t1, pars, dense=True) if dense else prop.advance(ya, t, t1, pars)
 

@@ -65,9 +65,12 @@ PLANE_CHANGE_PERIODS = 1.5
 #: revolutions only (201 nodes were 1.4 % long over three), and a coarse optimum's mesh error
 #: could pass for a shorter family.
 PLANE_CHANGE_PERIODS_MAX = 6.0
-#: Where a shorter plane-change collocation's seeds do not converge, it is refined on this many
-#: nodes (from itself, IPOPT iterations at most) and seeds again: 201 nodes over three
-#: revolutions were 1.4 % long (1070.57 against 1055.32 days), too far for Newton.
+#: Where a shorter collocation's seeds do not converge, it is refined on this many nodes (from
+#: itself, IPOPT iterations at most) and seeds again: 201 nodes over three revolutions of a plane
+#: change were 1.4 % long (1070.57 against 1055.32 days), too far for Newton. Plane changes only
+#: until session 12; then Earth to Mars's mean orbit, whose cold start now ends on a 575.32-day
+#: extremal, needed it too: the crude 101-node optimum (463.86 days) seeds nothing (|F| 0.067), its
+#: 401-node refinement (462.19) seeds the 462.02-day extremal.
 REFINE = (401, 400)
 #: A longer plane change is not collocated from its extremal (the meshes above are coarse there);
 #: instead the cold start of a neighbour, inclined to last about this many of the walk's periods
@@ -194,10 +197,10 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
     """The indirect extremal from the collocation's optimum, started from ``res`` and from the
     crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
-    found nothing (``res`` not a success), the crude guess's collocation is the rescue. A pure
-    plane change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` to
-    :data:`PLANE_CHANGE_PERIODS_TOP` periods, and a shorter collocation whose seeds fail is
-    refined on :data:`REFINE` nodes first; beyond :data:`PLANE_CHANGE_PERIODS_MAX` periods a less
+    found nothing (``res`` not a success), the crude guess's collocation is the rescue. A shorter
+    collocation whose seeds fail is refined on :data:`REFINE` nodes and seeds again. A pure plane
+    change takes it only when it converged and lasts :data:`PLANE_CHANGE_PERIODS` to
+    :data:`PLANE_CHANGE_PERIODS_TOP` periods; beyond :data:`PLANE_CHANGE_PERIODS_MAX` periods a less
     inclined neighbour's extremal is continued to it first (up to :data:`NEIGHBOUR_PERIODS_TOP`
     periods), the collocation from the extremal is skipped, the refinement's nodes grow with the
     periods (:data:`REFINE_PER_PERIOD`) and its seeds get no homotopy.
@@ -257,7 +260,7 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
             continue
         d = collocate(where, res if where == "from the extremal" else None, nodes, iterations)
         z = None if d is None else _reseed(prob, d, where, attempts, t_best)
-        if z is None and d is not None and plane:
+        if z is None and d is not None:
             d = collocate(f"{where}, refined on {refine[0]} nodes", d, *refine)
             z = None if d is None else _reseed(prob, d, f"{where}, refined", attempts, t_best,
                                                homotopy=not long_plane)
