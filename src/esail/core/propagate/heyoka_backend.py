@@ -204,28 +204,12 @@ class HeyokaBackend(FastPaths, Backend):
 
     def event_zero(self, y0: np.ndarray, t0: float, pars: np.ndarray, k: int) -> bool:
         """Whether heyoka's own value of event ``k`` at ``(t0, y0)`` (the constant term of the
-        event's Taylor polynomial) is exactly 0 (see :meth:`Propagator.event_zero`).
+        event's Taylor polynomial) is exactly 0; parameters and return as :meth:`Backend.event_zero`.
 
         Asked of a twin integrator (the same system and event expressions, compiled once, every
         event undirected): one step from ``(t0, y0)`` stops at the zero at the step's very start,
         a step of exactly 0, only where that constant term is 0 (a zero 1e-17 later gives a step
         of 1e-17, whatever ``t0``).
-
-        Parameters
-        ----------
-        y0 : numpy.ndarray
-            ``(n_state,)`` state.
-        t0 : float
-            Time.
-        pars : numpy.ndarray
-            ``(n_par,)`` parameters.
-        k : int
-            The event's index.
-
-        Returns
-        -------
-        bool
-            True where heyoka's value is exactly 0.0.
         """
         if self._twin is None:
             undirected = [Event(ev.name, ev.fn, terminal=True, direction=0) for ev in self.events]
