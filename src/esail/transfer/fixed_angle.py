@@ -270,8 +270,7 @@ def _direct_fine(s: Search, prev: Any, goal: tuple[float, float, float], limit: 
 
 def _pmp_corrected(s: Search, d: Any, goal: tuple[float, float, float], segments: int, limit: float) -> Any:
     """The coarse solution, or the same mesh solved again from its throttle set by its own multipliers
-    where they disagree with it (the switching function beyond the margin of ``direct_checks``), when
-    that gives a shorter flight.
+    where they disagree with it (``direct_checks``'s throttle_asked), when that gives a shorter flight.
 
     The fixed-angle NLP has local optima: at the Earth-Mars point 0.2 rad behind the free optimum at
     1 mm/s^2 a continuation reached a coast of 3 segments where its multipliers' switching function
@@ -281,16 +280,11 @@ def _pmp_corrected(s: Search, d: Any, goal: tuple[float, float, float], segments
 
     if d.lam_nd is None or s.spent >= limit:
         return d
-    st = s.settings
-    lam = d.lam_nd
-    sw = s.law.controls(np.arctan2(lam[3], lam[2]))["switching"]
-    margin = 0.05 * float(np.max(np.abs(sw)))
-    tau = np.array(d.tau, dtype=float)
-    wrong_off = (sw > margin) & (tau < 1.0 - st.singular_tau)
-    wrong_on = (sw < -margin) & (tau > st.singular_tau)
-    if not np.any((wrong_off | wrong_on)[1:-1]):
+    asked = direct_checks(s.law, d, d, s.settings)["throttle_asked"]
+    wrong = ~np.isnan(asked)
+    if not np.any(wrong[1:-1]):
         return d
-    tau[wrong_off], tau[wrong_on] = 1.0, 0.0
+    tau = np.where(wrong, asked, d.tau)
     again = _direct_solve(s, goal, goal[1], segments, 1e-8, 800, limit, replace(d, tau=tau))
     return again if again.success and again.tof < d.tof else d
 

@@ -160,7 +160,10 @@ def direct_checks(law: ControlLaw, fine: Any, coarse: Any,
     -------
     dict of str to Any
         mesh_difference, h_drift, structure_ok, residual, arcs ((kind, t_a [s], t_b [s]); kind 0
-        off, 1 on, 2 singular), singular (their intervals [s]) and arc_index (per node).
+        off, 1 on, 2 singular), singular (their intervals [s]), arc_index (per node) and
+        throttle_asked (per node: 1 where the throttle is below 1 but the switching function is
+        positive beyond the margin, 0 where it is above 0 but the function negative beyond it,
+        NaN elsewhere).
     """
     lam = fine.lam_nd
     tau = fine.tau
@@ -172,6 +175,7 @@ def direct_checks(law: ControlLaw, fine: Any, coarse: Any,
     sing = ~(on | off)
     margin = 0.05 * np.max(np.abs(sw))
     bad = (on & (sw < -margin)) | (off & (sw > margin)) | (sing & (np.abs(sw) > margin))
+    asked = np.where(~on & (sw > margin), 1.0, np.where(~off & (sw < -margin), 0.0, np.nan))
     # inner nodes only: the multiplier estimates at the two ends are one-sided
     structure_ok = not bool(np.any(bad[1:-1]))
     kind = np.where(on, 1, np.where(off, 0, 2))
@@ -185,7 +189,7 @@ def direct_checks(law: ControlLaw, fine: Any, coarse: Any,
             "h_drift": math.inf if fine.h_nd is None else float(np.max(np.abs(fine.h_nd[1:-1] - 1.0))),
             "structure_ok": structure_ok, "residual": float(fine.max_violation),
             "arcs": arcs, "singular": [(a, b) for k, a, b in arcs if k == 2],
-            "arc_index": np.repeat(np.arange(len(starts)), ends - starts)}
+            "arc_index": np.repeat(np.arange(len(starts)), ends - starts), "throttle_asked": asked}
 
 
 def verify(result: TransferResult, settings: SearchSettings = DEFAULT_SETTINGS) -> dict[str, Any]:

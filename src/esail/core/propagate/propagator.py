@@ -269,25 +269,10 @@ class Propagator:
 
     def advance_from_surface(self, y0: np.ndarray, t0: float, t1: float, pars: np.ndarray,
                              dense: bool = False) -> PropagationResult:
-        """:meth:`advance` of a run whose initial state lies exactly on a directed event's surface:
-        the start window is a leg of its own (:func:`~esail.core.propagate.lead_in_edges`; heyoka
-        misses every zero of the first step of a directed event that starts at exactly 0).
-
-        Parameters
-        ----------
-        y0 : numpy.ndarray
-            ``(n_state,)`` float initial state.
-        t0, t1 : float
-            Initial and final time.
-        pars : numpy.ndarray
-            ``(n_par,)`` float parameters (both legs).
-        dense : bool, optional
-            Also return a continuous output (default False).
-
-        Returns
-        -------
-        PropagationResult
-            The run, as :meth:`advance` gives it.
+        """:meth:`advance` (parameters and result as there; ``pars`` for both legs) of a run whose
+        initial state lies exactly on a directed event's surface: the start window is a leg of its
+        own (:func:`~esail.core.propagate.lead_in_edges`; heyoka misses every zero of the first step
+        of a directed event that starts at exactly 0).
         """
         edges = lead_in_edges(t0, t1, self.rtol)
         if edges is None:
