@@ -10,7 +10,8 @@ from esail.attitude.averaged import with_tether_inertia
 from esail.attitude.steering import SteeringLaw
 from esail.constants import AU, MM_S2
 from esail.errors import InputError
-from esail.fly import FlightOptions, ResolveOptions, ResolveStatus, carried_guess, fly_transfer, resolved_flight
+from esail.fly import (FlightOptions, ResolveOptions, ResolveStatus, carried_guess, fly_transfer, planar_arcs,
+                       resolved_flight)
 from esail.transfer import min_time_transfer
 from esail.transfer.spatial import min_time_transfer_3d
 from esail.transfer.spatial.boundary import OrbitArrival, StateDeparture
@@ -37,6 +38,23 @@ def test_a_re_solve_from_the_extremal_itself_keeps_its_flight_time(earth_mars):
     assert np.allclose(res.history.position[-1], g.history.position[-1], rtol=0, atol=1e-6 * AU)
 
 
+def test_the_plan_switches_at_the_extremal_s_own_switch_times(earth_mars):
+    """The flown plan's arcs change at the extremal's switch times, not at the first history sample
+    of the new mode (the sample at a switch may carry either mode: a plan cut there switched up to
+    a sample, 0.3 days, late)."""
+    g = min_time_transfer_3d(circular_orbit(AU), circular_orbit(1.524 * AU), 1.0 * MM_S2, guess=earth_mars)
+    t0 = 5.0 * 86400.0
+    for ext in (g, min_time_transfer_3d(StateDeparture(tuple(g.history.position[200]), tuple(g.history.velocity[200])),
+                                        OrbitArrival(circular_orbit(1.524 * AU)), 1.0 * MM_S2,
+                                        guess=carried_guess(g, float(g.history.t[200])))):
+        assert ext.success and len(ext.switch_times) == 2
+        arcs = planar_arcs(ext, t0)
+        assert [a.on for a in arcs] == [True, False, True]
+        assert [a.t0 - t0 for a in arcs[1:]] == pytest.approx(list(ext.switch_times), rel=1e-12)
+        assert [a.t1 for a in arcs[:-1]] == [a.t0 for a in arcs[1:]]
+        assert arcs[-1].t1 - t0 == pytest.approx(ext.tof, rel=1e-12)
+
+
 def test_re_solving_reaches_the_target_orbit_after_the_coast(earth_mars):
     """Sail 3 at 5%, axis held on the coast: open loop it misses Mars's orbit by 1e5 km; re-solving
     the rest of the transfer from the flown state gets within 1% of that, for extra flight time."""
@@ -61,7 +79,7 @@ def test_resolve_options_are_checked():
 @pytest.mark.slow
 def test_the_continuation_converges_the_re_solves_just_after_the_switch(earth_mars):
     """Re-solves every 2% of the flight after the coast (sail 3, 5%): from the carried guess alone
-    three of them (at days 332, 342 and 508) stall at |F| ~ 1e-4; continued in the departure state
+    two of them (at days 332 and 508) stall at |F| 3e-4 and 9e-6; continued in the departure state
     from the extremal's own state they all converge."""
     sail = with_tether_inertia(from_case("att-sail-3"))
     dense = tuple(np.round(np.arange(0.64, 0.99, 0.02), 3))

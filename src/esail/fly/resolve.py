@@ -30,7 +30,7 @@ from ..constants import DAY, GM_SUN
 from ..errors import InputError, check_range
 from .coupled import FlightOptions, _check, _Flight
 from .guidance import _fly, _residual
-from .schedule import _arc
+from .schedule import _arc, switch_pieces
 
 __all__ = ["ResolveOptions", "ResolveStatus", "ResolvedFlight", "resolved_flight", "carried_guess", "planar_arcs"]
 
@@ -162,12 +162,14 @@ def planar_arcs(extremal: Any, t0: float) -> list:
     th = np.column_stack([-rh[:, 1], rh[:, 0], np.zeros(len(rh))]) / np.hypot(rh[:, 0], rh[:, 1])[:, None]
     n = h.normal * np.where(np.sum(h.normal * rh, axis=1) < 0.0, -1.0, 1.0)[:, None]
     alpha = np.arctan2(np.sum(n * th, axis=1), np.sum(n * rh, axis=1))
-    on = h.tau > 0.5
-    cuts = np.flatnonzero(np.diff(on.astype(int))) + 1
-    arcs = []
-    for idx in np.split(np.arange(len(h.t)), cuts):
-        arcs.append(_arc(t0 + h.t[idx], alpha[idx], bool(on[idx[0]])))
-    return arcs
+    pieces, on = switch_pieces(extremal)
+    merged: list[tuple[np.ndarray, bool]] = []          # a switch between two thrusting modes is no cut
+    for idx, o in zip(pieces, on):
+        if merged and merged[-1][1] == bool(o):
+            merged[-1] = (np.concatenate([merged[-1][0], idx[1:]]), bool(o))
+        else:
+            merged.append((idx, bool(o)))
+    return [_arc(t0 + h.t[idx], alpha[idx], o) for idx, o in merged]
 
 
 def _solve(fl: _Flight, y: np.ndarray, guess: Any, a_c: float, max_work: float) -> Any:

@@ -358,6 +358,33 @@ def _vector_arc(t: np.ndarray, comps: np.ndarray, on: bool) -> VectorArc:
     return VectorArc(float(t[0]), float(t[-1]), on, tuple(float(x) for x in cs.x), coeffs)
 
 
+def switch_pieces(transfer: Any) -> tuple[list[np.ndarray], np.ndarray]:
+    """A 3-D transfer's history cut at its exact switch times.
+
+    The sample at a switch belongs to both arcs; which mode the history gives that sample is not
+    used (cutting at the first sample of the new mode puts the switch a sample late where the
+    history labels it with the old one).
+
+    Parameters
+    ----------
+    transfer : SpatialTransferResult
+        A converged transfer with a history.
+
+    Returns
+    -------
+    pieces : list of numpy.ndarray
+        The sample indices of each arc.
+    on : numpy.ndarray
+        Whether each arc thrusts (bool).
+    """
+    h = transfer.history
+    bounds = [0.0, *transfer.switch_times, float(transfer.tof)]
+    eps = 1e-9 * float(transfer.tof)
+    pieces = [np.flatnonzero((h.t >= a - eps) & (h.t <= b + eps)) for a, b in zip(bounds[:-1], bounds[1:])]
+    on = np.array([bool(np.mean(h.tau[idx[1:-1] if len(idx) > 2 else idx]) > 0.5) for idx in pieces])
+    return pieces, on
+
+
 def spatial_schedule(transfer: Any) -> AttitudeSchedule:
     """The :class:`AttitudeSchedule` of a converged 3-D transfer to an orbit (refined model).
 
@@ -395,11 +422,7 @@ def spatial_schedule(transfer: Any) -> AttitudeSchedule:
     rh, th, hh = local_frame(h.position)
     n = h.normal * np.where(np.sum(h.normal * rh, axis=1) < 0.0, -1.0, 1.0)[:, None]
     comps = np.column_stack([np.sum(n * rh, axis=1), np.sum(n * th, axis=1), np.sum(n * hh, axis=1)])
-    # arcs between the exact switch times; the sample at a switch belongs to both arcs
-    bounds = [0.0, *transfer.switch_times, float(transfer.tof)]
-    eps = 1e-9 * float(transfer.tof)
-    pieces = [np.flatnonzero((h.t >= a - eps) & (h.t <= b + eps)) for a, b in zip(bounds[:-1], bounds[1:])]
-    on = np.array([bool(np.mean(h.tau[idx[1:-1] if len(idx) > 2 else idx]) > 0.5) for idx in pieces])
+    pieces, on = switch_pieces(transfer)
     for k, idx in enumerate(pieces):        # a coast's command: the blend of the thrust normals around it
         if not on[k]:
             a = comps[pieces[k - 1][-1]] if k > 0 else comps[pieces[k + 1][0]] if k + 1 < len(pieces) else comps[idx[0]]
