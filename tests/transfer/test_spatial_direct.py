@@ -16,7 +16,8 @@ from esail.transfer.spatial import (EscapeGoal, KeplerTrajectory, Orbit, PointAr
 from esail.transfer.spatial import direct
 from esail.transfer.spatial.boundary import orbit_state_nd
 from esail.transfer.spatial.direct import DirectOptions3D, DirectStatus3D, direct_transfer_3d
-from esail.transfer.spatial.direct_guess import _throttle_switches, anomaly_of, orbit_state, tau_switches
+from esail.transfer.spatial.direct_guess import (_throttle_steps, _throttle_switches, anomaly_of, orbit_state,
+                                                tau_switches)
 
 pytestmark = pytest.mark.skipif(not direct.available(), reason="CasADi is not installed")
 
@@ -184,7 +185,8 @@ def test_bad_input_is_refused(kwargs, match):
 
 
 @pytest.mark.parametrize("kwargs,match", [(dict(nodes=3), "nodes"), (dict(refine=(101, 2)), "nodes"),
-                                          (dict(tolerance=0.0), "tolerance"), (dict(tof=-1.0), "tof")])
+                                          (dict(tolerance=0.0), "tolerance"), (dict(tof=-1.0), "tof"),
+                                          (dict(warm_start="tight"), "warm_start")])
 def test_bad_options_are_refused(kwargs, match):
     with pytest.raises(InputError, match=match):
         DirectOptions3D(**kwargs)
@@ -266,3 +268,22 @@ def test_throttle_switches_skip_an_arc_without_history_samples():
     got = _throttle_switches(hist, [3.0, 3.2, 6.5], 10.0)
     assert got == (6.5 / _T,)
     assert _throttle_switches(hist, [6.5], 10.0) == (6.5 / _T,)    # no empty arc: as before
+
+
+@pytest.mark.parametrize("label", [0.0, 1.0])
+def test_the_cross_check_s_throttle_steps_at_the_switch_whichever_mode_its_sample_carries(label):
+    """The history's sample at a switch carries either arc's mode (the last digits of the switch
+    time decide). Interpolated as sampled, the guess's throttle ramps over the sample interval
+    before or after the switch; with the steps it jumps at the switch either way."""
+    t = np.array([0.0, 1.0, 2.0, 2.5, 3.0, 4.0])
+    x = np.vstack([t, 2.0 * t, t**2, -t, 0 * t, t + 1.0])
+    tau = np.array([1.0, 1.0, 1.0, label, 0.0, 0.0])        # on to the switch at 2.5, then off
+    u = np.vstack([tau, np.cos(t), np.sin(t), 0 * t])
+    ts, xs, us = _throttle_steps(t, x, u, (2.5,))
+    assert np.all(np.diff(ts) > 0.0) and xs.shape == (6, ts.size) and us.shape == (4, ts.size)
+    q = np.array([2.1, 2.4, 2.4999, 2.5001, 2.6, 2.9])
+    assert np.interp(q, ts, us[0]).tolist() == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]
+    assert np.allclose(np.interp(q, ts, us[1]), np.interp(q, t, u[1]))     # the direction as sampled
+    assert np.allclose(np.interp(q, ts, xs[2]), np.interp(q, t, x[2]))     # the states as sampled
+    ramp = np.interp(q, t, tau)                                            # as sampled: a ramp
+    assert np.any((ramp > 0.0) & (ramp < 1.0))

@@ -95,16 +95,19 @@ def test_a_short_or_very_long_plane_change_takes_no_second_opinion():
     assert direct_polish(long, law, 1.0, "refined", None, dep, arr, None, attempts) is None and not attempts
 
 
-@pytest.mark.slow  # the walk's cold start, a 201- and a 401-node collocation, the re-solve: 3-5 min
+@pytest.mark.slow  # the walk's cold start, five 201- and two 401-node collocations, the re-solves: 3-5 min
 def test_a_long_plane_change_is_shortened_by_the_second_opinion():
-    """1 au inclined 30 deg at 1 mm/s^2: the family walk crosses at 1183.99 days; the collocation
-    from it, refined on 401 nodes, seeds a verified extremal 11 % shorter, which the collocation
-    on 401 nodes confirms."""
+    """1 au inclined 30 deg at 1 mm/s^2: the family walk's shortest crossing is 1083.23 days and the
+    collocations from it and from the crude guess stay at 1083.29 and 1076.48; the collocation from
+    another crossing (1184.38 days), refined on 401 nodes, seeds a verified 1055.32-day extremal,
+    which the collocation on 401 nodes confirms (until session 13 the other crossings were dropped:
+    1076.48 days)."""
     arr = circular_orbit(AU, 30 * DEG, 0.3)
     ind = min_time_transfer_3d(EARTH_CIRCLE, arr, MM_S2)
-    assert ind.success and "refined" in ind.method, ind.method
+    assert ind.success and "refined" in ind.method and "the walk's crossing" in ind.method, ind.method
     cold = min(a.tof for a in ind.attempts if a.verified and not a.start.startswith("the collocation"))
-    assert ind.tof < 0.95 * cold
+    assert ind.tof < 0.98 * cold
+    assert ind.tof_days == pytest.approx(1055.3165, abs=0.005)
     assert ind.residual < 1e-9 and ind.h_drift < 1e-8
     d = direct_transfer_3d(EARTH_CIRCLE, arr, MM_S2, guess=ind, options=DirectOptions3D(nodes=401))
     assert d.success and d.tof == pytest.approx(ind.tof, rel=1e-4)
@@ -154,3 +157,25 @@ def test_a_small_inclination_with_a_size_change_converges_through_the_phase_root
     planar = min_time_transfer(AU, 1.524 * AU, MM_S2)
     assert planar.tof < res.tof < min(fixed)
     assert res.residual < 1e-9 and res.h_drift < 1e-8
+
+
+def test_the_second_opinion_takes_the_walk_s_nearest_other_crossings():
+    """Up to OTHER_CROSSINGS of the other verified crossings, shortest first, each distinct (by more
+    than SHORTER) from the returned one and from the last taken, none longer by OTHERS_SPAN."""
+    from types import SimpleNamespace
+
+    from esail.transfer.spatial.polish import OTHER_CROSSINGS, OTHERS_SPAN, SHORTER, _other_crossings
+
+    class Fake:
+        def split(self, z):
+            return None, None, z[0], None
+
+    T = 1000.0 * DAY / HELIO.time
+    res = SimpleNamespace(success=True, tof=1000.0 * DAY)
+    days = [1000.0 * (1 + SHORTER / 2), 1184.38, 1050.0, 1050.0 * (1 + SHORTER / 2), 1100.0, 1120.0, 1140.0,
+            1000.0 * (1 + OTHERS_SPAN) + 1.0]
+    others = [(Fake(), np.array([d / 1000.0 * T]), np.eye(3)) for d in days]
+    got = [round(t / DAY, 6) for t, _ in _other_crossings(res, others)]
+    assert got == [1050.0, 1100.0, 1120.0][:OTHER_CROSSINGS]
+    assert _other_crossings(res, None) == [] and _other_crossings(SimpleNamespace(success=False, tof=math.nan),
+                                                                  others) == []

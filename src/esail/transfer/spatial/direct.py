@@ -70,11 +70,18 @@ from .orbits import Orbit
 __all__ = ["DirectStatus3D", "DirectOptions3D", "DirectResult3D", "direct_transfer_3d"]
 
 _L, _V, _T = HELIO.length, HELIO.velocity, HELIO.time
-# IPOPT from an indirect guess: a small barrier parameter and bound push, and mu-based bound
-# multipliers, so that the first iterations keep the guess (on a uniform mesh of 61 nodes the
-# default start left it for another local optimum 7e-4 slower, Earth-Mars refined); not from a
-# coarser direct solution, whose switches are a segment off and are better left to move
-_WARM = {"mu_init": 1e-4, "bound_push": 1e-6, "bound_frac": 1e-6, "bound_mult_init_method": "mu-based"}
+# IPOPT from an indirect guess, two ways (DirectOptions3D.warm_start). "close", the cross-check:
+# the throttle a step at the switches, the barrier from mu = 1e-8, a small bound push and mu-based
+# bound multipliers, so that IPOPT stays on the guess's optimum. Measured in session 13 on the five
+# size-change rows (Venus, Mercury, Mars, circles and mean orbits; 201 nodes, Mercury's circle 301):
+# all converge in 28-86 iterations; with the adaptive barrier from 1e-4 (the start before) Mercury's
+# circle ran 400 iterations without converging, also with the step; with the monotone barrier from
+# 1e-8 Mars's circle ended "infeasible" (from 1e-6: Mercury's circle did not converge). "loose",
+# the second opinion's (it looks for a shorter optimum nearby): the throttle as sampled and the
+# adaptive barrier from 1e-4 (on 61 uniform nodes IPOPT's default start left the guess for an
+# optimum 7e-4 slower, Earth-Mars). Not from a coarser direct solution (its switches may move).
+_WARM = {"close": {"mu_init": 1e-8, "bound_push": 1e-6, "bound_frac": 1e-6, "bound_mult_init_method": "mu-based"},
+         "loose": {"mu_init": 1e-4, "bound_push": 1e-6, "bound_frac": 1e-6, "bound_mult_init_method": "mu-based"}}
 
 
 class DirectStatus3D(IntEnum):
@@ -119,6 +126,12 @@ class DirectOptions3D:
         IPOPT's convergence tolerance [-].
     print_level : int
         IPOPT's print level (0: silent).
+    warm_start : str
+        How IPOPT starts from an indirect guess: ``"close"`` (the cross-check: the throttle a step
+        at the extremal's switches and the barrier from 1e-8, so that IPOPT stays on the guess's
+        optimum) or ``"loose"`` (the throttle as sampled and an adaptive barrier from 1e-4:
+        free to leave it for a shorter optimum nearby; the second opinion's start). Unused without
+        an indirect guess.
     """
 
     nodes: int = 101
@@ -129,8 +142,11 @@ class DirectOptions3D:
     max_iter: int = 3000
     tolerance: float = 1e-10
     print_level: int = 0
+    warm_start: str = "close"
 
     def __post_init__(self) -> None:
+        if self.warm_start not in _WARM:
+            raise InputError(f"warm_start = {self.warm_start!r}: valid values 'close', 'loose'")
         for n in (self.nodes, *self.refine):
             check_range("nodes", n, 5, 20_001)
         check_range("max_iter", self.max_iter, 1, 1e6)
@@ -273,7 +289,7 @@ def direct_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = "r
 def _solve_mesh(thrust: _Thrust, departure: Any, arrival: Any, guess: Any, nodes: int, o: DirectOptions3D,
                 t_start: float) -> DirectResult3D:
     """Solve on ``nodes`` nodes (gathered around the guess's switches) from ``guess``."""
-    g = guess_samples(thrust, departure, arrival, guess, o.tof, o.revolutions)
+    g = guess_samples(thrust, departure, arrival, guess, o.tof, o.revolutions, steps=o.warm_start == "close")
     s = _mesh([t / g.tof for t in g.switches] if o.cluster else [], nodes)
     nlp = _build(thrust, departure, arrival, s)
     _set_guess(nlp, g)
@@ -546,7 +562,7 @@ def _solve(nlp: _Nlp, o: DirectOptions3D, iterations: int, t_start: float, warm:
     opti = nlp.opti
     opti.solver("ipopt", {"print_time": False, "expand": False},
                 {"print_level": o.print_level, "tol": o.tolerance, "max_iter": o.max_iter, "sb": "yes",
-                 "mu_strategy": "adaptive", **(_WARM if warm else {})})
+                 "mu_strategy": "adaptive", **(_WARM[o.warm_start] if warm else {})})
     try:
         sol = opti.solve()
         val, stats = sol.value, sol.stats()

@@ -104,7 +104,7 @@ def anomaly_of(orbit: Orbit, position_nd: np.ndarray) -> float:
 
 
 def guess_samples(thrust: Any, departure: Any, arrival: Any, guess: Any, tof: float | None = None,
-                  revolutions: float | None = None) -> GuessSamples:
+                  revolutions: float | None = None, steps: bool = False) -> GuessSamples:
     """Samples of an initial guess for the collocation, canonical.
 
     Parameters
@@ -120,6 +120,9 @@ def guess_samples(thrust: Any, departure: Any, arrival: Any, guess: Any, tof: fl
         The crude guess's flight time [s] (None: Edelbaum's estimate).
     revolutions : float or None
         The crude guess's revolutions (None: at the mean motion).
+    steps : bool
+        From an indirect result: the throttle a step at its switches (:func:`_throttle_steps`)
+        instead of the history's samples as they are.
 
     Returns
     -------
@@ -144,8 +147,36 @@ def guess_samples(thrust: Any, departure: Any, arrival: Any, guess: Any, tof: fl
     if hist is None or not getattr(guess, "success", False) or not hasattr(hist, "primer"):
         raise InputError("guess: must be a converged SpatialTransferResult with its history, "
                          "a successful DirectResult3D or None")
-    return GuessSamples(guess.tof / _T, hist.t / _T, _nd_states(hist.position, hist.velocity),
-                        _from_history(thrust, hist), _throttle_switches(hist, guess.switch_times, guess.tof))
+    switches = _throttle_switches(hist, guess.switch_times, guess.tof)
+    t, x, u = hist.t / _T, _nd_states(hist.position, hist.velocity), _from_history(thrust, hist)
+    if steps and thrust.kind != "photon":       # row 0 is the throttle
+        t, x, u = _throttle_steps(t, x, u, switches)
+    return GuessSamples(guess.tof / _T, t, x, u, switches)
+
+
+def _throttle_steps(t: np.ndarray, x: np.ndarray, u: np.ndarray,
+                    switches: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The samples with the throttle a step at each switch: the sample at a switch (which carries
+    either arc's mode, depending on the last digits of the switch time) replaced by two samples
+    1e-9 of the flight time to either side, with the throttle of the nearest sample on that side
+    (the states and the direction interpolated). Interpolated onto the mesh, the throttle then
+    jumps at the switch instead of ramping over the sample interval on one side or the other."""
+    eps = 1e-9 * float(t[-1] - t[0])
+    for s in switches:
+        before, after = np.flatnonzero(t < s - eps), np.flatnonzero(t > s + eps)
+        if before.size == 0 or after.size == 0:
+            continue
+        keep = np.concatenate([before, after])
+        sides = []
+        for ts, k in ((s - eps, before[-1]), (s + eps, after[0])):
+            us = np.array([np.interp(ts, t, row) for row in u])
+            us[0] = u[0, k]
+            sides.append((ts, np.array([np.interp(ts, t, row) for row in x]), us))
+        i = before.size
+        t = np.concatenate([t[before], [sides[0][0], sides[1][0]], t[after]])
+        x = np.hstack([x[:, keep[:i]], np.column_stack([sides[0][1], sides[1][1]]), x[:, keep[i:]]])
+        u = np.hstack([u[:, keep[:i]], np.column_stack([sides[0][2], sides[1][2]]), u[:, keep[i:]]])
+    return t, x, u
 
 
 def tau_switches(t: np.ndarray, tau: np.ndarray) -> tuple[float, ...]:

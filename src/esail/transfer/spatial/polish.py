@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from ...constants import DAY
 from ...scales import HELIO
 from ..results import Attempt
 from .boundary import OrbitArrival, OrbitDeparture, orbit_state_nd
@@ -45,7 +46,7 @@ from .shooting import SpatialProblem
 
 __all__ = ["SHORTER", "polishable", "direct_polish", "seed_from_direct", "seed_from_costates", "COLLOCATIONS",
            "PLANE_CHANGE_PERIODS", "PLANE_CHANGE_PERIODS_MAX", "REFINE", "unconfirmed", "NEIGHBOUR_PERIODS",
-           "REFINE_PER_PERIOD", "PLANE_CHANGE_PERIODS_TOP", "NEIGHBOUR_PERIODS_TOP"]
+           "REFINE_PER_PERIOD", "PLANE_CHANGE_PERIODS_TOP", "NEIGHBOUR_PERIODS_TOP", "OTHER_CROSSINGS", "OTHERS_SPAN"]
 
 #: The relative margin by which the collocation's optimum must be shorter to be re-solved.
 SHORTER = 1e-4
@@ -95,6 +96,16 @@ NEIGHBOUR_PERIODS_TOP = 7.5
 #: departure period of the walk's extremal (at least :data:`REFINE`'s): 60 deg at 1 mm/s^2 (6.5
 #: periods) gave 1922.39 days on 401 nodes, 1920.77 on 601.
 REFINE_PER_PERIOD = 70
+#: A plane change's walk may cross the target on several families; the collocation (as
+#: :data:`COLLOCATIONS`' first) also starts from up to this many of its other verified crossings,
+#: shortest first, those within :data:`OTHERS_SPAN` of the returned one. Measured, 1 au inclined
+#: 30 deg at 1 mm/s^2 (session 13): the walk crosses at 1083.23, 1183.99, 1184.38 and 1221.86
+#: days; from the 1083.23-day extremal the collocation stays at 1083.29, from the 1184.38-day one
+#: it reaches 1068.70 on 201 nodes and 1055.32 on 401, whose seed is the verified 1055.32-day
+#: extremal (the crude guess's collocation gives 1076.48).
+OTHER_CROSSINGS = 3
+#: ... and longer than the returned crossing by at most this fraction.
+OTHERS_SPAN = 0.15
 
 
 def polishable(law: SpatialLaw, departure: Any, arrival: Any) -> bool:
@@ -192,8 +203,8 @@ def seed_from_costates(prob: SpatialProblem, direct: Any) -> np.ndarray | None:
 
 
 def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max: float | None,
-                  departure: OrbitDeparture, arrival: OrbitArrival, meter: Any,
-                  attempts: list[Attempt]) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
+                  departure: OrbitDeparture, arrival: OrbitArrival, meter: Any, attempts: list[Attempt],
+                  others: list | None = None) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
     """The indirect extremal from the collocation's optimum, started from ``res`` and from the
     crude guess, where one is shorter than ``res`` by more than :data:`SHORTER` and its seed
     converges to a verified extremal; None otherwise (``res`` stands). Where the cold start
@@ -223,6 +234,9 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         The work meter.
     attempts : list of Attempt
         Appended with the collocation and the re-solve.
+    others : list or None
+        The walk's other verified crossings, (problem, z, Q), collocated too where the plane change
+        is not a long one (:data:`OTHER_CROSSINGS`).
 
     Returns
     -------
@@ -230,6 +244,7 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         (problem, z, identity) of the shorter verified extremal, or None.
     """
     from . import direct as dm
+    from .verify import build_result
 
     if not dm.available():
         return None
@@ -247,7 +262,7 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
 
     def collocate(where: str, guess: Any, nodes: int, iterations: int) -> Any:
         d = dm.direct_transfer_3d(departure, arrival, res.a_c, model, alpha_max=alpha_max, guess=guess,
-                                  options=dm.DirectOptions3D(nodes=nodes, max_iter=iterations))
+                                  options=dm.DirectOptions3D(nodes=nodes, max_iter=iterations, warm_start="loose"))
         shorter = d.success and d.tof < t_best * (1.0 - SHORTER)
         note = f"{d.message}; {d.tof_days:.6g} days" if d.success else d.message
         attempts.append(Attempt(f"collocation {where}", d.success, False, 0.0 if d.success else math.inf, d.tof, 0,
@@ -255,10 +270,10 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
                                         ", not shorter")))
         return d if shorter else None
 
-    for where, nodes, iterations in COLLOCATIONS:
-        if where == "from the extremal" and (not res.success or long_plane):
-            continue
-        d = collocate(where, res if where == "from the extremal" else None, nodes, iterations)
+    for where, nodes, iterations, found in _starts(res, others if plane and not long_plane else None, long_plane):
+        guess = res if where == "from the extremal" else None if found is None else \
+            build_result(found, law, res.a_c, res.model, departure, arrival, [], meter, 0.0, 801)
+        d = collocate(where, guess, nodes, iterations)
         z = None if d is None else _reseed(prob, d, where, attempts, t_best)
         if z is None and d is not None:
             d = collocate(f"{where}, refined on {refine[0]} nodes", d, *refine)
@@ -267,6 +282,33 @@ def direct_polish(res: Any, law: SpatialLaw, a_nd: float, model: Any, alpha_max:
         if z is not None:
             best, t_best = z, prob.split(z)[2] * HELIO.time
     return None if best is None else (prob, best, np.eye(3))
+
+
+def _starts(res: Any, others: list | None, long_plane: bool) -> list[tuple[str, int, int, tuple | None]]:
+    """The second opinion's collocations: (where from, nodes, iterations, the other crossing's
+    (problem, z, Q) or None), :data:`COLLOCATIONS` (not from the extremal where the cold start
+    failed or the plane change is a long one) then :func:`_other_crossings`."""
+    starts: list[tuple[str, int, int, tuple | None]] = [
+        (w, n, it, None) for w, n, it in COLLOCATIONS
+        if not (w == "from the extremal" and (not res.success or long_plane))]
+    return starts + [(f"from the walk's crossing of {t / DAY:.6g} days", *COLLOCATIONS[0][1:], found)
+                     for t, found in _other_crossings(res, others)]
+
+
+def _other_crossings(res: Any, others: list | None) -> list[tuple[float, tuple]]:
+    """(flight time [s], (problem, z, Q)) of up to :data:`OTHER_CROSSINGS` of ``others``, shortest
+    first, longer than ``res`` by more than :data:`SHORTER` (and than each other) and by at most
+    :data:`OTHERS_SPAN`."""
+    if not others or not res.success:
+        return []
+    out: list[tuple[float, tuple]] = []
+    for t, found in sorted(((f[0].split(f[1])[2] * HELIO.time, f) for f in others), key=lambda p: p[0]):
+        last = out[-1][0] if out else res.tof
+        if t > res.tof * (1.0 + OTHERS_SPAN) or len(out) == OTHER_CROSSINGS:
+            break
+        if t > last * (1.0 + SHORTER):
+            out.append((t, found))
+    return out
 
 
 def _from_neighbour(res: Any, prob: SpatialProblem, model: Any, alpha_max: float | None, periods: float,
@@ -350,8 +392,6 @@ def unconfirmed(attempts: list[Attempt], tof: float) -> str:
     str
         The note (starting with "; "), or "".
     """
-    from ...constants import DAY
-
     def where(a: Attempt) -> str:       # "from the crude guess, refined on 401 nodes" -> "... , refined"
         return a.start.removeprefix("collocation ").removeprefix("the collocation's optimum ").split(" on ")[0] \
             .split(" (costates")[0]

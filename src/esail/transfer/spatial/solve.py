@@ -160,20 +160,20 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
     meter = WorkMeter(max_work, time_limit)
     name, t0 = (model if isinstance(model, str) else model.name), time.perf_counter()
     attempts: list[Attempt] = []
+    others: list = []           # a plane change's other verified crossings, for the second opinion
     from .escape_route import bounded_transfer, is_bounded_escape
-
     if is_bounded_escape(departure, arrival):    # a state constraint: the multi-arc method
         res = bounded_transfer(law, a_c, name, departure, arrival, max_work=max_work, time_limit=time_limit)
         return replace(res, seconds=time.perf_counter() - t0)
     try:
-        found = _search(law, a_nd, departure, arrival, guess, meter, attempts)
+        found = _search(law, a_nd, departure, arrival, guess, meter, attempts, others)
     except SearchTimeout as exc:
         found = None
         attempts.append(Attempt("wall-clock guard", False, False, math.inf, math.nan, 0, str(exc)))
     res = build_result(found, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0, samples)
     spent = meter.spent > meter.max_work or res.status == TransferStatus.TIME_LIMIT      # a budget is a result
     if guess is None and polishable(law, departure, arrival) and (res.success or not spent):   # second opinion, rescue
-        shorter = direct_polish(res, law, a_nd, model, alpha_max, departure, arrival, meter, attempts)
+        shorter = direct_polish(res, law, a_nd, model, alpha_max, departure, arrival, meter, attempts, others)
         res = (build_result(shorter, law, a_c, name, departure, arrival, attempts, meter, time.perf_counter() - t0,
                             samples) if shorter else replace(res, attempts=tuple(attempts), work=meter.spent,
                                                              seconds=time.perf_counter() - t0))
@@ -194,8 +194,10 @@ def min_time_transfer_3d(departure: Any, arrival: Any, a_c: float, model: Any = 
 
 
 def _search(law: SpatialLaw, a_nd: float, departure: Any, arrival: Any, guess: Any, meter: WorkMeter,
-            attempts: list[Attempt]) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
-    """(problem, z, Q) of the first verified extremal, or None."""
+            attempts: list[Attempt],
+            others: list | None = None) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
+    """(problem, z, Q) of the first verified extremal, or None; a plane change's other verified
+    extremals are appended to ``others`` as (problem, z, Q)."""
     planar = guess if hasattr(guess, "seed") else None      # a planar TransferResult
     z_guess = None if guess is None or planar is not None else np.asarray(getattr(guess, "z", guess), dtype=float)
     if isinstance(arrival, OrbitArrival) and law.planar is not None and law.transverse_max == 0.0:
@@ -203,7 +205,7 @@ def _search(law: SpatialLaw, a_nd: float, departure: Any, arrival: Any, guess: A
                                 "a purely radial thrust keeps the angular momentum: no other orbit is reachable"))
         return None
     if isinstance(departure, OrbitDeparture) and isinstance(arrival, OrbitArrival) and departure.nu is None:
-        return _orbit_to_orbit(law, a_nd, departure, arrival, meter, attempts, z_guess, planar)
+        return _orbit_to_orbit(law, a_nd, departure, arrival, meter, attempts, z_guess, planar, others)
     from .escape import search_other
     from .rendezvous import as_state_departure, is_moving_target, moving_target_search
 
@@ -244,9 +246,10 @@ def _solve(prob: SpatialProblem, z0: np.ndarray, max_iter: int, newton_first: bo
 
 def _orbit_to_orbit(law: SpatialLaw, a_nd: float, departure: OrbitDeparture, arrival: OrbitArrival,
                     meter: WorkMeter, attempts: list[Attempt], z_guess: np.ndarray | None,
-                    planar: Any = None) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
+                    planar: Any = None,
+                    others: list | None = None) -> tuple[SpatialProblem, np.ndarray, np.ndarray] | None:
     """Free phase at both ends, solved in the departure's perifocal frame (a guess's ``z`` is in
-    that frame too)."""
+    that frame too); a plane change's other verified crossings go to ``others``."""
     Q, dep, arr = relative_elements(departure.orbit, arrival.orbit)
     if (abs(arr.a / dep.a - 1.0) < 1e-9 and arr.e == dep.e == 0.0 and arr.i < 1e-9):
         raise InputError("arrival: the departure and arrival orbits coincide (nothing to transfer)")
@@ -268,6 +271,8 @@ def _orbit_to_orbit(law: SpatialLaw, a_nd: float, departure: OrbitDeparture, arr
         found = plane_change_search(law, a_nd, arr, meter, attempts, make(arr.i, 1.0))
         if found:
             t1, label, z = found[0]
+            if others is not None:
+                others.extend((make(arr.i, 1.0), zk, Q) for _t, _l, zk in found[1:])
             attempts.append(Attempt(f"{label} (the shortest of {len(found)})", True, True, 0.0, t1 * HELIO.time, 0,
                                     "verified"))
             return make(arr.i, 1.0), z, Q
