@@ -166,16 +166,13 @@ def _throttle_steps(t: np.ndarray, x: np.ndarray, u: np.ndarray,
         before, after = np.flatnonzero(t < s - eps), np.flatnonzero(t > s + eps)
         if before.size == 0 or after.size == 0:
             continue
-        keep = np.concatenate([before, after])
-        sides = []
-        for ts, k in ((s - eps, before[-1]), (s + eps, after[0])):
-            us = np.array([np.interp(ts, t, row) for row in u])
-            us[0] = u[0, k]
-            sides.append((ts, np.array([np.interp(ts, t, row) for row in x]), us))
-        i = before.size
-        t = np.concatenate([t[before], [sides[0][0], sides[1][0]], t[after]])
-        x = np.hstack([x[:, keep[:i]], np.column_stack([sides[0][1], sides[1][1]]), x[:, keep[i:]]])
-        u = np.hstack([u[:, keep[:i]], np.column_stack([sides[0][2], sides[1][2]]), u[:, keep[i:]]])
+        ts = np.array([s - eps, s + eps])
+        xs = np.vstack([np.interp(ts, t, row) for row in x])
+        us = np.vstack([np.interp(ts, t, row) for row in u])
+        us[0] = u[0, [before[-1], after[0]]]          # each side's own throttle
+        t = np.concatenate([t[before], ts, t[after]])
+        x = np.hstack([x[:, before], xs, x[:, after]])
+        u = np.hstack([u[:, before], us, u[:, after]])
     return t, x, u
 
 
