@@ -12,6 +12,7 @@ solution itself is kept (status 3).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -276,8 +277,6 @@ def _pmp_corrected(s: Search, d: Any, goal: tuple[float, float, float], segments
     1 mm/s^2 a continuation reached a coast of 3 segments where its multipliers' switching function
     was positive (thrust) throughout, 4.6e-5 longer than the optimum, and the multi-arc shooting from
     its structure stalled (session 12)."""
-    from dataclasses import replace
-
     if d.lam_nd is None or s.spent >= limit:
         return d
     asked = direct_checks(s.law, d, d, s.settings)["throttle_asked"]

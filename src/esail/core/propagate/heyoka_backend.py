@@ -214,7 +214,7 @@ class HeyokaBackend(FastPaths, Backend):
         if self._twin is None:
             undirected = [Event(ev.name, ev.fn, terminal=True, direction=0) for ev in self.events]
             ta, _, members = _get_integrator(self.system, undirected, self.rtol, self.options)
-            self._twin = (ta, {i: m for i, m in enumerate(members)})
+            self._twin = (ta, dict(enumerate(members)))
         ta, members = self._twin
         ta.time = t0
         ta.state[:] = y0
